@@ -1,0 +1,12 @@
+include(GoogleTest)
+# One GoogleTest executable per module (STYLE.md 8).
+function(wavamr_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "WAVAMR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+foreach(module wavelet samples amr tetra io render converter interop)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

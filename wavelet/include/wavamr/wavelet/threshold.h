@@ -1,0 +1,41 @@
+#pragma once
+/// @file threshold.h
+/// Encoding: forward transform, thresholding and stencil closure.
+
+#include <vector>
+
+#include "wavamr/parallel.h"
+#include "wavamr/wavelet/field.h"
+
+namespace wavamr {
+
+/// Options of encode().
+struct EncodeOptions {
+    int order = 4;                 ///< wavelet order: 2, 4 or 6. Default 4.
+    double eps = 1e-2;             ///< relative threshold (> 0). Default 1e-2.
+    NormKind norm = NormKind::Max; ///< scale of the threshold. Default max norm.
+    std::array<bool, 3> periodic{false, false, false};  ///< per axis. Default bounded.
+    int maxLevels = -1;            ///< cap on levels per axis; negative: as many as fit. Default -1.
+    ProgressCallback progress;     ///< optional progress / interrupt.
+};
+
+/// ||u|| of the input samples.
+double fieldNorm(const double* values, std::int64_t count, NormKind norm);
+
+/// Marks the points whose detail is kept: |d| > threshold, then closes the set
+/// under the prediction stencils (every kept point's stencil points are kept,
+/// recursively down to level 0), so the kept points alone reconstruct the
+/// thresholded field. Level-0 points are always marked.
+/// @param dense coefficients in the in-place layout.
+std::vector<std::uint8_t> keepMask(const GridHierarchy& grid, const std::vector<double>& dense, double threshold);
+
+/// Encodes a volume. @param values input samples (dims x fastest).
+/// @throws InputError for NaN/Inf values or a non-positive eps.
+WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeOptions& options);
+
+/// Re-thresholds a field with a larger eps (relative to the same ||u||): drops
+/// details with |d| <= eps*||u|| unless a kept point's stencil needs them.
+/// An eps at or below the field's own returns it unchanged.
+WaveletField rethreshold(const WaveletField& field, double eps);
+
+}  // namespace wavamr

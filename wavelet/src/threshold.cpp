@@ -1,0 +1,143 @@
+#include "wavamr/wavelet/threshold.h"
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+
+#include "wavamr/error.h"
+#include "wavamr/wavelet/lifting.h"
+#include "wavamr/wavelet/transform.h"
+
+namespace wavamr {
+
+double fieldNorm(const double* values, std::int64_t count, NormKind norm) {
+    if (count <= 0) return 0.0;
+    if (norm == NormKind::Max) {
+        double m = 0.0;
+        for (std::int64_t t = 0; t < count; ++t) m = std::max(m, std::abs(values[t]));
+        return m;
+    }
+    // Summed in a fixed order: deterministic whatever the thread count.
+    long double s = 0.0;
+    for (std::int64_t t = 0; t < count; ++t) s += (long double)values[t] * values[t];
+    return double(std::sqrt(s / (long double)count));
+}
+
+std::vector<std::uint8_t> keepMask(const GridHierarchy& g, const std::vector<double>& dense, double threshold) {
+    const std::int64_t total = g.paddedCount();
+    std::unique_ptr<std::atomic<std::uint8_t>[]> mark(new std::atomic<std::uint8_t>[std::size_t(total)]);
+    parallelForRange(0, total, [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t t = b; t < e; ++t) {
+            int x, y, z;
+            g.unlinear(t, x, y, z);
+            const bool coarse = g.pointLevel(x, y, z) == 0;
+            mark[t].store(coarse || std::abs(dense[std::size_t(t)]) > threshold, std::memory_order_relaxed);
+        }
+    }, 1 << 14);
+
+    const int order = g.order();
+    // Fine to coarse: the stencil points of a marked level-j point lie on level
+    // j-1's grid, so one descending pass closes the set.
+    for (int j = g.maxLevel(); j >= 1; --j) {
+        const int n[3] = {g.count(0, j), g.count(1, j), g.count(2, j)};
+        const int s[3] = {g.stride(0, j), g.stride(1, j), g.stride(2, j)};
+        const int sc[3] = {g.stride(0, j - 1), g.stride(1, j - 1), g.stride(2, j - 1)};
+        const int nc[3] = {g.count(0, j - 1), g.count(1, j - 1), g.count(2, j - 1)};
+        const bool r[3] = {g.refines(0, j), g.refines(1, j), g.refines(2, j)};
+        parallelFor(0, std::int64_t(n[1]) * n[2], [&](std::int64_t row) {
+            const int cy = int(row % n[1]), cz = int(row / n[1]);
+            for (int cx = 0; cx < n[0]; ++cx) {
+                const int c[3] = {cx, cy, cz};
+                bool odd[3];
+                bool any = false;
+                for (int a = 0; a < 3; ++a) {
+                    odd[a] = r[a] && (c[a] & 1);
+                    any |= odd[a];
+                }
+                if (!any) continue;  // on level j-1
+                const std::int64_t self = g.linear(cx * s[0], cy * s[1], cz * s[2]);
+                if (!mark[self].load(std::memory_order_relaxed)) continue;
+                // Per-axis lists of fine coordinates of the stencil.
+                int list[3][6];
+                int len[3];
+                for (int a = 0; a < 3; ++a) {
+                    if (!odd[a]) {
+                        list[a][0] = c[a] * s[a];
+                        len[a] = 1;
+                        continue;
+                    }
+                    const bool per = g.axis(a).periodic;
+                    const Stencil st = predictionStencil(order, nc[a], c[a] / 2, per);
+                    len[a] = st.size;
+                    for (int q = 0; q < st.size; ++q) {
+                        int ci = st.start + q;
+                        if (per) ci = ((ci % nc[a]) + nc[a]) % nc[a];
+                        list[a][q] = ci * sc[a];
+                    }
+                }
+                for (int qz = 0; qz < len[2]; ++qz)
+                    for (int qy = 0; qy < len[1]; ++qy)
+                        for (int qx = 0; qx < len[0]; ++qx)
+                            mark[g.linear(list[0][qx], list[1][qy], list[2][qz])].store(1, std::memory_order_relaxed);
+            }
+        }, 4);
+    }
+    std::vector<std::uint8_t> out(static_cast<std::size_t>(total));
+    parallelForRange(0, total, [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t t = b; t < e; ++t) out[std::size_t(t)] = mark[t].load(std::memory_order_relaxed);
+    }, 1 << 16);
+    return out;
+}
+
+WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeOptions& opt) {
+    if (!(opt.eps > 0) || !std::isfinite(opt.eps))
+        throw InputError("eps must be a positive number (got " + std::to_string(opt.eps) + ")");
+    GridHierarchy g(dims, opt.periodic, opt.order, opt.maxLevels);
+    const std::int64_t count = g.inputCount();
+    double lo = values[0], hi = values[0];
+    for (std::int64_t t = 0; t < count; ++t) {
+        const double v = values[t];
+        if (!std::isfinite(v))
+            throw InputError("the input holds a " + std::string(std::isnan(v) ? "NaN" : "infinite") +
+                             " value at index " + std::to_string(t));
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    }
+    if (opt.progress && opt.progress(0.0)) throw RuntimeError("interrupted");
+    const std::vector<double> padded = padVolume(g, values);
+    if (opt.progress && opt.progress(20.0)) throw RuntimeError("interrupted");
+    const std::vector<double> dense = forwardTransform(g, padded);
+    if (opt.progress && opt.progress(60.0)) throw RuntimeError("interrupted");
+    const double norm = fieldNorm(values, count, opt.norm);
+    const std::vector<std::uint8_t> keep = keepMask(g, dense, opt.eps * norm);
+    if (opt.progress && opt.progress(85.0)) throw RuntimeError("interrupted");
+    WaveletField f = fieldFromDense(g, dense, keep);
+    f.eps = opt.eps;
+    f.norm = opt.norm;
+    f.normValue = norm;
+    f.inputMin = lo;
+    f.inputMax = hi;
+    if (opt.progress) opt.progress(100.0);
+    return f;
+}
+
+WaveletField rethreshold(const WaveletField& field, double eps) {
+    if (!(eps > 0) || !std::isfinite(eps))
+        throw InputError("eps must be a positive number (got " + std::to_string(eps) + ")");
+    if (eps <= field.eps) return field;
+    const std::vector<double> dense = field.toDense();
+    std::vector<std::uint8_t> keep = keepMask(field.grid, dense, eps * field.normValue);
+    WaveletField f = fieldFromDense(field.grid, dense, keep);
+    f.origin = field.origin;
+    f.spacing = field.spacing;
+    f.name = field.name;
+    f.eps = eps;
+    f.norm = field.norm;
+    f.normValue = field.normValue;
+    f.inputMin = field.inputMin;
+    f.inputMax = field.inputMax;
+    f.sourceType = field.sourceType;
+    return f;
+}
+
+}  // namespace wavamr
