@@ -28,6 +28,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel IOXML IOLegacy IOImage FiltersCore FiltersGeneral)
 # OpenVDB ships only a Find module, in its own cmake folder.
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/WavamrModule.cmake)
 find_package(OpenVDB REQUIRED)
 if(WAVAMR_USE_CGAL)
   find_package(CGAL REQUIRED)

@@ -121,6 +121,17 @@ WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeO
     return f;
 }
 
+WaveletField encode(const Volume& v, const EncodeOptions& opt) {
+    if (std::int64_t(v.values.size()) != v.count() || v.count() == 0)
+        throw InputError("volume '" + v.name + "' has " + std::to_string(v.values.size()) + " samples for its dims");
+    WaveletField f = encode(v.values.data(), v.dims, opt);
+    f.origin = v.origin;
+    f.spacing = v.spacing;
+    f.name = v.name;
+    f.sourceType = v.dtype;
+    return f;
+}
+
 WaveletField rethreshold(const WaveletField& field, double eps) {
     if (!(eps > 0) || !std::isfinite(eps))
         throw InputError("eps must be a positive number (got " + std::to_string(eps) + ")");

@@ -6,6 +6,7 @@
 
 #include "wavamr/parallel.h"
 #include "wavamr/wavelet/field.h"
+#include "wavamr/wavelet/volume.h"
 
 namespace wavamr {
 
@@ -32,6 +33,9 @@ std::vector<std::uint8_t> keepMask(const GridHierarchy& grid, const std::vector<
 /// Encodes a volume. @param values input samples (dims x fastest).
 /// @throws InputError for NaN/Inf values or a non-positive eps.
 WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeOptions& options);
+
+/// Encodes a volume, carrying its geometry, name and sample type into the field.
+WaveletField encode(const Volume& volume, const EncodeOptions& options);
 
 /// Re-thresholds a field with a larger eps (relative to the same ||u||): drops
 /// details with |d| <= eps*||u|| unless a kept point's stencil needs them.

@@ -1,0 +1,34 @@
+#pragma once
+/// @file volume.h
+/// Uniform volumes and their readers (npy, raw, vti, nrrd/nhdr, HDF5 dataset).
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "wavamr/wavelet/volume.h"
+
+namespace wavamr {
+
+/// Options for inputs that carry no header (.raw), and overrides.
+struct ReadOptions {
+    std::array<int, 3> dims{0, 0, 0};  ///< required for .raw
+    std::string dtype;                 ///< required for .raw: uint8 int8 uint16 int16 uint32 int32 float32 float64
+    std::string endian = "little";     ///< .raw byte order: little or big
+};
+
+/// Reads a uniform volume, choosing the reader by extension: .npy, .raw, .vti,
+/// .nrrd/.nhdr, or "FILE.h5:/path/to/dataset" (also .hdf5).
+/// A .npy of shape (nz, ny, nx) gives dims (nx, ny, nz); 2-D (ny, nx) and 1-D too.
+/// @throws InputError naming the file and the problem: missing, truncated,
+///         unknown dtype, dims that do not match the data, NaN/Inf values.
+Volume readVolume(const std::string& path, const ReadOptions& options = {});
+
+/// True if @p path names a uniform volume by its extension (see readVolume).
+bool isVolumePath(const std::string& path);
+
+/// Writes a .npy (little-endian float32 or float64, shape (nz, ny, nx) without
+/// the unit axes of 1-D/2-D volumes), atomically.
+void writeNpy(const std::string& path, const std::vector<double>& values, std::array<int, 3> dims, bool float64);
+
+}  // namespace wavamr
