@@ -3,8 +3,14 @@
 # Sources are globbed so that modules can grow file by file.
 function(wavamr_module name)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-  add_library(wavamr_${name} ${_srcs})
+  if(_srcs)
+    add_library(wavamr_${name} ${_srcs})
+    target_include_directories(wavamr_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(wavamr_${name} PUBLIC ${ARGN})
+  else()  # headers only, for now
+    add_library(wavamr_${name} INTERFACE)
+    target_include_directories(wavamr_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(wavamr_${name} INTERFACE ${ARGN})
+  endif()
   add_library(wavamr::${name} ALIAS wavamr_${name})
-  target_include_directories(wavamr_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(wavamr_${name} PUBLIC ${ARGN})
 endfunction()

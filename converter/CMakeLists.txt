@@ -1,0 +1,8 @@
+file(GLOB _cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(wavamr ${_cli_srcs})
+target_link_libraries(wavamr PRIVATE wavamr::wavelet wavamr::io wavamr::samples CLI11::CLI11 nlohmann_json::nlohmann_json)
+foreach(m amr tetra render)
+  if(TARGET wavamr_${m})
+    target_link_libraries(wavamr PRIVATE wavamr::${m})
+  endif()
+endforeach()

@@ -1,0 +1,86 @@
+// wavamr encode INPUT -o FIELD.wlt.h5 [--order 4] [--eps E] [--norm max|l2] [--periodic AXES]
+#include <iostream>
+#include <memory>
+
+#include "cli.h"
+#include "commands.h"
+#include "field_figures.h"
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+#include "wavamr/io/volume.h"
+#include "wavamr/io/wavelet_file.h"
+#include "wavamr/wavelet/threshold.h"
+
+namespace wavamr::cli {
+
+namespace {
+struct EncodeArgs {
+    Common common;
+    std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little";
+    int order = 4, levels = -1;
+    double eps = 1e-2;
+};
+
+bool isIntegerType(const std::string& t) { return t.find("int") != std::string::npos; }
+}  // namespace
+
+void addEncodeCommand(CLI::App& app) {
+    auto a = std::make_shared<EncodeArgs>();
+    CLI::App* cmd = app.add_subcommand("encode", "Wavelet-encode a uniform volume into a sparse *.wlt.h5 field");
+    cmd->add_option("input", a->input, "Volume: .npy, .raw (with --dims/--dtype), .vti, .nrrd/.nhdr, FILE.h5:/dataset")->required();
+    cmd->add_option("-o,--output", a->output, "Output wavelet file (*.wlt.h5)")->required();
+    cmd->add_option("--order", a->order, "Wavelet order: 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
+    cmd->add_option("--eps", a->eps, "Relative threshold: keep |d| > eps*||u|| (default 1e-2)");
+    cmd->add_option("--norm", a->norm, "Scale ||u||: max or l2 (root mean square) (default max)");
+    cmd->add_option("--periodic", a->periodic, "Periodic axes: e.g. xyz, xz, all, none (default none)");
+    cmd->add_option("--levels", a->levels, "Cap on the levels of each axis (default: as many as fit)");
+    cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
+    cmd->add_option("--dtype", a->dtype, ".raw only: uint8 int8 uint16 int16 uint32 int32 float32 float64");
+    cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
+    addCommon(cmd, a->common);
+    cmd->callback([a]() {
+        ThreadScope threads(a->common.threads);
+        Stopwatch total;
+        if (extensionOf(a->output) != ".h5" || a->output.size() < 7 || a->output.compare(a->output.size() - 7, 7, ".wlt.h5") != 0)
+            throw InputError(fileMessage(a->output, "the output of encode must end in .wlt.h5"));
+        checkOutputPath(a->output);
+        if (!(a->eps > 0)) throw InputError("--eps must be a positive number");
+        EncodeOptions opt;
+        opt.order = a->order;
+        opt.eps = a->eps;
+        opt.norm = parseNorm(a->norm);
+        opt.periodic = parseAxes(a->periodic);
+        opt.maxLevels = a->levels;
+        ReadOptions ro;
+        if (!a->dims.empty()) ro.dims = parseDims(a->dims);
+        ro.dtype = a->dtype;
+        ro.endian = a->endian;
+        Stopwatch readTime;
+        const Volume vol = readVolume(a->input, ro);
+        const double tRead = readTime.seconds();
+        Progress bar(a->common, "encode");
+        opt.progress = bar.callback();
+        Stopwatch encTime;
+        WaveletField f = encode(vol, opt);
+        const double tEncode = encTime.seconds();
+        if (isIntegerType(vol.dtype) && a->eps * f.normValue < 1.0)
+            std::cerr << "wavamr: warning: " << a->input << " holds integers (" << vol.dtype << ") and eps*||u|| = "
+                      << a->eps * f.normValue << " is below the quantisation step 1: the details kept are mostly "
+                      << "quantisation noise (raise --eps above " << 1.0 / std::max(f.normValue, 1e-300) << ")\n";
+        Stopwatch writeTime;
+        writeWaveletFile(a->output, f);
+        nlohmann::json j = fieldFigures(f);
+        j["input"] = a->input;
+        j["output"] = a->output;
+        j["bytes"] = fileBytes(a->output);
+        j["input_bytes_float32"] = f.grid.inputCount() * 4;
+        j["seconds_read"] = tRead;
+        j["seconds_encode"] = tEncode;
+        j["seconds_write"] = writeTime.seconds();
+        j["seconds"] = total.seconds();
+        j["peak_rss_bytes"] = peakRssBytes();
+        emit(a->common, j);
+    });
+}
+
+}  // namespace wavamr::cli

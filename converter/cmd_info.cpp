@@ -1,0 +1,63 @@
+// wavamr info FILE [--json]
+#include <algorithm>
+#include <fstream>
+#include <memory>
+
+#include "cli.h"
+#include "commands.h"
+#include "field_figures.h"
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+#include "wavamr/io/volume.h"
+#include "wavamr/io/wavelet_file.h"
+
+namespace wavamr::cli {
+
+namespace {
+struct InfoArgs {
+    Common common;
+    std::string input, dims, dtype, endian = "little";
+};
+}  // namespace
+
+void addInfoCommand(CLI::App& app) {
+    auto a = std::make_shared<InfoArgs>();
+    CLI::App* cmd = app.add_subcommand("info", "Describe a wavelet file or a volume");
+    cmd->add_option("input", a->input, "A *.wlt.h5 or a volume (.npy, .raw, .vti, .nrrd, FILE.h5:/dataset)")->required();
+    cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
+    cmd->add_option("--dtype", a->dtype, ".raw only: sample type");
+    cmd->add_option("--endian", a->endian, ".raw only: little or big");
+    addCommon(cmd, a->common);
+    cmd->callback([a]() {
+        nlohmann::json j;
+        if (isWaveletFile(a->input)) {
+            const WaveletField f = readWaveletFile(a->input);
+            j = fieldFigures(f);
+            j["kind"] = "wavelet";
+        } else if (isVolumePath(a->input)) {
+            ReadOptions ro;
+            if (!a->dims.empty()) ro.dims = parseDims(a->dims);
+            ro.dtype = a->dtype;
+            ro.endian = a->endian;
+            const Volume v = readVolume(a->input, ro);
+            j["kind"] = "volume";
+            j["dims"] = v.dims;
+            j["origin"] = v.origin;
+            j["spacing"] = v.spacing;
+            j["dtype"] = v.dtype;
+            j["field"] = v.name;
+            j["points_total"] = v.count();
+            const auto mm = std::minmax_element(v.values.begin(), v.values.end());
+            j["range"] = {*mm.first, *mm.second};
+        } else {
+            if (fileBytes(a->input) == 0 && !std::ifstream(a->input))
+                throw InputError(fileMessage(a->input, "cannot open the file"));
+            throw InputError(fileMessage(a->input, "not a wavamr wavelet file nor a known volume format"));
+        }
+        j["file"] = a->input;
+        j["bytes"] = fileBytes(a->input);
+        emit(a->common, j);
+    });
+}
+
+}  // namespace wavamr::cli

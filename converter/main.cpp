@@ -1,0 +1,33 @@
+// wavamr: wavelet-adaptive fields to AMR files, and a reference renderer.
+// Thin by design (DESIGN.md): parse arguments, call the library, print figures.
+// Exit status: 0 success, 1 runtime failure, 2 bad usage or bad input.
+#include <iostream>
+#include <new>
+
+#include "commands.h"
+#include "wavamr/error.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"wavamr: convert wavelet-adaptive fields to AMR files and render them", "wavamr"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "wavamr 0.1.0");
+#define WAVAMR_ADD(Name) wavamr::cli::add##Name##Command(app);
+    WAVAMR_COMMANDS(WAVAMR_ADD)
+#undef WAVAMR_ADD
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    } catch (const wavamr::InputError& e) {
+        std::cerr << "wavamr: " << e.what() << std::endl;
+        return 2;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "wavamr: out of memory" << std::endl;
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "wavamr: " << e.what() << std::endl;
+        return 1;
+    }
+    return 0;
+}

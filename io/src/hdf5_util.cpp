@@ -1,0 +1,225 @@
+#include "hdf5_util.h"
+
+#include "wavamr/error.h"
+
+namespace wavamr::h5 {
+
+namespace {
+template <class T> hid_t nativeType();
+template <> hid_t nativeType<int>() { return H5T_NATIVE_INT; }
+template <> hid_t nativeType<double>() { return H5T_NATIVE_DOUBLE; }
+template <> hid_t nativeType<float>() { return H5T_NATIVE_FLOAT; }
+template <> hid_t nativeType<std::int64_t>() { return H5T_NATIVE_INT64; }
+template <> hid_t nativeType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
+}  // namespace
+
+Silence::Silence() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+Silence::~Silence() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+    if (this != &o) {
+        close();
+        id_ = o.id_;
+        kind_ = o.kind_;
+        o.id_ = -1;
+    }
+    return *this;
+}
+
+void Handle::close() {
+    if (id_ < 0) return;
+    switch (kind_) {
+        case FileK: H5Fclose(id_); break;
+        case GroupK: H5Gclose(id_); break;
+        case DatasetK: H5Dclose(id_); break;
+        case DataspaceK: H5Sclose(id_); break;
+        case DatatypeK: H5Tclose(id_); break;
+        case AttributeK: H5Aclose(id_); break;
+        case PlistK: H5Pclose(id_); break;
+    }
+    id_ = -1;
+}
+
+File File::create(const std::string& path) {
+    File f;
+    f.h_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), Handle::FileK);
+    if (!f.h_.valid()) throw RuntimeError(fileMessage(path, "cannot create the HDF5 file"));
+    return f;
+}
+
+File File::open(const std::string& path) {
+    File f;
+    f.h_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), Handle::FileK);
+    if (!f.h_.valid()) throw InputError(fileMessage(path, "cannot open as HDF5"));
+    return f;
+}
+
+File File::openChecked(const std::string& path) {
+    Silence quiet;
+    FILE* probe = std::fopen(path.c_str(), "rb");
+    if (!probe) throw InputError(fileMessage(path, "cannot open the file (missing or unreadable)"));
+    std::fclose(probe);
+    if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(fileMessage(path, "not an HDF5 file (or truncated)"));
+    File f;
+    f.h_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), Handle::FileK);
+    if (!f.h_.valid()) throw InputError(fileMessage(path, "cannot open the HDF5 file (corrupt or truncated)"));
+    return f;
+}
+
+bool hasAttr(hid_t obj, const char* name) { return H5Aexists(obj, name) > 0; }
+
+bool hasLink(hid_t loc, const std::string& path) {
+    // Check each component so that a missing intermediate group is not an error.
+    std::size_t pos = 0;
+    while (true) {
+        pos = path.find('/', pos + 1);
+        const std::string part = path.substr(0, pos);
+        if (!part.empty() && part != "/" && H5Lexists(loc, part.c_str(), H5P_DEFAULT) <= 0) return false;
+        if (pos == std::string::npos) return true;
+    }
+}
+
+namespace {
+void writeAttrRaw(hid_t obj, const char* name, hid_t type, const void* data, hsize_t n, bool scalar) {
+    Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), Handle::DataspaceK);
+    Handle attr(H5Acreate2(obj, name, type, space.id(), H5P_DEFAULT, H5P_DEFAULT), Handle::AttributeK);
+    if (!attr.valid() || H5Awrite(attr.id(), type, data) < 0)
+        throw RuntimeError(std::string("cannot write HDF5 attribute ") + name);
+}
+}  // namespace
+
+void writeAttr(hid_t obj, const char* name, int v) { writeAttrRaw(obj, name, H5T_NATIVE_INT, &v, 1, true); }
+void writeAttr(hid_t obj, const char* name, double v) { writeAttrRaw(obj, name, H5T_NATIVE_DOUBLE, &v, 1, true); }
+void writeAttr(hid_t obj, const char* name, const std::vector<int>& v) {
+    writeAttrRaw(obj, name, H5T_NATIVE_INT, v.data(), v.size(), false);
+}
+void writeAttr(hid_t obj, const char* name, const std::vector<double>& v) {
+    writeAttrRaw(obj, name, H5T_NATIVE_DOUBLE, v.data(), v.size(), false);
+}
+void writeAttr(hid_t obj, const char* name, const std::string& v) {
+    Handle type(H5Tcopy(H5T_C_S1), Handle::DatatypeK);
+    H5Tset_size(type.id(), v.empty() ? 1 : v.size());
+    H5Tset_strpad(type.id(), H5T_STR_NULLTERM);
+    const std::string data = v.empty() ? std::string(1, '\0') : v;
+    writeAttrRaw(obj, name, type.id(), data.data(), 1, true);
+}
+
+namespace {
+Handle openAttr(const std::string& file, hid_t obj, const char* name) {
+    Handle a(H5Aopen(obj, name, H5P_DEFAULT), Handle::AttributeK);
+    if (!a.valid()) throw InputError(fileMessage(file, std::string("missing attribute '") + name + "'"));
+    return a;
+}
+}  // namespace
+
+template <class T>
+T readAttr(const std::string& file, hid_t obj, const char* name) {
+    Handle a = openAttr(file, obj, name);
+    Handle space(H5Aget_space(a.id()), Handle::DataspaceK);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    if (n != 1) throw InputError(fileMessage(file, std::string("attribute '") + name + "' is not a single value"));
+    Handle type(H5Aget_type(a.id()), Handle::DatatypeK);
+    const H5T_class_t cls = H5Tget_class(type.id());
+    if (cls != H5T_INTEGER && cls != H5T_FLOAT)
+        throw InputError(fileMessage(file, std::string("attribute '") + name + "' is not a number"));
+    T v{};
+    if (H5Aread(a.id(), nativeType<T>(), &v) < 0)
+        throw InputError(fileMessage(file, std::string("cannot read attribute '") + name + "'"));
+    return v;
+}
+template int readAttr<int>(const std::string&, hid_t, const char*);
+template double readAttr<double>(const std::string&, hid_t, const char*);
+template std::int64_t readAttr<std::int64_t>(const std::string&, hid_t, const char*);
+
+std::string readStringAttr(const std::string& file, hid_t obj, const char* name) {
+    Handle a = openAttr(file, obj, name);
+    Handle type(H5Aget_type(a.id()), Handle::DatatypeK);
+    if (H5Tget_class(type.id()) != H5T_STRING)
+        throw InputError(fileMessage(file, std::string("attribute '") + name + "' is not a string"));
+    if (H5Tis_variable_str(type.id()) > 0) {
+        Handle mem(H5Tcopy(H5T_C_S1), Handle::DatatypeK);
+        H5Tset_size(mem.id(), H5T_VARIABLE);
+        char* s = nullptr;
+        if (H5Aread(a.id(), mem.id(), &s) < 0) throw InputError(fileMessage(file, std::string("cannot read attribute '") + name + "'"));
+        std::string out = s ? s : "";
+        H5free_memory(s);
+        return out;
+    }
+    const std::size_t n = H5Tget_size(type.id());
+    std::string s(n, '\0');
+    if (H5Aread(a.id(), type.id(), s.data()) < 0) throw InputError(fileMessage(file, std::string("cannot read attribute '") + name + "'"));
+    const auto end = s.find('\0');
+    if (end != std::string::npos) s.resize(end);
+    return s;
+}
+
+template <class T>
+std::vector<T> readVectorAttr(const std::string& file, hid_t obj, const char* name, std::size_t expected) {
+    Handle a = openAttr(file, obj, name);
+    Handle space(H5Aget_space(a.id()), Handle::DataspaceK);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    if (n < 0 || (expected && std::size_t(n) != expected))
+        throw InputError(fileMessage(file, std::string("attribute '") + name + "' has " + std::to_string(n) +
+                                               " values, expected " + std::to_string(expected)));
+    std::vector<T> v(static_cast<std::size_t>(n));
+    if (H5Aread(a.id(), nativeType<T>(), v.data()) < 0)
+        throw InputError(fileMessage(file, std::string("cannot read attribute '") + name + "'"));
+    return v;
+}
+template std::vector<int> readVectorAttr<int>(const std::string&, hid_t, const char*, std::size_t);
+template std::vector<double> readVectorAttr<double>(const std::string&, hid_t, const char*, std::size_t);
+
+template <class T>
+void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const std::vector<hsize_t>& shape) {
+    hsize_t total = 1;
+    for (hsize_t s : shape) total *= s;
+    if (total != data.size()) throw RuntimeError(std::string("dataset ") + name + ": shape does not match the data");
+    Handle space(H5Screate_simple(int(shape.size()), shape.data(), nullptr), Handle::DataspaceK);
+    Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::PlistK);
+    if (shape.size() == 1 && total >= 4096) {
+        const hsize_t chunk = std::min<hsize_t>(total, 1 << 16);
+        H5Pset_chunk(plist.id(), 1, &chunk);
+        H5Pset_shuffle(plist.id());
+        H5Pset_deflate(plist.id(), 4);
+    }
+    Handle ds(H5Dcreate2(loc, name, nativeType<T>(), space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT), Handle::DatasetK);
+    if (!ds.valid() || (total > 0 && H5Dwrite(ds.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0))
+        throw RuntimeError(std::string("cannot write HDF5 dataset ") + name);
+}
+template void writeDataset<double>(hid_t, const char*, const std::vector<double>&, const std::vector<hsize_t>&);
+template void writeDataset<float>(hid_t, const char*, const std::vector<float>&, const std::vector<hsize_t>&);
+template void writeDataset<int>(hid_t, const char*, const std::vector<int>&, const std::vector<hsize_t>&);
+template void writeDataset<std::int64_t>(hid_t, const char*, const std::vector<std::int64_t>&, const std::vector<hsize_t>&);
+template void writeDataset<std::uint64_t>(hid_t, const char*, const std::vector<std::uint64_t>&, const std::vector<hsize_t>&);
+
+template <class T>
+std::vector<T> readDataset(const std::string& file, hid_t loc, const std::string& name, std::vector<hsize_t>* shape) {
+    if (!hasLink(loc, name)) throw InputError(fileMessage(file, "missing dataset '" + name + "'"));
+    Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), Handle::DatasetK);
+    if (!ds.valid()) throw InputError(fileMessage(file, "'" + name + "' is not a readable dataset"));
+    Handle space(H5Dget_space(ds.id()), Handle::DataspaceK);
+    const int rank = H5Sget_simple_extent_ndims(space.id());
+    std::vector<hsize_t> dims(std::size_t(std::max(rank, 0)));
+    if (rank > 0) H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+    hsize_t total = 1;
+    for (hsize_t d : dims) total *= d;
+    Handle type(H5Dget_type(ds.id()), Handle::DatatypeK);
+    const H5T_class_t cls = H5Tget_class(type.id());
+    if (cls != H5T_INTEGER && cls != H5T_FLOAT)
+        throw InputError(fileMessage(file, "dataset '" + name + "' is not numeric"));
+    std::vector<T> v(total);
+    if (total > 0 && H5Dread(ds.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+        throw InputError(fileMessage(file, "cannot read dataset '" + name + "' (corrupt or truncated)"));
+    if (shape) *shape = dims;
+    return v;
+}
+template std::vector<double> readDataset<double>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<float> readDataset<float>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<int> readDataset<int>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<std::int64_t> readDataset<std::int64_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<std::uint64_t> readDataset<std::uint64_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
+
+}  // namespace wavamr::h5

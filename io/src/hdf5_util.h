@@ -1,0 +1,75 @@
+#pragma once
+// Internal: thin RAII and typed helpers over the HDF5 C API, shared by the
+// io module's HDF5 readers and writers (wavelet file, Chombo, WABBIT, datasets).
+// Every failure on input becomes an InputError naming the file and the object.
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wavamr::h5 {
+
+/// Turns off HDF5's own error printing while alive.
+class Silence {
+public:
+    Silence();
+    ~Silence();
+private:
+    H5E_auto2_t func_ = nullptr;
+    void* data_ = nullptr;
+};
+
+/// An owned hid_t closed with the right H5?close.
+class Handle {
+public:
+    enum Kind { FileK, GroupK, DatasetK, DataspaceK, DatatypeK, AttributeK, PlistK };
+    Handle() = default;
+    Handle(hid_t id, Kind kind) : id_(id), kind_(kind) {}
+    Handle(Handle&& o) noexcept : id_(o.id_), kind_(o.kind_) { o.id_ = -1; }
+    Handle& operator=(Handle&& o) noexcept;
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    ~Handle() { close(); }
+    hid_t id() const { return id_; }
+    bool valid() const { return id_ >= 0; }
+    void close();
+private:
+    hid_t id_ = -1;
+    Kind kind_ = FileK;
+};
+
+class File {
+public:
+    static File create(const std::string& path);              ///< truncates; RuntimeError on failure
+    static File open(const std::string& path);                ///< read-only; throws on failure
+    static File openChecked(const std::string& path);         ///< InputError: missing / not HDF5 / unreadable
+    hid_t id() const { return h_.id(); }
+    void close() { h_.close(); }
+private:
+    Handle h_;
+};
+
+bool hasAttr(hid_t obj, const char* name);
+bool hasLink(hid_t loc, const std::string& path);
+
+void writeAttr(hid_t obj, const char* name, int v);
+void writeAttr(hid_t obj, const char* name, double v);
+void writeAttr(hid_t obj, const char* name, const std::string& v);  ///< fixed-length string
+void writeAttr(hid_t obj, const char* name, const std::vector<int>& v);
+void writeAttr(hid_t obj, const char* name, const std::vector<double>& v);
+
+template <class T> T readAttr(const std::string& file, hid_t obj, const char* name);
+std::string readStringAttr(const std::string& file, hid_t obj, const char* name);
+template <class T>
+std::vector<T> readVectorAttr(const std::string& file, hid_t obj, const char* name, std::size_t expected = 0);
+
+/// Writes a contiguous dataset (chunked with shuffle+deflate when large).
+template <class T>
+void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const std::vector<hsize_t>& shape);
+/// Reads a whole dataset converted to T. @param shape [out] its dims, if given.
+template <class T>
+std::vector<T> readDataset(const std::string& file, hid_t loc, const std::string& name, std::vector<hsize_t>* shape = nullptr);
+
+}  // namespace wavamr::h5

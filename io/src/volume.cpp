@@ -1,0 +1,207 @@
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "readers.h"
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+#include "wavamr/io/volume.h"
+
+namespace wavamr {
+namespace detail {
+
+int dtypeSize(const std::string& t) {
+    if (t == "uint8" || t == "int8") return 1;
+    if (t == "uint16" || t == "int16") return 2;
+    if (t == "uint32" || t == "int32" || t == "float32") return 4;
+    if (t == "uint64" || t == "int64" || t == "float64") return 8;
+    return 0;
+}
+
+namespace {
+template <class T>
+void convertTyped(const unsigned char* bytes, std::size_t count, bool swap, double* out) {
+    for (std::size_t i = 0; i < count; ++i) {
+        unsigned char b[sizeof(T)];
+        std::memcpy(b, bytes + i * sizeof(T), sizeof(T));
+        if (swap)
+            for (std::size_t k = 0; k < sizeof(T) / 2; ++k) std::swap(b[k], b[sizeof(T) - 1 - k]);
+        T v;
+        std::memcpy(&v, b, sizeof(T));
+        out[i] = double(v);
+    }
+}
+}  // namespace
+
+void convertSamples(const std::string& file, const unsigned char* bytes, std::size_t count, const std::string& t,
+                    bool bigEndian, double* out) {
+    const bool swap = bigEndian;  // this machine is little-endian (x86_64)
+    if (t == "uint8") convertTyped<std::uint8_t>(bytes, count, false, out);
+    else if (t == "int8") convertTyped<std::int8_t>(bytes, count, false, out);
+    else if (t == "uint16") convertTyped<std::uint16_t>(bytes, count, swap, out);
+    else if (t == "int16") convertTyped<std::int16_t>(bytes, count, swap, out);
+    else if (t == "uint32") convertTyped<std::uint32_t>(bytes, count, swap, out);
+    else if (t == "int32") convertTyped<std::int32_t>(bytes, count, swap, out);
+    else if (t == "uint64") convertTyped<std::uint64_t>(bytes, count, swap, out);
+    else if (t == "int64") convertTyped<std::int64_t>(bytes, count, swap, out);
+    else if (t == "float32") convertTyped<float>(bytes, count, swap, out);
+    else if (t == "float64") convertTyped<double>(bytes, count, swap, out);
+    else throw InputError(fileMessage(file, "unsupported sample type '" + t + "'"));
+}
+
+void checkFinite(const std::string& file, const Volume& v) {
+    for (std::size_t i = 0; i < v.values.size(); ++i)
+        if (!std::isfinite(v.values[i]))
+            throw InputError(fileMessage(file, std::string(std::isnan(v.values[i]) ? "NaN" : "infinite") +
+                                                   " value at sample " + std::to_string(i)));
+}
+
+Volume readNpy(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(fileMessage(path, "cannot open the file"));
+    char magic[8];
+    if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0)
+        throw InputError(fileMessage(path, "not a .npy file (bad magic)"));
+    const int major = (unsigned char)magic[6];
+    std::uint32_t hlen = 0;
+    if (major == 1) {
+        unsigned char b[2];
+        if (!in.read(reinterpret_cast<char*>(b), 2)) throw InputError(fileMessage(path, "truncated .npy header"));
+        hlen = b[0] | (b[1] << 8);
+    } else if (major == 2 || major == 3) {
+        unsigned char b[4];
+        if (!in.read(reinterpret_cast<char*>(b), 4)) throw InputError(fileMessage(path, "truncated .npy header"));
+        hlen = b[0] | (b[1] << 8) | (b[2] << 16) | (std::uint32_t(b[3]) << 24);
+    } else {
+        throw InputError(fileMessage(path, "unsupported .npy version " + std::to_string(major)));
+    }
+    std::string header(hlen, '\0');
+    if (hlen > (1u << 20) || !in.read(header.data(), hlen)) throw InputError(fileMessage(path, "truncated .npy header"));
+    auto field = [&](const std::string& key) -> std::string {
+        const auto at = header.find("'" + key + "'");
+        if (at == std::string::npos) throw InputError(fileMessage(path, "the .npy header has no '" + key + "'"));
+        auto colon = header.find(':', at);
+        std::size_t s = colon + 1;
+        while (s < header.size() && header[s] == ' ') ++s;
+        std::size_t e = s;
+        if (header[s] == '(') e = header.find(')', s) + 1;
+        else if (header[s] == '\'') e = header.find('\'', s + 1) + 1;
+        else e = header.find_first_of(",}", s);
+        return header.substr(s, e - s);
+    };
+    const std::string descr = field("descr"), fortran = field("fortran_order"), shapeText = field("shape");
+    // descr like '<f4', '|u1', '>i2'
+    if (descr.size() < 5) throw InputError(fileMessage(path, "bad dtype " + descr));
+    const char endian = descr[1], kind = descr[2];
+    const int width = std::atoi(descr.substr(3, descr.size() - 4).c_str());
+    std::string dtype;
+    if (kind == 'f' && (width == 4 || width == 8)) dtype = width == 4 ? "float32" : "float64";
+    else if (kind == 'u' && (width == 1 || width == 2 || width == 4 || width == 8)) dtype = "uint" + std::to_string(8 * width);
+    else if (kind == 'i' && (width == 1 || width == 2 || width == 4 || width == 8)) dtype = "int" + std::to_string(8 * width);
+    else throw InputError(fileMessage(path, "unsupported .npy dtype " + descr + " (integers and float32/float64 only)"));
+    std::vector<long long> shape;
+    {
+        std::string s = shapeText.substr(1, shapeText.size() - 2);
+        std::stringstream ss(s);
+        std::string tok;
+        while (std::getline(ss, tok, ',')) {
+            if (tok.find_first_not_of(' ') == std::string::npos) continue;
+            shape.push_back(std::atoll(tok.c_str()));
+        }
+    }
+    if (shape.empty() || shape.size() > 3)
+        throw InputError(fileMessage(path, "a volume needs 1 to 3 axes, the .npy has " + std::to_string(shape.size())));
+    for (long long s : shape)
+        if (s <= 0) throw InputError(fileMessage(path, "zero-size axis in .npy shape " + shapeText));
+    const bool isFortran = fortran.find("True") != std::string::npos;
+    Volume v;
+    // C order (nz, ny, nx): the last axis is x.
+    for (std::size_t a = 0; a < shape.size(); ++a) v.dims[a] = int(shape[shape.size() - 1 - a]);
+    v.dtype = dtype;
+    const std::size_t count = std::size_t(v.count());
+    std::vector<unsigned char> bytes(count * std::size_t(width));
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
+        throw InputError(fileMessage(path, "truncated: expected " + std::to_string(bytes.size()) + " bytes of samples"));
+    v.values.resize(count);
+    convertSamples(path, bytes.data(), count, dtype, endian == '>', v.values.data());
+    if (isFortran && shape.size() > 1) {
+        // Fortran order of (nz, ny, nx): the first axis (z) varies fastest.
+        std::vector<double> c(count);
+        const std::int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+        for (std::int64_t k = 0; k < nz; ++k)
+            for (std::int64_t j = 0; j < ny; ++j)
+                for (std::int64_t i = 0; i < nx; ++i) {
+                    // shape (d0, d1, d2) = (nz, ny, nx) in 3-D; index (k, j, i) at k + d0*(j + d1*i)
+                    std::int64_t f;
+                    if (shape.size() == 3) f = k + nz * (j + ny * i);
+                    else f = j + ny * i;  // 2-D (ny, nx)
+                    c[std::size_t(i + nx * (j + ny * k))] = v.values[std::size_t(f)];
+                }
+        v.values.swap(c);
+    }
+    checkFinite(path, v);
+    return v;
+}
+
+}  // namespace detail
+
+bool isVolumePath(const std::string& path) {
+    const std::string e = extensionOf(path);
+    if (e == ".npy" || e == ".raw" || e == ".vti" || e == ".nrrd" || e == ".nhdr") return true;
+    return path.find(".h5:") != std::string::npos || path.find(".hdf5:") != std::string::npos;
+}
+
+Volume readVolume(const std::string& path, const ReadOptions& opt) {
+    for (const char* sep : {".h5:", ".hdf5:"}) {
+        const auto at = path.find(sep);
+        if (at != std::string::npos) {
+            const std::size_t cut = at + std::strlen(sep) - 1;
+            return detail::readHdf5Dataset(path.substr(0, cut), path.substr(cut + 1));
+        }
+    }
+    const std::string e = extensionOf(path);
+    Volume v;
+    if (e == ".npy") v = detail::readNpy(path);
+    else if (e == ".raw") v = detail::readRaw(path, opt);
+    else if (e == ".vti") v = detail::readVti(path);
+    else if (e == ".nrrd" || e == ".nhdr") v = detail::readNrrd(path);
+    else throw InputError(fileMessage(path, "unknown volume format '" + e + "' (expected .npy, .raw, .vti, .nrrd, .nhdr or FILE.h5:/dataset)"));
+    return v;
+}
+
+void writeNpy(const std::string& path, const std::vector<double>& values, std::array<int, 3> dims, bool float64) {
+    // Axes from the highest non-unit one down to x: (nz, ny, nx), (ny, nx) or (nx,).
+    int top = 0;
+    for (int a = 0; a < 3; ++a)
+        if (dims[a] > 1) top = a;
+    std::vector<int> shape;
+    for (int a = top; a >= 0; --a) shape.push_back(dims[a]);
+    std::string dict = std::string("{'descr': '") + (float64 ? "<f8" : "<f4") + "', 'fortran_order': False, 'shape': (";
+    for (std::size_t i = 0; i < shape.size(); ++i) dict += std::to_string(shape[i]) + (shape.size() == 1 || i + 1 < shape.size() ? ", " : "");
+    if (shape.size() == 1) dict.pop_back();
+    dict += "), }";
+    const std::size_t total = 10 + dict.size() + 1;
+    dict.append((64 - total % 64) % 64, ' ');
+    dict += '\n';
+    AtomicOutput out(path);
+    {
+        std::ofstream f(out.tempPath(), std::ios::binary);
+        if (!f) throw RuntimeError(fileMessage(path, "cannot create the file"));
+        const unsigned short hl = (unsigned short)dict.size();
+        f.write("\x93NUMPY\x01\x00", 8);
+        f.put(char(hl & 0xff));
+        f.put(char(hl >> 8));
+        f.write(dict.data(), std::streamsize(dict.size()));
+        if (float64) {
+            f.write(reinterpret_cast<const char*>(values.data()), std::streamsize(values.size() * 8));
+        } else {
+            std::vector<float> fl(values.begin(), values.end());
+            f.write(reinterpret_cast<const char*>(fl.data()), std::streamsize(fl.size() * 4));
+        }
+        if (!f) throw RuntimeError(fileMessage(path, "write failed (disk full?)"));
+    }
+    out.commit();
+}
+
+}  // namespace wavamr
