@@ -1,0 +1,152 @@
+// The VTK writers live alone in this file: VTK headers are slow to compile.
+#include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
+#include <vtkFloatArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkUnstructuredGridWriter.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <vector>
+
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+#include "wavamr/io/vtk_mesh.h"
+
+namespace wavamr {
+
+VtkCompression parseVtkCompression(const std::string& name) {
+    if (name == "zlib") return VtkCompression::Zlib;
+    if (name == "lz4") return VtkCompression::Lz4;
+    if (name == "none") return VtkCompression::None;
+    throw InputError("unknown compression '" + name + "' (expected zlib, lz4 or none)");
+}
+
+const char* vtkCompressionName(VtkCompression c) {
+    switch (c) {
+        case VtkCompression::Zlib: return "zlib";
+        case VtkCompression::Lz4: return "lz4";
+        case VtkCompression::None: return "none";
+    }
+    return "?";
+}
+
+bool isVtkMeshPath(const std::string& path) {
+    const std::string e = extensionOf(path);
+    return e == ".vtu" || e == ".vtk";
+}
+
+namespace {
+
+/// Wraps a buffer we own in a VTK array without copying (save = 1: VTK never frees it).
+template <class VtkArray, class T>
+vtkSmartPointer<VtkArray> wrap(const std::vector<T>& v, int components, const char* name) {
+    auto a = vtkSmartPointer<VtkArray>::New();
+    a->SetNumberOfComponents(components);
+    a->SetArray(const_cast<T*>(v.data()), vtkIdType(v.size()), 1);
+    if (name) a->SetName(name);
+    return a;
+}
+
+/// The grid over the mesh's arrays; @p offsets32 / @p offsets64 receive the
+/// offsets array (ours, so that it lives as long as the grid is written).
+vtkSmartPointer<vtkUnstructuredGrid> makeGrid(const CellMesh& m, std::vector<std::int32_t>& offsets32,
+                                              std::vector<long long>& offsets64) {
+    auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+    vtkNew<vtkPoints> points;
+    points->SetData(wrap<vtkFloatArray>(m.points, 3, nullptr));
+    grid->SetPoints(points);
+
+    const std::int64_t cells = m.cellCount();
+    vtkNew<vtkCellArray> cellArray;
+    if (m.wideIds()) {
+        offsets64.resize(std::size_t(cells + 1));
+        for (std::int64_t c = 0; c <= cells; ++c) offsets64[std::size_t(c)] = c * m.nodesPerCell;
+        cellArray->SetData(wrap<vtkTypeInt64Array>(offsets64, 1, nullptr), wrap<vtkTypeInt64Array>(m.conn64, 1, nullptr));
+    } else {
+        offsets32.resize(std::size_t(cells + 1));
+        for (std::int64_t c = 0; c <= cells; ++c) offsets32[std::size_t(c)] = std::int32_t(c * m.nodesPerCell);
+        cellArray->SetData(wrap<vtkTypeInt32Array>(offsets32, 1, nullptr), wrap<vtkTypeInt32Array>(m.conn32, 1, nullptr));
+    }
+    grid->SetCells(int(m.cellType), cellArray);
+
+    grid->GetPointData()->AddArray(wrap<vtkDoubleArray>(m.values, 1, m.fieldName.c_str()));
+    grid->GetPointData()->SetActiveScalars(m.fieldName.c_str());
+    grid->GetPointData()->AddArray(wrap<vtkUnsignedCharArray>(m.nodeLevel, 1, "level"));
+    grid->GetCellData()->AddArray(wrap<vtkUnsignedCharArray>(m.cellLevel, 1, "level"));
+    return grid;
+}
+
+void progressCallback(vtkObject*, unsigned long, void* clientData, void* callData) {
+    const auto* cb = static_cast<const ProgressCallback*>(clientData);
+    if (*cb) (*cb)(100.0 * *static_cast<double*>(callData));
+}
+
+void checkMesh(const std::string& path, const CellMesh& m) {
+    const std::int64_t conn = m.wideIds() ? std::int64_t(m.conn64.size()) : std::int64_t(m.conn32.size());
+    if (std::int64_t(m.points.size()) != 3 * m.nodeCount() || std::int64_t(m.nodeLevel.size()) != m.nodeCount() ||
+        conn != m.cellCount() * m.nodesPerCell)
+        throw RuntimeError(fileMessage(path, "inconsistent mesh arrays"));
+}
+
+}  // namespace
+
+void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteOptions& options) {
+    const std::string ext = extensionOf(path);
+    if (ext != ".vtu" && ext != ".vtk")
+        throw InputError(fileMessage(path, "unknown VTK mesh extension '" + ext + "' (expected .vtu or .vtk)"));
+    checkMesh(path, mesh);
+    AtomicOutput out(path);
+    std::vector<std::int32_t> offsets32;
+    std::vector<long long> offsets64;
+    vtkSmartPointer<vtkUnstructuredGrid> grid = makeGrid(mesh, offsets32, offsets64);
+
+    vtkNew<vtkCallbackCommand> progress;
+    progress->SetCallback(progressCallback);
+    progress->SetClientData(const_cast<ProgressCallback*>(&options.progress));
+
+    int ok = 0;
+    unsigned long error = 0;
+    if (ext == ".vtu") {
+        vtkNew<vtkXMLUnstructuredGridWriter> w;
+        w->SetFileName(out.tempPath().c_str());
+        w->SetInputData(grid);
+        w->SetDataModeToAppended();
+        w->EncodeAppendedDataOff();
+        w->SetHeaderTypeToUInt64();
+        if (!mesh.wideIds()) w->SetIdTypeToInt32();
+        switch (options.compression) {
+            case VtkCompression::Zlib: w->SetCompressorTypeToZLib(); break;
+            case VtkCompression::Lz4: w->SetCompressorTypeToLZ4(); break;
+            case VtkCompression::None: w->SetCompressorTypeToNone(); break;
+        }
+        if (options.compression != VtkCompression::None && options.compressionLevel > 0)
+            w->SetCompressionLevel(options.compressionLevel);
+        if (options.progress) w->AddObserver(vtkCommand::ProgressEvent, progress);
+        ok = w->Write();
+        error = w->GetErrorCode();
+    } else {
+        vtkNew<vtkUnstructuredGridWriter> w;
+        w->SetFileName(out.tempPath().c_str());
+        w->SetInputData(grid);
+        w->SetFileTypeToBinary();
+        if (options.progress) w->AddObserver(vtkCommand::ProgressEvent, progress);
+        ok = w->Write();
+        error = w->GetErrorCode();
+    }
+    if (!ok || error != vtkErrorCode::NoError)
+        throw RuntimeError(fileMessage(path, std::string("VTK could not write the file: ") +
+                                                 vtkErrorCode::GetStringFromErrorCode(error)));
+    out.commit();
+}
+
+}  // namespace wavamr
