@@ -1,4 +1,5 @@
 // wavamr encode INPUT -o FIELD.wlt.h5 [--order 4] [--eps E] [--norm max|l2] [--periodic AXES]
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -19,6 +20,7 @@ struct EncodeArgs {
     std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little";
     int order = 4, levels = -1;
     double eps = 1e-2;
+    bool check = false;
 };
 
 bool isIntegerType(const std::string& t) { return t.find("int") != std::string::npos; }
@@ -37,6 +39,7 @@ void addEncodeCommand(CLI::App& app) {
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw only: uint8 int8 uint16 int16 uint32 int32 float32 float64");
     cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
+    cmd->add_flag("--check", a->check, "Also decode and report the max and RMS error against the input");
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         ThreadScope threads(a->common.threads);
@@ -79,6 +82,21 @@ void addEncodeCommand(CLI::App& app) {
         j["seconds_write"] = writeTime.seconds();
         j["seconds"] = total.seconds();
         j["peak_rss_bytes"] = peakRssBytes();
+        if (a->check) {
+            Stopwatch checkTime;
+            const std::vector<double> back = decode(f);
+            double maxErr = 0, sumSq = 0;
+            for (std::size_t t = 0; t < back.size(); ++t) {
+                const double e = std::abs(back[t] - vol.values[t]);
+                maxErr = std::max(maxErr, e);
+                sumSq += e * e;
+            }
+            j["max_error"] = maxErr;
+            j["rms_error"] = std::sqrt(sumSq / double(back.size()));
+            // The bound the threshold promises: max |u - u_eps| <= C eps ||u||.
+            j["error_over_eps_norm"] = f.normValue > 0 ? maxErr / (a->eps * f.normValue) : 0.0;
+            j["seconds_check"] = checkTime.seconds();
+        }
         emit(a->common, j);
     });
 }

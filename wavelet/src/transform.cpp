@@ -70,79 +70,109 @@ void applyAtLevel(const GridHierarchy& g, int j, const std::vector<double>& pred
 
 }  // namespace
 
-void subdivideLevel(const GridHierarchy& g, int j, std::vector<double>& w) {
+namespace {
+
+/// Prediction stencils of every odd point of one axis at one level, with the
+/// coarse indices already wrapped, so the kernels below are branch-free.
+struct AxisStencils {
+    int nodd = 0;
+    std::vector<int> index;      ///< nodd * P coarse indices
+    std::vector<double> weight;  ///< nodd * P weights
+};
+
+AxisStencils axisStencils(const GridHierarchy& g, int a, int j) {
+    AxisStencils t;
+    const bool per = g.axis(a).periodic;
+    const int nc = g.count(a, j - 1);
+    const int P = g.order();
+    t.nodd = oddCount(nc, per);
+    t.index.resize(std::size_t(t.nodd) * P);
+    t.weight.resize(std::size_t(t.nodd) * P);
+    for (int k = 0; k < t.nodd; ++k) {
+        const Stencil st = predictionStencil(P, nc, k, per);
+        for (int q = 0; q < P; ++q) {
+            t.index[std::size_t(k * P + q)] = per ? wrapIndex(st.start + q, nc) : st.start + q;
+            t.weight[std::size_t(k * P + q)] = st.weights[q];
+        }
+    }
+    return t;
+}
+
+template <int P>
+void subdivideKernel(const GridHierarchy& g, int j, std::vector<double>& w) {
     const Dims3 d = levelDims(g, j);
-    const int order = g.order();
     const bool r[3] = {g.refines(0, j), g.refines(1, j), g.refines(2, j)};
     const std::int64_t nx = d.n[0], ny = d.n[1], nz = d.n[2];
+    double* data = w.data();
 
     // x pass: on rows whose y and z are coarse positions.
     if (r[0]) {
-        const bool per = g.axis(0).periodic;
-        const int nc = g.count(0, j - 1);
-        const int nodd = oddCount(nc, per);
-        const std::int64_t rows = ny * nz;
-        parallelFor(0, rows, [&](std::int64_t row) {
+        const AxisStencils st = axisStencils(g, 0, j);
+        parallelFor(0, ny * nz, [&](std::int64_t row) {
             const std::int64_t ky = row % ny, kz = row / ny;
             if ((r[1] && (ky & 1)) || (r[2] && (kz & 1))) return;
-            double* line = w.data() + row * nx;
-            for (int k = 0; k < nodd; ++k) {
-                const Stencil st = predictionStencil(order, nc, k, per);
+            double* line = data + row * nx;
+            for (int k = 0; k < st.nodd; ++k) {
+                const int* idx = &st.index[std::size_t(k * P)];
+                const double* wt = &st.weight[std::size_t(k * P)];
                 double acc = 0.0;
-                for (int q = 0; q < st.size; ++q) {
-                    const int c = per ? wrapIndex(st.start + q, nc) : st.start + q;
-                    acc += st.weights[q] * line[2 * c];
-                }
+                for (int q = 0; q < P; ++q) acc += wt[q] * line[2 * idx[q]];
                 line[2 * k + 1] = acc;
             }
         }, 8);
     }
-    // y pass: for z at coarse positions, every x.
+    // y pass: for z at coarse positions, every x (contiguous inner loop).
     if (r[1]) {
-        const bool per = g.axis(1).periodic;
-        const int nc = g.count(1, j - 1);
-        const int nodd = oddCount(nc, per);
-        parallelFor(0, std::int64_t(nodd) * nz, [&](std::int64_t t) {
-            const int k = int(t % nodd);
-            const std::int64_t kz = t / nodd;
+        const AxisStencils st = axisStencils(g, 1, j);
+        parallelFor(0, std::int64_t(st.nodd) * nz, [&](std::int64_t t) {
+            const int k = int(t % st.nodd);
+            const std::int64_t kz = t / st.nodd;
             if (r[2] && (kz & 1)) return;
-            const Stencil st = predictionStencil(order, nc, k, per);
-            double* plane = w.data() + kz * nx * ny;
+            double* plane = data + kz * nx * ny;
             double* out = plane + (2 * k + 1) * nx;
-            const double* in[6];
-            for (int q = 0; q < st.size; ++q) {
-                const int c = per ? wrapIndex(st.start + q, nc) : st.start + q;
-                in[q] = plane + std::int64_t(2 * c) * nx;
+            const double* in[P];
+            double wt[P];
+            for (int q = 0; q < P; ++q) {
+                in[q] = plane + std::int64_t(2 * st.index[std::size_t(k * P + q)]) * nx;
+                wt[q] = st.weight[std::size_t(k * P + q)];
             }
             for (std::int64_t i = 0; i < nx; ++i) {
                 double acc = 0.0;
-                for (int q = 0; q < st.size; ++q) acc += st.weights[q] * in[q][i];
+                for (int q = 0; q < P; ++q) acc += wt[q] * in[q][i];
                 out[i] = acc;
             }
         }, 4);
     }
     // z pass: every x and y.
     if (r[2]) {
-        const bool per = g.axis(2).periodic;
-        const int nc = g.count(2, j - 1);
-        const int nodd = oddCount(nc, per);
+        const AxisStencils st = axisStencils(g, 2, j);
         const std::int64_t plane = nx * ny;
-        parallelFor(0, std::int64_t(nodd) * ny, [&](std::int64_t t) {
+        parallelFor(0, std::int64_t(st.nodd) * ny, [&](std::int64_t t) {
             const int k = int(t / ny);
             const std::int64_t ky = t % ny;
-            const Stencil st = predictionStencil(order, nc, k, per);
-            double* out = w.data() + (2 * k + 1) * plane + ky * nx;
-            const double* in[6];
-            for (int q = 0; q < st.size; ++q) {
-                const int c = per ? wrapIndex(st.start + q, nc) : st.start + q;
-                in[q] = w.data() + std::int64_t(2 * c) * plane + ky * nx;
+            double* out = data + (2 * k + 1) * plane + ky * nx;
+            const double* in[P];
+            double wt[P];
+            for (int q = 0; q < P; ++q) {
+                in[q] = data + std::int64_t(2 * st.index[std::size_t(k * P + q)]) * plane + ky * nx;
+                wt[q] = st.weight[std::size_t(k * P + q)];
             }
             for (std::int64_t i = 0; i < nx; ++i) {
                 double acc = 0.0;
-                for (int q = 0; q < st.size; ++q) acc += st.weights[q] * in[q][i];
+                for (int q = 0; q < P; ++q) acc += wt[q] * in[q][i];
                 out[i] = acc;
             }
         }, 4);
+    }
+}
+
+}  // namespace
+
+void subdivideLevel(const GridHierarchy& g, int j, std::vector<double>& w) {
+    switch (g.order()) {
+        case 2: subdivideKernel<2>(g, j, w); break;
+        case 4: subdivideKernel<4>(g, j, w); break;
+        default: subdivideKernel<6>(g, j, w); break;
     }
 }
 
@@ -151,14 +181,25 @@ std::vector<double> padVolume(const GridHierarchy& g, const double* input) {
     const auto pd = g.paddedDims();
     std::vector<double> out(std::size_t(g.paddedCount()), 0.0);
     const std::int64_t inCount = g.inputCount();
-    double lo = input[0], hi = input[0];
-    for (std::int64_t t = 0; t < inCount; ++t) {
-        lo = std::min(lo, input[t]);
-        hi = std::max(hi, input[t]);
-    }
-    for (std::int64_t k = 0; k < dims[2]; ++k)
-        for (std::int64_t jj = 0; jj < dims[1]; ++jj)
-            std::copy_n(input + dims[0] * (jj + dims[1] * k), dims[0], out.data() + g.linear(0, int(jj), int(k)));
+    const std::int64_t chunk = 1 << 18;
+    const std::int64_t nChunks = (inCount + chunk - 1) / chunk;
+    std::vector<double> los(static_cast<std::size_t>(nChunks)), his(static_cast<std::size_t>(nChunks));
+    parallelFor(0, nChunks, [&](std::int64_t c) {
+        const std::int64_t b = c * chunk, e = std::min(inCount, b + chunk);
+        double l = input[b], h = input[b];
+        for (std::int64_t t = b; t < e; ++t) {
+            l = std::min(l, input[t]);
+            h = std::max(h, input[t]);
+        }
+        los[std::size_t(c)] = l;
+        his[std::size_t(c)] = h;
+    });
+    const double lo = *std::min_element(los.begin(), los.end());
+    const double hi = *std::max_element(his.begin(), his.end());
+    parallelFor(0, std::int64_t(dims[1]) * dims[2], [&](std::int64_t row) {
+        const int jj = int(row % dims[1]), k = int(row / dims[1]);
+        std::copy_n(input + row * dims[0], dims[0], out.data() + g.linear(0, jj, k));
+    }, 16);
 
     // Extend axis by axis; each pass covers the extent already filled.
     int extent[3] = {dims[0], dims[1], dims[2]};
@@ -210,8 +251,15 @@ std::vector<double> cropVolume(const GridHierarchy& g, const double* padded) {
 }
 
 std::vector<double> forwardTransform(const GridHierarchy& g, const std::vector<double>& values) {
-    std::vector<double> coeffs = values;  // level-0 points keep their samples
-    for (int j = g.maxLevel(); j >= 1; --j) {
+    const int J = g.maxLevel();
+    if (J == 0) return values;
+    // Finest level in place: the level-J grid is the whole padded grid, and
+    // subdivision leaves the level-(J-1) entries untouched, so predictions can be
+    // formed in the output array and turned into details there.
+    std::vector<double> coeffs = values;
+    subdivideLevel(g, J, coeffs);
+    applyAtLevel(g, J, values, coeffs, [](double& c, double u) { c = u - c; });
+    for (int j = J - 1; j >= 1; --j) {
         std::vector<double> w = gatherLevel(g, j, values);
         subdivideLevel(g, j, w);
         applyAtLevel(g, j, w, coeffs, [](double& c, double p) { c -= p; });

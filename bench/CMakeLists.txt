@@ -1,0 +1,4 @@
+# Benchmarks (WAVAMR_BUILD_BENCHMARKS=ON): stage timings printed as JSON; the
+# scripts beside them record results with the machine and command in results/.
+add_executable(bench_wavelet wavelet/bench_wavelet.cpp)
+target_link_libraries(bench_wavelet PRIVATE wavamr::wavelet wavamr::io nlohmann_json::nlohmann_json)
