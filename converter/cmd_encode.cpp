@@ -9,6 +9,7 @@
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/volume.h"
+#include "wavamr/io/wabbit.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/wavelet/threshold.h"
 
@@ -29,7 +30,7 @@ bool isIntegerType(const std::string& t) { return t.find("int") != std::string::
 void addEncodeCommand(CLI::App& app) {
     auto a = std::make_shared<EncodeArgs>();
     CLI::App* cmd = app.add_subcommand("encode", "Wavelet-encode a uniform volume into a sparse *.wlt.h5 field");
-    cmd->add_option("input", a->input, "Volume: .npy, .raw (with --dims/--dtype), .vti, .nrrd/.nhdr, FILE.h5:/dataset")->required();
+    cmd->add_option("input", a->input, "Volume (.npy, .raw with --dims/--dtype, .vti, .nrrd/.nhdr, FILE.h5:/dataset) or a WABBIT .h5 file")->required();
     cmd->add_option("-o,--output", a->output, "Output wavelet file (*.wlt.h5)")->required();
     cmd->add_option("--order", a->order, "Wavelet order: 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
     cmd->add_option("--eps", a->eps, "Relative threshold: keep |d| > eps*||u|| (default 1e-2)");
@@ -59,7 +60,23 @@ void addEncodeCommand(CLI::App& app) {
         ro.dtype = a->dtype;
         ro.endian = a->endian;
         Stopwatch readTime;
-        const Volume vol = readVolume(a->input, ro);
+        Volume vol;
+        nlohmann::json solver;
+        if (isWabbitFile(a->input)) {
+            // Solver output: blocks on their levels, prolongated onto the finest
+            // level present, then encoded like any volume (docs/formats.md).
+            const WabbitData w = readWabbit({a->input});
+            if (w.sharedNodeMismatch > 1e-12 * std::max(1.0, std::abs(w.sharedNodeMismatch)))
+                std::cerr << "wavamr: warning: " << a->input << ": blocks disagree on shared nodes by up to "
+                          << w.sharedNodeMismatch << " (" << w.sharedNodeMismatchAt << ")\n";
+            vol = wabbitToVolume(w, 0);
+            for (int ax = 0; ax < 3; ++ax)
+                if (w.periodic[std::size_t(ax)] && a->periodic == "none") opt.periodic[std::size_t(ax)] = true;
+            solver = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs}, {"levels", {w.minLevel, w.maxLevel}},
+                      {"time", w.time}, {"iteration", w.iteration}, {"pruned", w.pruned}, {"shared_node_mismatch", w.sharedNodeMismatch}};
+        } else {
+            vol = readVolume(a->input, ro);
+        }
         const double tRead = readTime.seconds();
         Progress bar(a->common, "encode");
         opt.progress = bar.callback();
@@ -74,6 +91,7 @@ void addEncodeCommand(CLI::App& app) {
         writeWaveletFile(a->output, f);
         nlohmann::json j = fieldFigures(f);
         j["input"] = a->input;
+        if (!solver.is_null()) j["solver"] = solver;
         j["output"] = a->output;
         j["bytes"] = fileBytes(a->output);
         j["input_bytes_float32"] = f.grid.inputCount() * 4;

@@ -9,6 +9,7 @@
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/volume.h"
+#include "wavamr/io/wabbit.h"
 #include "wavamr/io/wavelet_file.h"
 
 namespace wavamr::cli {
@@ -34,6 +35,27 @@ void addInfoCommand(CLI::App& app) {
             const WaveletField f = readWaveletFile(a->input);
             j = fieldFigures(f);
             j["kind"] = "wavelet";
+        } else if (isWabbitFile(a->input)) {
+            const WabbitData w = readWabbit({a->input});
+            j["kind"] = "wabbit";
+            j["field"] = w.fieldNames.front();
+            j["dim"] = w.dim;
+            j["version"] = w.version;
+            j["blocks"] = w.blocks.size();
+            j["block_size"] = w.bs;
+            j["ghosts"] = w.ghosts;
+            j["domain"] = w.domain;
+            j["periodic"] = w.periodic;
+            j["levels"] = {w.minLevel, w.maxLevel};
+            j["fine_points"] = w.finePoints();
+            j["time"] = w.time;
+            j["iteration"] = w.iteration;
+            j["pruned"] = w.pruned;
+            j["shared_node_mismatch"] = w.sharedNodeMismatch;
+            if (w.sharedNodeMismatch > 0) j["shared_node_mismatch_at"] = w.sharedNodeMismatchAt;
+            nlohmann::json perLevel = nlohmann::json::object();
+            for (const auto& b : w.blocks) perLevel[std::to_string(b.level)] = perLevel.value(std::to_string(b.level), 0) + 1;
+            j["blocks_per_level"] = perLevel;
         } else if (isVolumePath(a->input)) {
             ReadOptions ro;
             if (!a->dims.empty()) ro.dims = parseDims(a->dims);

@@ -1,0 +1,412 @@
+// Reader for WABBIT's HDF5 block files (layout in docs/formats.md).
+#include "wavamr/io/wabbit.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "hdf5_util.h"
+#include "wavamr/error.h"
+#include "wavamr/wavelet/lifting.h"
+
+namespace wavamr {
+
+std::array<int, 3> WabbitData::finePoints() const {
+    std::array<int, 3> n{1, 1, 1};
+    for (int a = 0; a < dim; ++a) n[std::size_t(a)] = fineCells[std::size_t(a)] + (periodic[std::size_t(a)] ? 0 : 1);
+    return n;
+}
+
+namespace {
+
+std::string blockName(int b) { return "block " + std::to_string(b); }
+
+/// Field name from a WABBIT file name: "phi1_000000000000.h5" -> "phi1"; the
+/// shared test files' "TESTING__...__ux_000015000000.h5" -> "ux".
+std::string fieldNameFromPath(const std::string& path) {
+    std::string stem = std::filesystem::path(path).stem().string();
+    const auto dd = stem.rfind("__");
+    if (dd != std::string::npos) stem = stem.substr(dd + 2);
+    const auto us = stem.rfind('_');
+    if (us != std::string::npos && us + 1 < stem.size() &&
+        stem.find_first_not_of("0123456789", us + 1) == std::string::npos)
+        stem = stem.substr(0, us);
+    return stem.empty() ? "u" : stem;
+}
+
+struct RawFile {
+    int dim = 0, version = 0, treeMaxLevel = -1, iteration = 0;
+    std::array<int, 3> blockSize{1, 1, 1};
+    std::vector<double> domain;
+    std::array<bool, 3> periodic{false, false, false};
+    double time = 0;
+    std::vector<hsize_t> shape;          // blocks dataset
+    std::vector<double> blocks;
+    std::vector<double> origin, spacing;  // (N, dim), reversed columns
+    std::vector<int> level;
+    std::vector<std::array<int, 3>> index;  // per block, (x, y, z) on its level
+    std::vector<std::int64_t> treecode;
+};
+
+RawFile readRaw(const std::string& path) {
+    h5::Silence quiet;
+    h5::File file = h5::File::openChecked(path);
+    const hid_t root = file.id();
+    if (!h5::hasLink(root, "blocks"))
+        throw InputError(fileMessage(path, "an HDF5 file, but neither a WABBIT file (no 'blocks' dataset) nor a wavamr wavelet file"));
+    RawFile r;
+    r.blocks = h5::readDataset<double>(path, root, "blocks", &r.shape);
+    if (r.shape.size() != 3 && r.shape.size() != 4)
+        throw InputError(fileMessage(path, "dataset 'blocks' has rank " + std::to_string(r.shape.size()) + " (expected 3 for 2-D, 4 for 3-D)"));
+    r.dim = int(r.shape.size()) - 1;
+    const std::size_t N = std::size_t(r.shape[0]);
+    if (N == 0) throw InputError(fileMessage(path, "dataset 'blocks' holds no block"));
+    h5::Handle ds(H5Dopen2(root, "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
+    const hid_t b = ds.id();
+    for (const char* need : {"block-size", "domain-size"})
+        if (!h5::hasAttr(b, need))
+            throw InputError(fileMessage(path, std::string("dataset 'blocks' has no attribute '") + need + "' (not a WABBIT file?)"));
+    const auto bsAttr = h5::readVectorAttr<int>(path, b, "block-size");
+    for (std::size_t a = 0; a < bsAttr.size() && a < 3; ++a) r.blockSize[a] = bsAttr[a];
+    r.domain = h5::readVectorAttr<double>(path, b, "domain-size");
+    if (int(r.domain.size()) < r.dim)
+        throw InputError(fileMessage(path, "attribute 'domain-size' of 'blocks' has " + std::to_string(r.domain.size()) + " values for a " +
+                                               std::to_string(r.dim) + "-D file"));
+    if (h5::hasAttr(b, "dim")) {
+        const int d = h5::readAttr<int>(path, b, "dim");
+        if (d != r.dim) throw InputError(fileMessage(path, "attribute 'dim' = " + std::to_string(d) + " but 'blocks' is " + std::to_string(r.dim) + "-D"));
+    }
+    if (h5::hasAttr(b, "version")) r.version = h5::readAttr<int>(path, b, "version");
+    if (h5::hasAttr(b, "time")) r.time = h5::readAttr<double>(path, b, "time");
+    if (h5::hasAttr(b, "iteration")) r.iteration = h5::readAttr<int>(path, b, "iteration");
+    if (h5::hasAttr(b, "max_level")) r.treeMaxLevel = h5::readAttr<int>(path, b, "max_level");
+    if (h5::hasAttr(b, "periodic_BC")) {
+        const auto p = h5::readVectorAttr<int>(path, b, "periodic_BC");
+        for (std::size_t a = 0; a < p.size() && a < 3; ++a) r.periodic[a] = p[a] != 0;
+    }
+    std::vector<hsize_t> oshape, sshape;
+    r.origin = h5::readDataset<double>(path, root, "coords_origin", &oshape);
+    r.spacing = h5::readDataset<double>(path, root, "coords_spacing", &sshape);
+    const std::vector<hsize_t> want = {hsize_t(N), hsize_t(r.dim)};
+    if (oshape != want) throw InputError(fileMessage(path, "dataset 'coords_origin' is not (N, dim) = (" + std::to_string(N) + ", " + std::to_string(r.dim) + ")"));
+    if (sshape != want) throw InputError(fileMessage(path, "dataset 'coords_spacing' is not (N, dim)"));
+
+    // Tree codes: numeric (current) or digit rows (version 20231602).
+    r.index.assign(N, {0, 0, 0});
+    r.level.assign(N, 0);
+    r.treecode.assign(N, -1);
+    const int D = r.dim;
+    auto addDigit = [&](std::size_t blk, int digit, int l, int L) {
+        // bit 0 is y, bit 1 is x, bit 2 is z
+        const int bx = (digit >> 1) & 1, by = digit & 1, bz = (digit >> 2) & 1;
+        r.index[blk][0] += bx << (L - l);
+        r.index[blk][1] += by << (L - l);
+        if (D == 3) r.index[blk][2] += bz << (L - l);
+    };
+    if (h5::hasLink(root, "block_treecode_num")) {
+        r.treecode = h5::readDataset<std::int64_t>(path, root, "block_treecode_num");
+        if (r.treecode.size() != N) throw InputError(fileMessage(path, "dataset 'block_treecode_num' has " + std::to_string(r.treecode.size()) + " entries for " + std::to_string(N) + " blocks"));
+        if (!h5::hasLink(root, "level")) throw InputError(fileMessage(path, "dataset 'block_treecode_num' without dataset 'level'"));
+        r.level = h5::readDataset<int>(path, root, "level");
+        if (r.level.size() != N) throw InputError(fileMessage(path, "dataset 'level' has " + std::to_string(r.level.size()) + " entries for " + std::to_string(N) + " blocks"));
+        if (r.treeMaxLevel < 0) throw InputError(fileMessage(path, "dataset 'blocks' has no attribute 'max_level' for its numeric tree codes"));
+        for (std::size_t k = 0; k < N; ++k) {
+            const int L = r.level[k];
+            if (L < 0 || L > r.treeMaxLevel || L > 30)
+                throw InputError(fileMessage(path, "dataset 'level': " + blockName(int(k)) + " has level " + std::to_string(L) + " outside 0.." + std::to_string(r.treeMaxLevel)));
+            if (r.treecode[k] < 0 || (r.treeMaxLevel * D < 63 && (r.treecode[k] >> (r.treeMaxLevel * D)) != 0))
+                throw InputError(fileMessage(path, "dataset 'block_treecode_num': the tree code " + std::to_string(r.treecode[k]) + " places " +
+                                                       blockName(int(k)) + " outside the domain"));
+            for (int l = 1; l <= L; ++l) {
+                const int digit = int((r.treecode[k] >> ((r.treeMaxLevel - l) * D)) & ((1 << D) - 1));
+                addDigit(k, digit, l, L);
+            }
+        }
+    } else if (h5::hasLink(root, "block_treecode")) {
+        std::vector<hsize_t> tshape;
+        const std::vector<int> tc = h5::readDataset<int>(path, root, "block_treecode", &tshape);
+        if (tshape.size() != 2 || tshape[0] != N) throw InputError(fileMessage(path, "dataset 'block_treecode' is not (N, Jmax)"));
+        const std::size_t J = std::size_t(tshape[1]);
+        for (std::size_t k = 0; k < N; ++k) {
+            int L = 0;
+            while (std::size_t(L) < J && tc[k * J + std::size_t(L)] >= 0) ++L;
+            for (std::size_t l = std::size_t(L); l < J; ++l)
+                if (tc[k * J + l] >= 0) throw InputError(fileMessage(path, "dataset 'block_treecode': " + blockName(int(k)) + " has a digit after the -1 padding"));
+            r.level[k] = L;
+            for (int l = 1; l <= L; ++l) {
+                const int digit = tc[k * J + std::size_t(l - 1)];
+                if (digit >= (1 << D))
+                    throw InputError(fileMessage(path, "dataset 'block_treecode': the digit " + std::to_string(digit) + " places " + blockName(int(k)) +
+                                                           " outside the domain"));
+                addDigit(k, digit, l, L);
+            }
+        }
+    } else {
+        throw InputError(fileMessage(path, "no tree codes: neither 'block_treecode_num' nor 'block_treecode'"));
+    }
+    return r;
+}
+
+/// One 1-D subdivision step along axis a of a block array (dims n, x fastest).
+std::vector<double> refineAxis(const std::vector<double>& in, std::array<int, 3>& n, int a) {
+    std::array<int, 3> m = n;
+    m[std::size_t(a)] = 2 * (n[std::size_t(a)] - 1) + 1;
+    std::vector<double> out(std::size_t(m[0]) * m[1] * m[2]);
+    const int nc = n[std::size_t(a)];
+    const int order = std::min(4, nc);
+    auto at = [](const std::array<int, 3>& d, int i, int j, int k) { return std::size_t(i + std::int64_t(d[0]) * (j + std::int64_t(d[1]) * k)); };
+    for (int k = 0; k < m[2]; ++k)
+        for (int j = 0; j < m[1]; ++j)
+            for (int i = 0; i < m[0]; ++i) {
+                int c[3] = {i, j, k};
+                const int ia = c[a];
+                if ((ia & 1) == 0) {
+                    c[a] = ia / 2;
+                    out[at(m, i, j, k)] = in[at(n, c[0], c[1], c[2])];
+                    continue;
+                }
+                const Stencil st = predictionStencil(order == 3 ? 2 : order, nc, ia / 2, false);
+                double acc = 0;
+                for (int q = 0; q < st.size; ++q) {
+                    c[a] = st.start + q;
+                    acc += st.weights[q] * in[at(n, c[0], c[1], c[2])];
+                }
+                out[at(m, i, j, k)] = acc;
+            }
+    n = m;
+    return out;
+}
+
+}  // namespace
+
+bool isWabbitFile(const std::string& path) {
+    h5::Silence quiet;
+    if (H5Fis_hdf5(path.c_str()) <= 0) return false;
+    try {
+        h5::File f = h5::File::open(path);
+        if (!h5::hasLink(f.id(), "blocks")) return false;
+        h5::Handle ds(H5Dopen2(f.id(), "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
+        return ds.valid() && h5::hasAttr(ds.id(), "block-size") && h5::hasAttr(ds.id(), "domain-size");
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+namespace {
+WabbitData readOne(const std::string& path) {
+    WabbitData d;
+    d.path = path;
+    d.fieldNames.push_back(fieldNameFromPath(path));
+    const RawFile r = readRaw(path);
+    const int D = r.dim;
+    const std::size_t N = std::size_t(r.shape[0]);
+    d.dim = D;
+    d.version = r.version;
+    d.time = r.time;
+    d.iteration = r.iteration;
+    d.periodic = {r.periodic[0], D > 1 && r.periodic[1], D > 2 && r.periodic[2]};
+    for (int a = 0; a < D; ++a) {
+        d.domain[std::size_t(a)] = r.domain[std::size_t(a)];
+        if (!(r.domain[std::size_t(a)] > 0)) throw InputError(fileMessage(path, "attribute 'domain-size' is not positive"));
+    }
+    // Stored points per axis (x, y, z): the dataset is (N, [z,] y, x).
+    std::array<int, 3> stored{1, 1, 1};
+    for (int a = 0; a < D; ++a) stored[std::size_t(a)] = int(r.shape[std::size_t(D - a)]);
+
+    // Cells per block and ghosts from spacing and origin, checked on every block.
+    std::array<int, 3> cells{0, 0, 0};
+    int ghosts = -1;
+    d.maxLevel = 0;
+    d.minLevel = 1 << 30;
+    for (std::size_t k = 0; k < N; ++k) {
+        const int L = r.level[k];
+        d.maxLevel = std::max(d.maxLevel, L);
+        d.minLevel = std::min(d.minLevel, L);
+        for (int a = 0; a < D; ++a) {
+            const std::size_t col = std::size_t(D - 1 - a);  // columns reversed
+            const double dx = r.spacing[k * std::size_t(D) + col];
+            const double x0 = r.origin[k * std::size_t(D) + col];
+            if (!(dx > 0)) throw InputError(fileMessage(path, "dataset 'coords_spacing': " + blockName(int(k)) + " has a non-positive spacing"));
+            const double width = d.domain[std::size_t(a)] / double(1 << L);
+            const int c = int(std::lround(width / dx));
+            if (c < 1 || std::abs(c * dx - width) > 1e-6 * width)
+                throw InputError(fileMessage(path, "dataset 'coords_spacing': " + blockName(int(k)) + " spacing " + std::to_string(dx) +
+                                                       " does not divide its level-" + std::to_string(L) + " width " + std::to_string(width)));
+            if (cells[std::size_t(a)] == 0) cells[std::size_t(a)] = c;
+            else if (cells[std::size_t(a)] != c)
+                throw InputError(fileMessage(path, "dataset 'coords_spacing': " + blockName(int(k)) + " has " + std::to_string(c) +
+                                                       " cells per block, others " + std::to_string(cells[std::size_t(a)])));
+            if (r.index[k][std::size_t(a)] >= (1 << L))
+                throw InputError(fileMessage(path, "tree code places " + blockName(int(k)) + " outside the domain (index " +
+                                                       std::to_string(r.index[k][std::size_t(a)]) + " on level " + std::to_string(L) + ")"));
+            const double expected = r.index[k][std::size_t(a)] * width;
+            const double shift = (expected - x0) / dx;
+            const int g = int(std::lround(shift));
+            if (std::abs(shift - g) > 1e-6 || g < 0)
+                throw InputError(fileMessage(path, "dataset 'coords_origin': " + blockName(int(k)) + " origin " + std::to_string(x0) +
+                                                       " does not match its tree code (expected " + std::to_string(expected) + ")"));
+            if (ghosts < 0) ghosts = g;
+            else if (ghosts != g) throw InputError(fileMessage(path, "dataset 'coords_origin': " + blockName(int(k)) + " has " + std::to_string(g) + " ghost points, others " + std::to_string(ghosts)));
+        }
+    }
+    d.ghosts = ghosts;
+    for (int a = 0; a < D; ++a) {
+        d.bs[std::size_t(a)] = cells[std::size_t(a)];
+        if (ghosts + cells[std::size_t(a)] + 1 > stored[std::size_t(a)])
+            throw InputError(fileMessage(path, "dataset 'blocks' holds " + std::to_string(stored[std::size_t(a)]) + " points per block along " +
+                                                   std::string(1, "xyz"[a]) + ", fewer than " + std::to_string(ghosts) + " ghosts + " +
+                                                   std::to_string(cells[std::size_t(a)]) + " cells + 1"));
+        d.fineCells[std::size_t(a)] = cells[std::size_t(a)] << d.maxLevel;
+    }
+
+    // Overlaps: a block and one of its ancestors, or two blocks at the same place.
+    std::unordered_map<std::uint64_t, int> where;
+    auto key = [](int L, const std::array<int, 3>& i) {
+        return (std::uint64_t(L) << 58) | (std::uint64_t(i[2]) << 38) | (std::uint64_t(i[1]) << 19) | std::uint64_t(i[0]);
+    };
+    for (std::size_t k = 0; k < N; ++k) {
+        const auto ins = where.emplace(key(r.level[k], r.index[k]), int(k));
+        if (!ins.second)
+            throw InputError(fileMessage(path, blockName(int(k)) + " and " + blockName(ins.first->second) + " are the same block (level " +
+                                                   std::to_string(r.level[k]) + ")"));
+    }
+    double covered = 0;
+    for (std::size_t k = 0; k < N; ++k) {
+        std::array<int, 3> i = r.index[k];
+        for (int L = r.level[k] - 1; L >= 0; --L) {
+            for (auto& c : i) c >>= 1;
+            const auto it = where.find(key(L, i));
+            if (it != where.end())
+                throw InputError(fileMessage(path, "overlapping blocks: " + blockName(int(k)) + " (level " + std::to_string(r.level[k]) +
+                                                       ") lies inside " + blockName(it->second) + " (level " + std::to_string(L) + ")"));
+        }
+        covered += std::pow(0.5, double(D * r.level[k]));
+    }
+    d.pruned = covered < 1.0 - 1e-12;
+
+    // Blocks on the fine index space, values without ghosts.
+    d.blocks.resize(N);
+    for (std::size_t k = 0; k < N; ++k) {
+        WabbitBlock& b = d.blocks[k];
+        b.level = r.level[k];
+        b.index = r.index[k];
+        b.stride = 1 << (d.maxLevel - b.level);
+        b.treecode = r.treecode[k];
+        for (int a = 0; a < D; ++a) b.lower[std::size_t(a)] = b.index[std::size_t(a)] * cells[std::size_t(a)] * b.stride;
+    }
+    const std::vector<std::vector<double>> raw = {r.blocks};
+    const std::vector<std::string> paths = {path};
+    const std::int64_t npb = d.nodesPerBlock();
+    const std::int64_t sx = stored[0], sy = stored[1], sz = stored[2];
+    const int nx = d.bs[0] + 1, ny = D > 1 ? d.bs[1] + 1 : 1, nz = D > 2 ? d.bs[2] + 1 : 1;
+    const int g = ghosts, gy = D > 1 ? ghosts : 0, gz = D > 2 ? ghosts : 0;
+    for (std::size_t c = 0; c < raw.size(); ++c) {
+        std::vector<double> v(std::size_t(npb) * N);
+        for (std::size_t k = 0; k < N; ++k)
+            for (int z = 0; z < nz; ++z)
+                for (int y = 0; y < ny; ++y)
+                    for (int x = 0; x < nx; ++x) {
+                        const double val = raw[c][std::size_t(std::int64_t(k) * sx * sy * sz + (x + g) + sx * ((y + gy) + sy * (z + gz)))];
+                        if (!std::isfinite(val))
+                            throw InputError(fileMessage(paths[c], "dataset 'blocks': " + blockName(int(k)) + " holds a non-finite value"));
+                        v[std::size_t(std::int64_t(k) * npb + x + nx * (y + std::int64_t(ny) * z))] = val;
+                    }
+        d.values.push_back(std::move(v));
+    }
+
+    // Nodes shared by two blocks must agree: check the nodes on block faces.
+    const std::array<int, 3> fc = d.fineCells;
+    std::unordered_map<std::uint64_t, std::pair<double, int>> faceNodes;
+    for (std::size_t c = 0; c < d.values.size(); ++c) {
+        faceNodes.clear();
+        for (std::size_t k = 0; k < N; ++k) {
+            const WabbitBlock& b = d.blocks[k];
+            for (int z = 0; z < nz; ++z)
+                for (int y = 0; y < ny; ++y)
+                    for (int x = 0; x < nx; ++x) {
+                        const bool face = x == 0 || x == nx - 1 || (D > 1 && (y == 0 || y == ny - 1)) || (D > 2 && (z == 0 || z == nz - 1));
+                        if (!face) continue;
+                        std::array<std::int64_t, 3> f = {b.lower[0] + std::int64_t(x) * b.stride, b.lower[1] + std::int64_t(y) * b.stride,
+                                                         b.lower[2] + std::int64_t(z) * b.stride};
+                        for (int a = 0; a < D; ++a)
+                            if (d.periodic[std::size_t(a)]) f[std::size_t(a)] %= fc[std::size_t(a)];
+                        const std::uint64_t id = std::uint64_t(f[0]) | (std::uint64_t(f[1]) << 21) | (std::uint64_t(f[2]) << 42);
+                        const double val = d.values[c][std::size_t(std::int64_t(k) * npb + x + nx * (y + std::int64_t(ny) * z))];
+                        const auto ins = faceNodes.emplace(id, std::make_pair(val, int(k)));
+                        if (!ins.second) {
+                            const double diff = std::abs(ins.first->second.first - val);
+                            if (diff > d.sharedNodeMismatch) {
+                                d.sharedNodeMismatch = diff;
+                                d.sharedNodeMismatchAt = d.fieldNames[c] + ": " + blockName(ins.first->second.second) + " and " + blockName(int(k)) +
+                                                         " at fine node (" + std::to_string(f[0]) + ", " + std::to_string(f[1]) + ", " +
+                                                         std::to_string(f[2]) + ")";
+                            }
+                        }
+                    }
+        }
+    }
+    return d;
+}
+}  // namespace
+
+WabbitData readWabbit(const std::vector<std::string>& paths) {
+    if (paths.empty()) throw InputError("no WABBIT file given");
+    WabbitData d = readOne(paths.front());
+    for (std::size_t f = 1; f < paths.size(); ++f) {
+        WabbitData o = readOne(paths[f]);
+        bool same = o.dim == d.dim && o.bs == d.bs && o.blocks.size() == d.blocks.size();
+        for (std::size_t k = 0; same && k < d.blocks.size(); ++k)
+            same = o.blocks[k].level == d.blocks[k].level && o.blocks[k].index == d.blocks[k].index;
+        if (!same) throw InputError(fileMessage(paths[f], "not the same grid as " + paths.front() + " (block sizes, levels or places differ)"));
+        d.fieldNames.push_back(o.fieldNames.front());
+        d.values.push_back(std::move(o.values.front()));
+        if (o.sharedNodeMismatch > d.sharedNodeMismatch) {
+            d.sharedNodeMismatch = o.sharedNodeMismatch;
+            d.sharedNodeMismatchAt = o.sharedNodeMismatchAt;
+        }
+    }
+    return d;
+}
+
+Volume wabbitToVolume(const WabbitData& d, int component, std::vector<std::uint8_t>* covered) {
+    if (component < 0 || component >= int(d.values.size())) throw InputError(fileMessage(d.path, "no component " + std::to_string(component)));
+    Volume v;
+    v.dims = d.finePoints();
+    v.name = d.fieldNames[std::size_t(component)];
+    v.dtype = "float64";
+    for (int a = 0; a < d.dim; ++a) v.spacing[std::size_t(a)] = d.domain[std::size_t(a)] / d.fineCells[std::size_t(a)];
+    v.values.assign(std::size_t(v.count()), 0.0);
+    if (covered) covered->assign(v.values.size(), 0);
+    // Coarse blocks first, so finer blocks overwrite the prolongated values.
+    std::vector<std::size_t> order(d.blocks.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return d.blocks[a].level < d.blocks[b].level; });
+    const std::int64_t npb = d.nodesPerBlock();
+    for (std::size_t k : order) {
+        const WabbitBlock& b = d.blocks[k];
+        std::array<int, 3> n = {d.bs[0] + 1, d.dim > 1 ? d.bs[1] + 1 : 1, d.dim > 2 ? d.bs[2] + 1 : 1};
+        std::vector<double> vals(d.values[std::size_t(component)].begin() + std::int64_t(k) * npb,
+                                 d.values[std::size_t(component)].begin() + std::int64_t(k + 1) * npb);
+        for (int s = b.stride; s > 1; s >>= 1)
+            for (int a = 0; a < d.dim; ++a) vals = refineAxis(vals, n, a);
+        for (int z = 0; z < n[2]; ++z)
+            for (int y = 0; y < n[1]; ++y)
+                for (int x = 0; x < n[0]; ++x) {
+                    std::array<int, 3> f = {b.lower[0] + x, b.lower[1] + y, b.lower[2] + z};
+                    bool inside = true;
+                    for (int a = 0; a < 3; ++a)
+                        if (f[std::size_t(a)] >= v.dims[std::size_t(a)]) inside = false;  // periodic upper node: the same as 0
+                    if (!inside) continue;
+                    const std::size_t at = std::size_t(f[0] + std::int64_t(v.dims[0]) * (f[1] + std::int64_t(v.dims[1]) * f[2]));
+                    v.values[at] = vals[std::size_t(x + n[0] * (y + std::int64_t(n[1]) * z))];
+                    if (covered) (*covered)[at] = 1;
+                }
+    }
+    return v;
+}
+
+}  // namespace wavamr

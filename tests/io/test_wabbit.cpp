@@ -1,0 +1,152 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "wavamr/error.h"
+#include "wavamr/io/wabbit.h"
+
+using namespace wavamr;
+namespace fs = std::filesystem;
+
+namespace {
+double f(double x, double y, double z) { return std::sin(2 * M_PI * x) * std::cos(2 * M_PI * y) + z * z + 0.25 * x; }
+
+struct Wabbit : ::testing::Test {
+    fs::path dir;
+    void SetUp() override {
+        dir = fs::temp_directory_path() / ("wavamr_wabbit_" + std::to_string(::getpid()));
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    std::string make(int dim, const std::string& version, int ghosts, const std::string& mode) {
+        const std::string src = std::getenv("WAVAMR_SOURCE_DIR") ? std::getenv("WAVAMR_SOURCE_DIR") : ".";
+        const std::string out = (dir / ("w" + std::to_string(dim) + version + std::to_string(ghosts) + mode + "_000000000100.h5")).string();
+        const std::string cmd = "/usr/bin/python3 " + src + "/tests/io/make_wabbit.py " + out + " " + std::to_string(dim) + " " + version +
+                                " " + std::to_string(ghosts) + " " + mode;
+        EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        return out;
+    }
+};
+}  // namespace
+
+TEST_F(Wabbit, BlocksArePlacedAndValuesMatchTheSampledFunction) {
+    for (int dim : {2, 3})
+        for (const std::string version : {"new", "old"})
+            for (int ghosts : {0, 2}) {
+                const std::string path = make(dim, version, ghosts, "full");
+                ASSERT_TRUE(isWabbitFile(path));
+                const WabbitData d = readWabbit({path});
+                SCOPED_TRACE(path);
+                EXPECT_EQ(d.dim, dim);
+                EXPECT_EQ(d.ghosts, ghosts);
+                EXPECT_EQ(d.bs[0], 8);
+                EXPECT_EQ(d.maxLevel, 2);
+                EXPECT_EQ(d.minLevel, 1);
+                EXPECT_EQ(d.fineCells[0], 32);
+                EXPECT_FALSE(d.pruned);
+                EXPECT_EQ(d.fieldNames.front(), "w" + std::to_string(dim) + version + std::to_string(ghosts) + "full");
+                EXPECT_EQ(d.sharedNodeMismatch, 0.0);
+                EXPECT_EQ(int(d.blocks.size()), (1 << dim) - 1 + (1 << dim));
+                const double h = 1.0 / 32;
+                const int nz = dim == 3 ? 9 : 1;
+                for (std::size_t b = 0; b < d.blocks.size(); ++b) {
+                    const WabbitBlock& B = d.blocks[b];
+                    EXPECT_EQ(B.stride, 1 << (2 - B.level));
+                    for (int a = 0; a < dim; ++a) EXPECT_EQ(B.lower[std::size_t(a)], B.index[std::size_t(a)] * 8 * B.stride);
+                    for (int z = 0; z < nz; ++z)
+                        for (int y = 0; y < 9; ++y)
+                            for (int x = 0; x < 9; ++x) {
+                                const double X = (B.lower[0] + x * B.stride) * h, Y = (B.lower[1] + y * B.stride) * h,
+                                             Z = dim == 3 ? (B.lower[2] + z * B.stride) * h : 0.0;
+                                EXPECT_NEAR(d.values[0][std::size_t(b * d.nodesPerBlock() + x + 9 * (y + 9 * z))], f(X, Y, Z), 1e-13);
+                            }
+                }
+                // On the fine grid: exact where the finest blocks are, and at every
+                // coarse block's own nodes; prolongated (close) in between.
+                const Volume v = wabbitToVolume(d);
+                EXPECT_EQ(v.dims[0], 33);
+                double errFine = 0, errBetween = 0;
+                for (int k = 0; k < v.dims[2]; ++k)
+                    for (int j = 0; j < v.dims[1]; ++j)
+                        for (int i = 0; i < v.dims[0]; ++i) {
+                            const double e = std::abs(v.at(i, j, k) - f(i * h, j * h, dim == 3 ? k * h : 0.0));
+                            const bool fineRegion = i >= 16 && j <= 16 && k <= 16;  // the split block
+                            const bool coarseNode = i % 2 == 0 && j % 2 == 0 && k % 2 == 0;
+                            if (fineRegion || coarseNode) errFine = std::max(errFine, e);
+                            else errBetween = std::max(errBetween, e);
+                        }
+                EXPECT_LT(errFine, 1e-14);
+                EXPECT_GT(errBetween, 0.0);
+                EXPECT_LT(errBetween, 2e-3);  // order-4 interpolation at h = 1/16
+            }
+}
+
+TEST_F(Wabbit, PrunedTreesLeaveEmptySpace) {
+    const WabbitData d = readWabbit({make(2, "new", 0, "pruned")});
+    EXPECT_TRUE(d.pruned);
+    std::vector<std::uint8_t> covered;
+    const Volume v = wabbitToVolume(d, 0, &covered);
+    // The level-1 block at (0, 1) is missing: the interior of [0, 0.5) x (0.5, 1] is empty.
+    EXPECT_EQ(covered[std::size_t(4 + 33 * 24)], 0);
+    EXPECT_EQ(v.at(4, 24, 0), 0.0);
+    EXPECT_EQ(covered[std::size_t(24 + 33 * 4)], 1);
+}
+
+TEST_F(Wabbit, SeveralFilesOfOneGridAreComponents) {
+    const std::string a = make(3, "new", 0, "full");
+    const std::string b = make(3, "new", 2, "full");  // same grid, stored with ghosts
+    const WabbitData d = readWabbit({a, b});
+    ASSERT_EQ(d.values.size(), 2u);
+    EXPECT_EQ(d.values[0], d.values[1]);
+    EXPECT_THROW(readWabbit({a, make(3, "new", 0, "pruned")}), InputError);
+}
+
+TEST_F(Wabbit, BadFilesNameTheDatasetAndTheBlock) {
+    struct Case {
+        std::string mode, needle;
+    };
+    for (const Case& c : {Case{"overlap", "overlapping blocks: block"}, Case{"outside", "outside the domain"},
+                          Case{"badshape", "dataset 'blocks'"}, Case{"badorigin", "dataset 'coords_origin': block 1"}}) {
+        const std::string path = make(3, "new", 0, c.mode);
+        try {
+            readWabbit({path});
+            ADD_FAILURE() << c.mode << ": no error";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST_F(Wabbit, BlocksThatDisagreeOnSharedNodesAreReportedWithTheLargestDifference) {
+    const WabbitData d = readWabbit({make(3, "new", 0, "mismatch")});
+    EXPECT_NEAR(d.sharedNodeMismatch, 0.5, 1e-12);
+    EXPECT_NE(d.sharedNodeMismatchAt.find("block 1"), std::string::npos) << d.sharedNodeMismatchAt;
+}
+
+TEST_F(Wabbit, RealSolverFilesReadWithConsistentSharedNodes) {
+    const char* shared = std::getenv("WAVAMR_SHARED_DATA");
+    const fs::path folder = fs::path(shared ? shared : "") / "wabbit";
+    if (!shared || !fs::is_directory(folder)) GTEST_SKIP() << "no ../shared/data/wabbit folder; the synthetic files above cover the same code";
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(folder)) {
+        if (e.path().extension() != ".h5") continue;
+        const WabbitData d = readWabbit({e.path().string()});
+        EXPECT_EQ(d.sharedNodeMismatch, 0.0) << e.path() << " " << d.sharedNodeMismatchAt;
+        EXPECT_FALSE(d.pruned) << e.path();
+        const Volume v = wabbitToVolume(d);
+        // Every finest-level block's nodes appear unchanged on the fine grid.
+        for (std::size_t b = 0; b < d.blocks.size(); ++b) {
+            if (d.blocks[b].level != d.maxLevel) continue;
+            const WabbitBlock& B = d.blocks[b];
+            const int nx = d.bs[0] + 1, ny = d.bs[1] + 1;
+            const int mid[3] = {nx / 2, ny / 2, d.dim == 3 ? (d.bs[2] + 1) / 2 : 0};
+            EXPECT_EQ(v.at(B.lower[0] + mid[0], B.lower[1] + mid[1], B.lower[2] + mid[2]),
+                      d.values[0][std::size_t(b * d.nodesPerBlock() + mid[0] + nx * (mid[1] + ny * mid[2]))]);
+        }
+        ++n;
+    }
+    EXPECT_EQ(n, 5);
+}
