@@ -1,0 +1,1 @@
+wavamr_module(amr wavamr::wavelet)

@@ -1,0 +1,1 @@
+wavamr_add_test(test_amr wavamr::amr)
