@@ -1,0 +1,48 @@
+#pragma once
+/// @file chombo.h
+/// Chombo's HDF5 AMR layout ("VanillaAMRFileType"), as VisIt, yt and ChomboVis
+/// read it. Format-level writer: levels of boxes with their data; building the
+/// boxes from an AMR tree is amr's and the converter's job.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "wavamr/amr/cluster.h"
+
+namespace wavamr {
+
+/// One refinement level.
+struct ChomboLevel {
+    double dx = 1.0;            ///< cell width (the same on every axis: Chombo's cells are cubes)
+    Box probDomain;             ///< the level's whole domain, inclusive cell indices
+    std::vector<Box> boxes;     ///< boxes of this level (cell indices of this level)
+    /// Per box, all components one after another, each in Fortran order (i
+    /// fastest), over the box's cells (cell-centred) or nodes (node-centred:
+    /// hi+1 along each used axis).
+    std::vector<double> data;
+};
+
+/// A whole file.
+struct ChomboFile {
+    int spaceDim = 3;                     ///< 2 or 3
+    std::vector<std::string> components;  ///< names, e.g. {"u"}
+    double time = 0.0;
+    int iteration = 0;
+    int refRatio = 2;
+    bool nodeCentred = false;             ///< data_centering = 7 (NodeAMRIO) instead of cells
+    std::array<bool, 3> periodic{false, false, false};
+    std::vector<ChomboLevel> levels;
+    /// Extra root attributes (provenance: e.g. "wavamr_padded_dims"), fixed strings.
+    std::vector<std::pair<std::string, std::string>> notes;
+};
+
+/// Values a box holds per component: cells, or nodes when node-centred.
+std::int64_t chomboBoxValues(const Box& b, int spaceDim, bool nodeCentred);
+
+/// Writes @p file atomically. @throws InputError if it is inconsistent (data
+/// sizes, boxes outside the level's domain, a level not nested in the one
+/// below when @p checkNesting).
+void writeChombo(const std::string& path, const ChomboFile& file, bool checkNesting = true);
+
+}  // namespace wavamr

@@ -1,0 +1,174 @@
+// Chombo HDF5 writer. The layout is the one yt 4.1 and VisIt read: root
+// attributes num_levels, num_components, iteration, max_level (int32), time
+// (float64), component_N (fixed-length strings: yt fails on variable-length
+// ones), filetype; group Chombo_global (SpaceDim, testReal); per level_L the
+// attributes dx, dt, time, ref_ratio, prob_domain (compound of int32) and the
+// datasets boxes, data:datatype=0, data:offsets=0 (always written: without it
+// yt uses level 0's boxes everywhere), Processors, and data_attributes.
+#include "wavamr/io/chombo.h"
+
+#include <hdf5.h>
+
+#include "hdf5_util.h"
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+
+namespace wavamr {
+
+std::int64_t chomboBoxValues(const Box& b, int spaceDim, bool nodeCentred) {
+    std::int64_t n = 1;
+    for (int a = 0; a < spaceDim; ++a) n *= std::int64_t(b.hi[std::size_t(a)]) - b.lo[std::size_t(a)] + 1 + (nodeCentred ? 1 : 0);
+    return n;
+}
+
+namespace {
+
+/// Compound type of int32 fields named by `names`, packed.
+h5::Handle compoundInts(const std::vector<std::string>& names) {
+    h5::Handle t(H5Tcreate(H5T_COMPOUND, names.size() * sizeof(int)), h5::Handle::DatatypeK);
+    for (std::size_t i = 0; i < names.size(); ++i) H5Tinsert(t.id(), names[i].c_str(), i * sizeof(int), H5T_NATIVE_INT);
+    return t;
+}
+
+std::vector<std::string> boxFieldNames(int dim) {
+    std::vector<std::string> n;
+    const char* ax = "ijk";
+    for (int a = 0; a < dim; ++a) n.push_back(std::string("lo_") + ax[a]);
+    for (int a = 0; a < dim; ++a) n.push_back(std::string("hi_") + ax[a]);
+    return n;
+}
+
+std::vector<int> boxInts(const Box& b, int dim) {
+    std::vector<int> v;
+    for (int a = 0; a < dim; ++a) v.push_back(b.lo[std::size_t(a)]);
+    for (int a = 0; a < dim; ++a) v.push_back(b.hi[std::size_t(a)]);
+    return v;
+}
+
+void writeCompoundAttr(hid_t obj, const char* name, const h5::Handle& type, const std::vector<int>& v) {
+    h5::Handle space(H5Screate(H5S_SCALAR), h5::Handle::DataspaceK);
+    h5::Handle attr(H5Acreate2(obj, name, type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), h5::Handle::AttributeK);
+    if (!attr.valid() || H5Awrite(attr.id(), type.id(), v.data()) < 0) throw RuntimeError(std::string("cannot write attribute ") + name);
+}
+
+h5::Handle makeGroup(hid_t loc, const std::string& name) {
+    h5::Handle g(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), h5::Handle::GroupK);
+    if (!g.valid()) throw RuntimeError("cannot create HDF5 group " + name);
+    return g;
+}
+
+bool insideBox(const Box& inner, const Box& outer, int dim) {
+    for (int a = 0; a < dim; ++a)
+        if (inner.lo[std::size_t(a)] < outer.lo[std::size_t(a)] || inner.hi[std::size_t(a)] > outer.hi[std::size_t(a)]) return false;
+    return true;
+}
+
+/// True if every cell of `b` (level l+1) lies in the union of `coarse` boxes refined by r.
+bool nestedIn(const Box& b, const std::vector<Box>& coarse, int r, int dim) {
+    Box c = b;
+    for (int a = 0; a < dim; ++a) {
+        c.lo[std::size_t(a)] = b.lo[std::size_t(a)] / r;
+        c.hi[std::size_t(a)] = b.hi[std::size_t(a)] / r;
+    }
+    // Count coarse cells of c covered by the (disjoint) coarse boxes.
+    std::int64_t covered = 0;
+    for (const Box& o : coarse) {
+        std::int64_t n = 1;
+        for (int a = 0; a < dim; ++a) {
+            const int lo = std::max(c.lo[std::size_t(a)], o.lo[std::size_t(a)]), hi = std::min(c.hi[std::size_t(a)], o.hi[std::size_t(a)]);
+            n *= std::max(0, hi - lo + 1);
+        }
+        covered += n;
+    }
+    Box c2 = c;
+    for (int a = dim; a < 3; ++a) c2.lo[std::size_t(a)] = c2.hi[std::size_t(a)] = 0;
+    return covered == c2.cells();
+}
+
+}  // namespace
+
+void writeChombo(const std::string& path, const ChomboFile& f, bool checkNesting) {
+    const int D = f.spaceDim;
+    if (D != 2 && D != 3) throw InputError(fileMessage(path, "Chombo output needs a 2-D or 3-D field"));
+    if (f.levels.empty() || f.components.empty()) throw InputError(fileMessage(path, "Chombo output needs at least one level and one component"));
+    const int nc = int(f.components.size());
+    for (std::size_t l = 0; l < f.levels.size(); ++l) {
+        const ChomboLevel& L = f.levels[l];
+        std::int64_t expect = 0;
+        for (const Box& b : L.boxes) {
+            if (!insideBox(b, L.probDomain, D))
+                throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + ": a box lies outside the level's domain"));
+            expect += chomboBoxValues(b, D, f.nodeCentred) * nc;
+        }
+        if (std::int64_t(L.data.size()) != expect)
+            throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + ": " + std::to_string(L.data.size()) +
+                                                   " values for boxes that hold " + std::to_string(expect)));
+        if (checkNesting && l > 0)
+            for (const Box& b : L.boxes)
+                if (!nestedIn(b, f.levels[l - 1].boxes, f.refRatio, D))
+                    throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + " is not properly nested in level " + std::to_string(l - 1)));
+    }
+
+    AtomicOutput out(path);
+    {
+        h5::File file = h5::File::create(out.tempPath());
+        const hid_t root = file.id();
+        h5::writeAttr(root, "num_levels", int(f.levels.size()));
+        h5::writeAttr(root, "num_components", nc);
+        h5::writeAttr(root, "iteration", f.iteration);
+        h5::writeAttr(root, "max_level", int(f.levels.size()) - 1);
+        h5::writeAttr(root, "time", f.time);
+        h5::writeAttr(root, "filetype", std::string("VanillaAMRFileType"));
+        if (f.nodeCentred) h5::writeAttr(root, "data_centering", 7);
+        for (int c = 0; c < nc; ++c) h5::writeAttr(root, ("component_" + std::to_string(c)).c_str(), f.components[std::size_t(c)]);
+        for (const auto& n : f.notes) h5::writeAttr(root, n.first.c_str(), n.second);
+        {
+            h5::Handle g = makeGroup(root, "Chombo_global");
+            h5::writeAttr(g.id(), "SpaceDim", D);
+            h5::writeAttr(g.id(), "testReal", 0.0);
+        }
+        const h5::Handle boxType = compoundInts(boxFieldNames(D));
+        std::vector<std::string> ivNames;
+        for (int a = 0; a < D; ++a) ivNames.push_back(std::string("intvect") + "ijk"[a]);
+        const h5::Handle ivType = compoundInts(ivNames);
+        for (std::size_t l = 0; l < f.levels.size(); ++l) {
+            const ChomboLevel& L = f.levels[l];
+            h5::Handle g = makeGroup(root, "level_" + std::to_string(l));
+            h5::writeAttr(g.id(), "dx", L.dx);
+            h5::writeAttr(g.id(), "dt", 0.0);
+            h5::writeAttr(g.id(), "time", f.time);
+            h5::writeAttr(g.id(), "ref_ratio", f.refRatio);
+            writeCompoundAttr(g.id(), "prob_domain", boxType, boxInts(L.probDomain, D));
+            for (int a = 0; a < D; ++a)
+                h5::writeAttr(g.id(), (std::string("is_periodic_") + std::to_string(a)).c_str(), f.periodic[std::size_t(a)] ? 1 : 0);
+            // boxes
+            std::vector<int> boxes;
+            for (const Box& b : L.boxes) {
+                const auto v = boxInts(b, D);
+                boxes.insert(boxes.end(), v.begin(), v.end());
+            }
+            {
+                const hsize_t n = L.boxes.size();
+                h5::Handle space(H5Screate_simple(1, &n, nullptr), h5::Handle::DataspaceK);
+                h5::Handle ds(H5Dcreate2(g.id(), "boxes", boxType.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), h5::Handle::DatasetK);
+                if (!ds.valid() || (n && H5Dwrite(ds.id(), boxType.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, boxes.data()) < 0))
+                    throw RuntimeError(fileMessage(path, "cannot write boxes"));
+            }
+            h5::writeDataset(g.id(), "data:datatype=0", L.data, {hsize_t(L.data.size())});
+            std::vector<std::int64_t> offsets(1, 0);
+            for (const Box& b : L.boxes) offsets.push_back(offsets.back() + chomboBoxValues(b, D, f.nodeCentred) * nc);
+            h5::writeDataset(g.id(), "data:offsets=0", offsets, {hsize_t(offsets.size())});
+            h5::writeDataset(g.id(), "Processors", std::vector<int>(L.boxes.size(), 0), {hsize_t(L.boxes.size())});
+            h5::Handle da = makeGroup(g.id(), "data_attributes");
+            const std::vector<int> zeros(std::size_t(D), 0);
+            writeCompoundAttr(da.id(), "outputGhost", ivType, zeros);
+            writeCompoundAttr(da.id(), "ghost", ivType, zeros);
+            h5::writeAttr(da.id(), "comps", nc);
+            h5::writeAttr(da.id(), "objectType", std::string("FArrayBox"));
+        }
+        file.close();
+    }
+    out.commit();
+}
+
+}  // namespace wavamr
