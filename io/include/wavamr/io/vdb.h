@@ -1,0 +1,34 @@
+#pragma once
+/// @file vdb.h
+/// OpenVDB output: FloatGrids of active voxels. Format-level writer; the
+/// converter decides which voxels (AMR levels, or a resampled grid).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wavamr {
+
+/// One grid: a uniform transform (voxel size, world position of voxel (0,0,0))
+/// and its active voxels.
+struct VdbGrid {
+    std::string name;                        ///< e.g. "u_level_3"
+    double voxelSize = 1.0;                  ///< world units; VDB voxels are cubes
+    std::array<double, 3> origin{0, 0, 0};   ///< world position of voxel (0,0,0)'s centre
+    std::vector<std::array<int, 3>> coords;  ///< active voxels
+    std::vector<float> values;               ///< one per voxel
+    float background = 0.0f;
+    std::vector<std::pair<std::string, std::int64_t>> intMeta;     ///< e.g. MultiResGrid_Level
+    std::vector<std::pair<std::string, std::string>> stringMeta;
+};
+
+/// Options of writeVdb().
+struct VdbOptions {
+    bool blosc = true;  ///< Blosc compression (else zip). Default true.
+};
+
+/// Writes the grids (class fog volume) atomically.
+void writeVdb(const std::string& path, const std::vector<VdbGrid>& grids, const VdbOptions& options = {});
+
+}  // namespace wavamr
