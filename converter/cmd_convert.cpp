@@ -8,6 +8,7 @@
 // .htg) or cell kind (conforming, delaunay) adds a row and its function.
 #include <cctype>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -48,6 +49,26 @@ struct ConvertJob {
     long long maxMemory = 0;
     nlohmann::json figures;
     std::function<void(double lo, double hi, double pct)> progress;  ///< pct of the stage mapped to [lo, hi]
+
+    /// Stage timing and peak memory: seconds_<stage> and peak_rss_bytes_<stage>.
+    /// The kernel's high-water mark (VmHWM) is reset when a stage begins
+    /// (Linux: 5 into /proc/self/clear_refs) and read when it ends; where the
+    /// reset is refused the per-stage figure is the running peak.
+    void begin() {
+        if (FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
+            std::fputs("5", f);
+            std::fclose(f);
+        }
+        stage = Stopwatch();
+    }
+    void end(const char* name) {
+        const long long peak = peakRssBytes();
+        figures[std::string("seconds_") + name] = stage.seconds();
+        figures[std::string("peak_rss_bytes_") + name] = peak;
+        maxPeak = std::max(maxPeak, peak);
+    }
+    Stopwatch stage;
+    long long maxPeak = 0;
 };
 
 // ---- cell kinds (mesh formats) ----------------------------------------------
@@ -117,6 +138,15 @@ const OutputFormat& findFormat(const std::string& path) {
     throw InputError(fileMessage(path, "unknown output extension '" + ext + "' (expected " + known + ")"));
 }
 
+/// Resident memory now (VmRSS), in bytes.
+long long currentRssBytes() {
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    while (std::getline(f, line))
+        if (line.rfind("VmRSS:", 0) == 0) return std::atoll(line.c_str() + 6) * 1024LL;
+    return 0;
+}
+
 std::string megabytes(long long b) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.1f MB", double(b) / 1e6);
@@ -152,14 +182,13 @@ void writeVtkFormat(ConvertJob& job) {
     const CellType type = kind.type(dim);
     const std::int64_t cells = kind.cellCount(leaves, dim);
 
-    // Predicted peak: what is held now, plus the larger of the value stage
+    // Predicted peak: what is resident now, plus the larger of the value stage
     // (dense inverse) and the mesh stage (the legacy writer adds a 64-bit copy
     // of the cell arrays).
     const std::int64_t meshBytes = predictMeshBytes(job.nodes.count(), cells, type);
-    const std::int64_t held = std::int64_t(job.field.detailCount()) * 16 + job.field.coarseCount() * 8 +
-                              job.tree.leafCount() * 8 + job.nodes.bytes();
+    const std::int64_t held = currentRssBytes();
     const std::int64_t legacyCopy = extensionOf(a.output) == ".vtk" ? (cells * 8 + cells + 1) * 8 : 0;
-    const std::int64_t valueStage = nodeValuesWorkBytes(job.field.grid) + job.nodes.count() * 8;
+    const std::int64_t valueStage = nodeValuesWorkBytes(job.nodes, job.field.grid);
     const std::int64_t predicted = held + std::max(valueStage, meshBytes + legacyCopy);
     job.figures["predicted_mesh_bytes"] = meshBytes;
     job.figures["predicted_peak_bytes"] = predicted;
@@ -170,24 +199,24 @@ void writeVtkFormat(ConvertJob& job) {
                                                    megabytes(job.maxMemory) + " allowed by --max-memory; raise --eps, "
                                                    "use --cells voxel, or allow more memory"));
 
-    Stopwatch tv;
+    job.begin();
     NodeValueOptions vo;
     vo.progress = [&](double p) { job.progress(30, 55, p); return false; };
     std::vector<double> values = nodeValues(job.nodes, job.field, vo);
-    job.figures["seconds_values"] = tv.seconds();
+    job.end("values");
 
-    Stopwatch tm;
+    job.begin();
     CellMesh mesh = kind.build(job, std::move(values), [&](double p) { job.progress(55, 65, p); return false; });
-    job.figures["seconds_mesh"] = tm.seconds();
+    job.end("mesh");
     job.figures["mesh_bytes"] = mesh.bytes();
 
-    Stopwatch tw;
+    job.begin();
     VtkWriteOptions wo;
     wo.compression = parseVtkCompression(a.compression);
     wo.compressionLevel = a.compressionLevel;
     wo.progress = [&](double p) { job.progress(65, 100, p); return false; };
     writeVtkMesh(a.output, mesh, wo);
-    job.figures["seconds_write"] = tw.seconds();
+    job.end("write");
 
     job.figures["cell_type"] = cellTypeName(mesh.cellType);
     job.figures["cells"] = mesh.cellCount();
@@ -229,13 +258,13 @@ void addConvertCommand(CLI::App& app) {
         format.validate(*a);
         checkOutputPath(a->output);
         if (a->eps < 0 || !std::isfinite(a->eps)) throw InputError("--eps must be a positive number");
-        ConvertJob job{*a, {}, {}, {}, 0, {}, {}};
+        ConvertJob job{*a, {}, {}, {}, 0, {}, {}, {}, 0};
         job.maxMemory = a->maxMemory.empty() ? availableMemoryBytes() : parseBytes(a->maxMemory);
 
         Progress bar(a->common, "convert");
         job.progress = [&bar](double lo, double hi, double pct) { bar.update(lo + (hi - lo) * pct / 100.0); };
 
-        Stopwatch tr;
+        job.begin();
         const bool volumeInput = isVolumePath(a->input);
         if (volumeInput) {
             ReadOptions ro;
@@ -243,7 +272,7 @@ void addConvertCommand(CLI::App& app) {
             ro.dtype = a->dtype;
             ro.endian = a->endian;
             const Volume vol = readVolume(a->input, ro);
-            job.figures["seconds_read"] = tr.seconds();
+            job.end("read");
             EncodeOptions eo;
             eo.order = a->order;
             eo.eps = a->eps > 0 ? a->eps : 1e-2;
@@ -256,27 +285,27 @@ void addConvertCommand(CLI::App& app) {
                 throw InputError(fileMessage(a->input, "encoding needs about " + megabytes(encodeBytes) + ", more than the " +
                                                            megabytes(job.maxMemory) + " allowed by --max-memory"));
             eo.progress = [&](double p) { job.progress(0, 15, p); return false; };
-            Stopwatch te;
+            job.begin();
             job.field = encode(vol, eo);
-            job.figures["seconds_encode"] = te.seconds();
+            job.end("encode");
         } else {
             job.field = readWaveletFile(a->input);
-            job.figures["seconds_read"] = tr.seconds();
+            job.end("read");
             if (a->eps > 0 && a->eps < job.field.eps)
                 std::cerr << "wavamr: warning: --eps " << a->eps << " is below the file's own eps " << job.field.eps
                           << ": details dropped by the encoder cannot come back; converting at " << job.field.eps << "\n";
             if (a->eps > job.field.eps) {
-                Stopwatch tt;
+                job.begin();
                 job.field = rethreshold(job.field, a->eps);
-                job.figures["seconds_rethreshold"] = tt.seconds();
+                job.end("rethreshold");
             }
         }
 
-        Stopwatch tc;
+        job.begin();
         CompleteOptions co;
         co.progress = [&](double p) { job.progress(15, 25, p); return false; };
         job.tree = completeByBisection(job.field, co);
-        job.figures["seconds_complete"] = tc.seconds();
+        job.end("complete");
         if (a->check) {
             Stopwatch tk;
             std::string why;
@@ -286,9 +315,9 @@ void addConvertCommand(CLI::App& app) {
             if (!ok) throw RuntimeError("internal error: the AMR tree fails isComplete: " + why);
         }
 
-        Stopwatch tn;
+        job.begin();
         job.nodes = amrNodes(job.tree);
-        job.figures["seconds_nodes"] = tn.seconds();
+        job.end("nodes");
         job.progress(25, 30, 100);
 
         // Figures of the completion (the cropped tree, as meshes emit it).
@@ -316,7 +345,7 @@ void addConvertCommand(CLI::App& app) {
 
         job.figures["bytes"] = fileBytes(a->output);
         job.figures["seconds"] = total.seconds();
-        job.figures["peak_rss_bytes"] = peakRssBytes();
+        job.figures["peak_rss_bytes"] = std::max(job.maxPeak, peakRssBytes());
         emit(a->common, job.figures);
     });
 }

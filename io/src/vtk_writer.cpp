@@ -15,7 +15,11 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkUnstructuredGridWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
+#include <vtkZLibDataCompressor.h>
+#include <zlib.h>
 
+#include <atomic>
+#include <cstring>
 #include <vector>
 
 #include "wavamr/error.h"
@@ -86,6 +90,80 @@ vtkSmartPointer<vtkUnstructuredGrid> makeGrid(const CellMesh& m, std::vector<std
     return grid;
 }
 
+/// zlib compression of VTK's blocks on all cores (the writer compresses one
+/// block after another). Each block is cut into fixed slices deflated
+/// independently (raw deflate, Z_SYNC_FLUSH between slices, as pigz does) and
+/// joined into one standard zlib stream (header, slices, combined Adler-32), so
+/// any zlib reader decodes it and the output does not depend on the thread
+/// count. It keeps vtkZLibDataCompressor's class name (no vtkTypeMacro), which
+/// the file records as the compressor.
+class ParallelZlibCompressor : public vtkZLibDataCompressor {
+public:
+    static constexpr std::size_t kSlice = std::size_t(256) << 10;
+    /// Block size to give the writer: several slices per block.
+    static constexpr std::size_t kBlock = 16 * kSlice;
+
+    static vtkSmartPointer<ParallelZlibCompressor> make() {
+        auto* p = new ParallelZlibCompressor;
+        p->InitializeObjectBase();
+        return vtkSmartPointer<ParallelZlibCompressor>::Take(p);
+    }
+    size_t GetMaximumCompressionSpace(size_t size) override {
+        const std::size_t slices = (size + kSlice - 1) / kSlice;
+        return compressBound(uLong(size)) + slices * 16 + 16;
+    }
+
+protected:
+    size_t CompressBuffer(unsigned char const* in, size_t n, unsigned char* out, size_t space) override {
+        const std::size_t slices = (n + kSlice - 1) / kSlice;
+        if (slices <= 1) return vtkZLibDataCompressor::CompressBuffer(in, n, out, space);
+        const int level = this->CompressionLevel;
+        std::vector<std::vector<unsigned char>> parts(slices);
+        std::vector<uLong> adler(slices), length(slices);
+        std::atomic<bool> failed{false};
+        parallelFor(0, std::int64_t(slices), [&](std::int64_t k) {
+            const std::size_t lo = std::size_t(k) * kSlice, len = std::min(kSlice, n - lo);
+            const bool last = std::size_t(k) + 1 == slices;
+            z_stream z{};
+            if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+                failed = true;
+                return;
+            }
+            auto& buf = parts[std::size_t(k)];
+            buf.resize(deflateBound(&z, uLong(len)) + 16);
+            z.next_in = const_cast<Bytef*>(in + lo);
+            z.avail_in = uInt(len);
+            z.next_out = buf.data();
+            z.avail_out = uInt(buf.size());
+            const int rc = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+            if ((last && rc != Z_STREAM_END) || (!last && (rc != Z_OK || z.avail_in != 0))) failed = true;
+            buf.resize(buf.size() - z.avail_out);
+            deflateEnd(&z);
+            adler[std::size_t(k)] = adler32(adler32(0L, Z_NULL, 0), in + lo, uInt(len));
+            length[std::size_t(k)] = uLong(len);
+        });
+        if (failed) return 0;
+        std::size_t total = 2 + 4;
+        for (const auto& p : parts) total += p.size();
+        if (total > space) return 0;
+        // zlib header: deflate, 32 KiB window; FLEVEL is informative only.
+        const unsigned cmf = 0x78, flevel = level <= 1 ? 0 : level <= 5 ? 1 : level == 6 ? 2 : 3;
+        unsigned flg = flevel << 6;
+        flg += 31 - (cmf * 256 + flg) % 31;
+        std::size_t at = 0;
+        out[at++] = static_cast<unsigned char>(cmf);
+        out[at++] = static_cast<unsigned char>(flg);
+        uLong sum = adler[0];
+        for (std::size_t k = 0; k < slices; ++k) {
+            std::memcpy(out + at, parts[k].data(), parts[k].size());
+            at += parts[k].size();
+            if (k > 0) sum = adler32_combine(sum, adler[k], z_off_t(length[k]));
+        }
+        for (int b = 3; b >= 0; --b) out[at++] = static_cast<unsigned char>((sum >> (8 * b)) & 0xff);
+        return at;
+    }
+};
+
 void progressCallback(vtkObject*, unsigned long, void* clientData, void* callData) {
     const auto* cb = static_cast<const ProgressCallback*>(clientData);
     if (*cb) (*cb)(100.0 * *static_cast<double*>(callData));
@@ -125,7 +203,10 @@ void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteO
         w->SetHeaderTypeToUInt64();
         if (!mesh.wideIds()) w->SetIdTypeToInt32();
         switch (options.compression) {
-            case VtkCompression::Zlib: w->SetCompressorTypeToZLib(); break;
+            case VtkCompression::Zlib:
+                w->SetCompressor(ParallelZlibCompressor::make());
+                w->SetBlockSize(ParallelZlibCompressor::kBlock);
+                break;
             case VtkCompression::Lz4: w->SetCompressorTypeToLZ4(); break;
             case VtkCompression::None: w->SetCompressorTypeToNone(); break;
         }

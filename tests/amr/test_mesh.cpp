@@ -61,10 +61,13 @@ TEST(NodeValues, EqualDecodeAtEveryNode) {
         const WaveletField f = smoothField(c.dims, c.periodic, c.order, 3e-3);
         const AmrTree t = completeByBisection(f);
         const AmrNodes nodes = amrNodes(t);
-        const std::vector<double> val = nodeValues(nodes, f);
         std::array<int, 3> shape{};
         const std::vector<double> ref = decode(f, -1, &shape);
         ASSERT_EQ(shape, c.dims);
+        for (auto mode : {NodeValueOptions::Finest::Auto, NodeValueOptions::Finest::Dense, NodeValueOptions::Finest::PointWise}) {
+        NodeValueOptions opt;
+        opt.finest = mode;
+        const std::vector<double> val = nodeValues(nodes, f, opt);
         double err = 0;
         for (std::int64_t n = 0; n < nodes.count(); ++n) {
             std::array<int, 3> p = nodes.coord(n);
@@ -75,7 +78,8 @@ TEST(NodeValues, EqualDecodeAtEveryNode) {
             const double r = ref[std::size_t(p[0] + std::int64_t(c.dims[0]) * (p[1] + std::int64_t(c.dims[1]) * p[2]))];
             err = std::max(err, std::abs(val[std::size_t(n)] - r));
         }
-        EXPECT_LE(err, 1e-12 * std::max(1.0, f.normValue)) << f.grid.describe();
+        EXPECT_LE(err, 1e-12 * std::max(1.0, f.normValue)) << f.grid.describe() << " mode " << int(mode);
+        }
     }
 }
 
