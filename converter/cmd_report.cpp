@@ -1,0 +1,89 @@
+// wavamr report INPUT -o DIR [--eps LIST] [--formats LIST] [--renderers LIST] [--budget SECONDS]
+// The report is orchestrated by scripts/report/report.py under Debian's
+// /usr/bin/python3 (matplotlib for the charts); it runs this binary in child
+// processes with time and memory limits, so a failing run is recorded, not fatal.
+#include <unistd.h>
+
+#include <climits>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "commands.h"
+#include "wavamr/error.h"
+
+#ifndef WAVAMR_SCRIPTS_DIR
+#define WAVAMR_SCRIPTS_DIR "scripts"
+#endif
+
+namespace wavamr::cli {
+
+namespace {
+struct ReportArgs {
+    Common common;
+    std::string input, output, eps = "1e-3,1e-2,5e-2", formats = "tetra,voxel,conforming,chombo,vdb,htg", renderers = "wavelet,amr",
+                               periodic = "none", size = "400x400", dims, dtype;
+    double budget = 300, memoryLimit = 0, targetPsnr = 0;
+    int order = 4;
+    bool stability = false;
+};
+
+std::string selfPath() {
+    char buf[PATH_MAX];
+    const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0) throw RuntimeError("cannot find the wavamr binary (/proc/self/exe)");
+    buf[n] = '\0';
+    return buf;
+}
+}  // namespace
+
+void addReportCommand(CLI::App& app) {
+    auto a = std::make_shared<ReportArgs>();
+    CLI::App* cmd = app.add_subcommand("report", "Measure what every eps and format costs and loses: tables, charts, images, index.html");
+    cmd->add_option("input", a->input, "Uniform volume (the ground truth): .npy, .raw (with --dims/--dtype), .vti, .nrrd, FILE.h5:/dataset")->required();
+    cmd->add_option("-o,--output", a->output, "Output folder (created)")->required();
+    cmd->add_option("--eps", a->eps, "Comma-separated thresholds (default 1e-3,1e-2,5e-2)");
+    cmd->add_option("--formats", a->formats, "Comma-separated: tetra, voxel, conforming, delaunay, chombo, vdb, htg");
+    cmd->add_option("--renderers", a->renderers, "Comma-separated: wavelet, amr, vtk-pt, vtk-rc, vtk-zs (VTK's mappers)");
+    cmd->add_option("--budget", a->budget, "Seconds each child run may take (default 300)");
+    cmd->add_option("--memory-limit", a->memoryLimit, "Bytes each child run may use (default: 3/4 of available memory)");
+    cmd->add_option("--order", a->order, "Wavelet order (default 4)");
+    cmd->add_option("--periodic", a->periodic, "Periodic axes (default none)");
+    cmd->add_option("--size", a->size, "Image size WxH (default 400x400)");
+    cmd->add_option("--target-psnr", a->targetPsnr, "Also find the largest eps whose wavelet rendering keeps this PSNR (dB)");
+    cmd->add_flag("--stability", a->stability, "Add the stability sections (boundaries, eps sweep, jumps, integers, tiny grids, VTK limits)");
+    cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
+    cmd->add_option("--dtype", a->dtype, ".raw only: sample type");
+    addCommon(cmd, a->common);
+    cmd->callback([a]() {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        if (!fs::exists(a->input.substr(0, a->input.find(".h5:") == std::string::npos ? std::string::npos : a->input.find(".h5:") + 3), ec))
+            throw InputError(fileMessage(a->input, "cannot open the file"));
+        const fs::path parent = fs::path(a->output).has_parent_path() ? fs::path(a->output).parent_path() : fs::path(".");
+        if (!fs::is_directory(parent, ec)) throw InputError(fileMessage(a->output, "folder '" + parent.string() + "' does not exist"));
+        const char* env = std::getenv("WAVAMR_SCRIPTS_DIR");
+        const std::string script = std::string(env ? env : WAVAMR_SCRIPTS_DIR) + "/report/report.py";
+        if (!fs::exists(script, ec)) throw RuntimeError("the report script " + script + " is missing (set WAVAMR_SCRIPTS_DIR)");
+        std::vector<std::string> args = {"/usr/bin/python3", script, a->input, "-o", a->output, "--wavamr", selfPath(),
+                                         "--eps", a->eps, "--formats", a->formats, "--renderers", a->renderers,
+                                         "--budget", std::to_string(a->budget), "--memory-limit", std::to_string(a->memoryLimit),
+                                         "--order", std::to_string(a->order), "--periodic", a->periodic, "--size", a->size,
+                                         "--target-psnr", std::to_string(a->targetPsnr)};
+        if (a->stability) args.push_back("--stability");
+        if (a->common.progress) args.push_back("--progress");
+        if (!a->dims.empty()) {
+            args.insert(args.end(), {"--dims", a->dims, "--dtype", a->dtype});
+        }
+        std::vector<char*> argv;
+        for (auto& s : args) argv.push_back(s.data());
+        argv.push_back(nullptr);
+        ::execv(argv[0], argv.data());
+        throw RuntimeError("cannot run /usr/bin/python3 for the report");
+    });
+}
+
+}  // namespace wavamr::cli

@@ -1,0 +1,453 @@
+#!/usr/bin/python3
+"""wavamr report: what every choice costs and loses, on the user's own data.
+
+Run by `wavamr report INPUT -o DIR ...` (converter/cmd_report.cpp), which passes
+its own binary with --wavamr. Every measurement runs in a child process with a
+time and memory limit; a run that fails is recorded as failed with its reason
+(the paper's hyphens) and the report goes on.
+
+Outputs in DIR: report.json, report.csv, report.md, charts (PNG and SVG), the
+rendered images with difference images, and index.html showing all of it.
+"""
+import argparse
+import csv
+import html
+import json
+import math
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(prog="wavamr report")
+    p.add_argument("input")
+    p.add_argument("-o", "--output", required=True)
+    p.add_argument("--wavamr", required=True)
+    p.add_argument("--eps", default="1e-3,1e-2,5e-2")
+    p.add_argument("--formats", default="tetra,voxel,conforming,chombo,vdb,htg")
+    p.add_argument("--renderers", default="wavelet,amr")
+    p.add_argument("--budget", type=float, default=300.0, help="seconds per child run")
+    p.add_argument("--memory-limit", type=float, default=0, help="bytes per child run (0: 3/4 of available)")
+    p.add_argument("--order", type=int, default=4)
+    p.add_argument("--periodic", default="none")
+    p.add_argument("--size", default="400x400")
+    p.add_argument("--target-psnr", type=float, default=0.0)
+    p.add_argument("--stability", action="store_true", help="add the stability sections (synthetic inputs)")
+    p.add_argument("--dims", default="")
+    p.add_argument("--dtype", default="")
+    p.add_argument("--progress", action="store_true")
+    return p.parse_args(argv)
+
+
+def available_memory():
+    try:
+        for line in open("/proc/meminfo"):
+            if line.startswith("MemAvailable:"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return 8 << 30
+
+
+class Runner:
+    """Runs commands in child processes with a time and memory limit."""
+
+    def __init__(self, budget, memory, log):
+        self.budget, self.memory, self.log = budget, memory, log
+
+    def run(self, cmd, timeout=None, json_out=True, env=None):
+        """Returns (ok, result_dict_or_None, reason, seconds)."""
+        limit = self.memory
+
+        def limits():
+            if limit > 0:
+                resource.setrlimit(resource.RLIMIT_AS, (int(limit), int(limit)))
+            os.setsid()
+
+        t0 = time.monotonic()
+        self.log.write("$ " + " ".join(cmd) + "\n")
+        try:
+            p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout or self.budget,
+                               preexec_fn=limits, env=env)
+        except subprocess.TimeoutExpired:
+            return False, None, "over the time budget (%.0f s)" % (timeout or self.budget), time.monotonic() - t0
+        dt = time.monotonic() - t0
+        self.log.write(p.stderr[-4000:])
+        if p.returncode != 0:
+            if p.returncode < 0:
+                reason = "crashed (signal %d)" % -p.returncode
+            elif "out of memory" in p.stderr or "bad_alloc" in p.stderr or "MemoryError" in p.stderr:
+                reason = "out of memory (limit %.1f GB)" % (limit / 1e9)
+            else:
+                last = [l for l in p.stderr.strip().splitlines() if l.strip()]
+                reason = (last[-1] if last else "exit %d" % p.returncode)[:200]
+            return False, None, reason, dt
+        if not json_out:
+            return True, {"stdout": p.stdout}, "", dt
+        try:
+            lines = [l for l in p.stdout.strip().splitlines() if l.startswith("{")]
+            return True, json.loads(lines[-1]), "", dt
+        except (ValueError, IndexError):
+            return False, None, "no JSON on stdout", dt
+
+
+FORMAT_FILES = {
+    "tetra": ("tetra.vtu", ["--cells", "tetra"]),
+    "voxel": ("voxel.vtu", ["--cells", "voxel"]),
+    "conforming": ("conforming.vtu", ["--cells", "conforming"]),
+    "delaunay": ("delaunay.vtu", ["--cells", "delaunay"]),
+    "chombo": ("chombo.hdf5", []),
+    "vdb": ("levels.vdb", []),
+    "htg": ("tree.htg", []),
+}
+
+
+def fmt(v, digits=3):
+    if v is None:
+        return "-"
+    if isinstance(v, str):
+        return v
+    if isinstance(v, int):
+        return str(v)
+    if v == 0:
+        return "0"
+    if abs(v) >= 1e4 or abs(v) < 1e-3:
+        return "%.*e" % (digits - 1, v)
+    return "%.*g" % (digits, v)
+
+
+def main(argv):
+    a = parse_args(argv)
+    out = os.path.abspath(a.output)
+    for sub in ("", "files", "img", "charts"):
+        os.makedirs(os.path.join(out, sub), exist_ok=True)
+    log = open(os.path.join(out, "report.log"), "w")
+    memory = a.memory_limit or 0.75 * available_memory()
+    R = Runner(a.budget, memory, log)
+    W = a.wavamr
+    eps_list = [float(e) for e in a.eps.split(",") if e]
+    formats = [f for f in a.formats.split(",") if f]
+    renderers = [r for r in a.renderers.split(",") if r]
+    raw = []
+    if a.dims:
+        raw = ["--dims", a.dims, "--dtype", a.dtype]
+    report = {"input": a.input, "eps": eps_list, "formats": formats, "renderers": renderers,
+              "machine": machine(), "command": "wavamr report " + " ".join(argv[:]), "rows": [], "notes": []}
+
+    def say(msg):
+        if a.progress or sys.stderr.isatty():
+            sys.stderr.write("report: " + msg + "\n")
+
+    # Ground truth: the input volume rendered by the uniform path.
+    info_ok, info, why, _ = R.run([W, "info", a.input, "--json"] + raw)
+    if not info_ok:
+        sys.stderr.write("wavamr report: %s: %s\n" % (a.input, why))
+        return 2
+    report["input_info"] = info
+    size = a.size
+    ref_png = os.path.join(out, "img", "uniform.png")
+    ok, ref, why, _ = R.run([W, "render", a.input, "-o", ref_png, "--method", "uniform", "--size", size, "--json"] + raw)
+    report["reference"] = ref if ok else {"failed": why}
+    if not ok:
+        report["notes"].append("the uniform reference rendering failed: " + why)
+    if info.get("dtype", "").find("int") >= 0:
+        report["notes"].append("integer input (%s): details below the quantisation step are noise; "
+                               "eps * ||u|| below 1 keeps mostly noise (see the warning of encode)" % info["dtype"])
+
+    for eps in eps_list:
+        say("eps %g" % eps)
+        row = {"eps": eps}
+        tag = ("%g" % eps).replace(".", "p")
+        wlt = os.path.join(out, "files", "field_%s.wlt.h5" % tag)
+        ok, e, why, _ = R.run([W, "encode", a.input, "-o", wlt, "--eps", str(eps), "--order", str(a.order),
+                               "--periodic", a.periodic, "--check", "--json"] + raw)
+        if not ok:
+            row["failed"] = "encode: " + why
+            report["rows"].append(row)
+            continue
+        row.update({"sigma": e["sigma"], "F": e["bytes"], "encode_seconds": e["seconds"], "encode_peak_rss": e["peak_rss_bytes"],
+                    "max_error": e.get("max_error"), "rms_error": e.get("rms_error"),
+                    "error_over_eps_norm": e.get("error_over_eps_norm"), "points_kept": e["points_kept"]})
+        row["formats"] = {}
+        for f in formats:
+            name, extra = FORMAT_FILES.get(f, (f, []))
+            path = os.path.join(out, "files", "%s_%s" % (tag, name))
+            ok, c, why, dt = R.run([W, "convert", wlt, "-o", path, "--json"] + extra)
+            if ok:
+                row["formats"][f] = {"bytes": c.get("bytes"), "seconds": c.get("seconds"), "peak_rss": c.get("peak_rss_bytes"),
+                                     "cells": c.get("cells"), "sigma_amr": c.get("sigma_amr"), "extra": c}
+                row.setdefault("sigma_amr", c.get("sigma_amr"))
+            else:
+                row["formats"][f] = {"failed": why}
+        row["render"] = {}
+        for r in renderers:
+            img = os.path.join(out, "img", "%s_%s.png" % (r, tag))
+            src, cmd = wlt, None
+            if r in ("wavelet", "amr"):
+                cmd = [W, "render", wlt, "-o", img, "--method", r, "--size", size, "--json"]
+            elif r in ("vtk-pt", "vtk-rc", "vtk-zs"):
+                mesh = os.path.join(out, "files", "%s_tetra.vtu" % tag)
+                if not os.path.exists(mesh):
+                    row["render"][r] = {"failed": "no tetra mesh"}
+                    continue
+                mapper = {"vtk-pt": "projected", "vtk-rc": "raycast", "vtk-zs": "zsweep"}[r]
+                cmd = ["xvfb-run", "-a", "/usr/bin/python3", os.path.join(HERE, "vtk_render.py"), mesh, img,
+                       "--mapper", mapper, "--size", size, "--reference", a.input]
+            if cmd is None:
+                row["render"][r] = {"failed": "unknown renderer"}
+                continue
+            ok, res, why, dt = R.run(cmd)
+            if not ok:
+                row["render"][r] = {"failed": why}
+                continue
+            entry = {"seconds": res.get("seconds", dt), "extra": res}
+            if os.path.exists(ref_png):
+                diff = os.path.join(out, "img", "%s_%s_diff.png" % (r, tag))
+                okc, cmp, whyc, _ = R.run([W, "compare", ref_png, img, "--diff", diff, "--json"])
+                if okc:
+                    entry.update({"psnr": cmp.get("psnr"), "ssim": cmp.get("ssim"), "rmse": cmp.get("rmse")})
+                else:
+                    entry["compare_failed"] = whyc
+            row["render"][r] = entry
+        # Peer: ZFP in fixed-accuracy mode at the same max error.
+        if e.get("max_error"):
+            row["zfp"] = zfp_peer(R, W, a.input, raw, out, tag, e["max_error"], info)
+        report["rows"].append(row)
+
+    if a.target_psnr > 0:
+        report["target"] = target_psnr(R, W, a, raw, out, ref_png, size)
+    if a.stability:
+        import stability
+        report["stability"] = stability.run(R, W, out)
+
+    write_outputs(report, out)
+    print(json.dumps({"report": os.path.join(out, "index.html"), "rows": len(report["rows"])}))
+    return 0
+
+
+def machine():
+    try:
+        cpu = [l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")]
+    except OSError:
+        cpu = []
+    return {"cpu": cpu[0] if cpu else "?", "cores": os.cpu_count(), "memory_bytes": available_memory()}
+
+
+def zfp_peer(R, W, input_path, raw, out, tag, tolerance, info):
+    """ZFP fixed-accuracy on the input as float32, tolerance = our max error."""
+    if not shutil.which("zfp"):
+        return {"failed": "zfp not installed"}
+    npy = os.path.join(out, "files", "input_f32.raw")
+    if not os.path.exists(npy):
+        ok, d, why, _ = R.run(["/usr/bin/python3", os.path.join(HERE, "to_raw.py"), input_path, npy] + raw, json_out=True)
+        if not ok:
+            return {"failed": "to_raw: " + why}
+    dims = info["dims"]
+    z = os.path.join(out, "files", "zfp_%s.zfp" % tag)
+    back = os.path.join(out, "files", "zfp_%s.raw" % tag)
+    cmd = ["zfp", "-f", "-3", str(dims[0]), str(dims[1]), str(dims[2]), "-a", repr(tolerance), "-i", npy, "-z", z, "-o", back, "-s"]
+    t0 = time.monotonic()
+    ok, res, why, dt = R.run(cmd, json_out=False)
+    if not ok:
+        return {"failed": why}
+    zbytes = os.path.getsize(z)
+    okm, m, whym, _ = R.run(["/usr/bin/python3", os.path.join(HERE, "to_raw.py"), "--maxdiff", npy, back], json_out=True)
+    res = {"bytes": zbytes, "seconds": dt, "ratio": os.path.getsize(npy) / max(zbytes, 1), "tolerance": tolerance}
+    if okm:
+        res["max_error"] = m["max_error"]
+    os.remove(back)
+    return res
+
+
+def target_psnr(R, W, a, raw, out, ref_png, size):
+    """Largest eps whose wavelet rendering keeps PSNR >= target (bisection in log eps)."""
+    lo, hi = 1e-6, 0.5
+    best = None
+    tried = []
+    for it in range(10):
+        eps = math.sqrt(lo * hi) if it else hi
+        wlt = os.path.join(out, "files", "target.wlt.h5")
+        img = os.path.join(out, "img", "target.png")
+        ok, e, why, _ = R.run([W, "encode", a.input, "-o", wlt, "--eps", repr(eps), "--order", str(a.order),
+                               "--periodic", a.periodic, "--json"] + raw)
+        if not ok:
+            return {"failed": why}
+        ok, r, why, _ = R.run([W, "render", wlt, "-o", img, "--method", "wavelet", "--size", size, "--json"])
+        if not ok:
+            return {"failed": why}
+        ok, c, why, _ = R.run([W, "compare", ref_png, img, "--json"])
+        if not ok:
+            return {"failed": why}
+        psnr = c.get("psnr")
+        psnr = float("inf") if psnr is None else psnr
+        tried.append({"eps": eps, "psnr": psnr, "sigma": e["sigma"], "bytes": e["bytes"], "render_seconds": r.get("seconds")})
+        if psnr >= a.target_psnr:
+            best = tried[-1]
+            lo = eps
+            if it == 0:
+                break
+        else:
+            hi = eps
+        if hi / lo < 1.3:
+            break
+    return {"target_psnr": a.target_psnr, "best": best, "tried": tried}
+
+
+def write_outputs(report, out):
+    import charts
+    with open(os.path.join(out, "report.json"), "w") as f:
+        json.dump(report, f, indent=1, default=str)
+    cols = table_columns(report)
+    with open(os.path.join(out, "report.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow([c[0] for c in cols])
+        for row in report["rows"]:
+            w.writerow([c[1](row) for c in cols])
+    charts.make_all(report, out)
+    with open(os.path.join(out, "report.md"), "w") as f:
+        f.write(markdown(report, cols))
+    with open(os.path.join(out, "index.html"), "w") as f:
+        f.write(page(report, cols, out))
+
+
+def table_columns(report):
+    def g(*keys):
+        def get(row):
+            v = row
+            for k in keys:
+                if not isinstance(v, dict):
+                    return "-"
+                if "failed" in v and k not in v:
+                    return "failed: " + v["failed"]
+                v = v.get(k)
+                if v is None:
+                    return "-"
+            return fmt(v)
+        return get
+
+    def mb(*keys):
+        def get(row):
+            v = row
+            for k in keys:
+                if not isinstance(v, dict):
+                    return "-"
+                if "failed" in v:
+                    return "failed: " + v["failed"]
+                v = v.get(k)
+            return "-" if v is None else "%.3g" % (v / 1e6)
+        return get
+
+    def pct(key):
+        return lambda row: "-" if row.get(key) is None else "%.3g" % (100 * row[key])
+
+    cols = [("eps", lambda r: "%g" % r["eps"]), ("sigma %", pct("sigma")), ("sigma_amr %", pct("sigma_amr")),
+            ("F MB", mb("F")), ("max err", g("max_error")), ("rms err", g("rms_error"))]
+    for f in report["formats"]:
+        cols.append(("F_%s MB" % f, mb("formats", f, "bytes")))
+        cols.append(("T_%s s" % f, g("formats", f, "seconds")))
+    for r in report["renderers"]:
+        cols.append(("T_%s s" % r, g("render", r, "seconds")))
+        cols.append(("PSNR_%s dB" % r, g("render", r, "psnr")))
+        cols.append(("SSIM_%s" % r, g("render", r, "ssim")))
+    cols.append(("F_zfp MB", mb("zfp", "bytes")))
+    cols.append(("zfp max err", g("zfp", "max_error")))
+    return cols
+
+
+def markdown(report, cols):
+    lines = ["# wavamr report", "", "Input: `%s`; command: `%s`; machine: %s, %s cores." %
+             (report["input"], report["command"], report["machine"]["cpu"], report["machine"]["cores"]), ""]
+    for n in report["notes"]:
+        lines.append("- " + n)
+    lines += ["", "| " + " | ".join(c[0] for c in cols) + " |", "|" + "---|" * len(cols)]
+    for row in report["rows"]:
+        if "failed" in row:
+            lines.append("| %g | failed: %s |" % (row["eps"], row["failed"]))
+            continue
+        lines.append("| " + " | ".join(str(c[1](row)) for c in cols) + " |")
+    if report.get("target"):
+        t = report["target"]
+        lines += ["", "## Target PSNR", "", "```", json.dumps(t, indent=1, default=str), "```"]
+    if report.get("stability"):
+        lines += ["", "## Stability", ""]
+        for sec in report["stability"]:
+            lines += ["### " + sec["title"], "", sec["text"], ""]
+            if sec.get("table"):
+                hdr = sec["table"][0]
+                lines.append("| " + " | ".join(map(str, hdr)) + " |")
+                lines.append("|" + "---|" * len(hdr))
+                for r in sec["table"][1:]:
+                    lines.append("| " + " | ".join(map(str, r)) + " |")
+                lines.append("")
+    return "\n".join(lines) + "\n"
+
+
+def page(report, cols, out):
+    def img(path, caption):
+        rel = os.path.relpath(path, out)
+        return '<figure><img src="%s" alt="%s"><figcaption>%s</figcaption></figure>' % (html.escape(rel), html.escape(caption), html.escape(caption))
+
+    parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'><title>wavamr report</title>",
+             "<style>body{font-family:sans-serif;margin:2em;max-width:1400px}table{border-collapse:collapse;font-size:12px}"
+             "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}figure{display:inline-block;margin:6px;vertical-align:top}"
+             "img{max-width:330px;border:1px solid #ddd}figcaption{font-size:12px;text-align:center}"
+             ".failed{color:#b00}</style></head><body>",
+             "<h1>wavamr report</h1>",
+             "<p>Input <code>%s</code> on %s (%s cores).</p>" % (html.escape(report["input"]), html.escape(str(report["machine"]["cpu"])), report["machine"]["cores"])]
+    for n in report["notes"]:
+        parts.append("<p>%s</p>" % html.escape(n))
+    parts.append("<h2>Table</h2><table><tr>" + "".join("<th>%s</th>" % html.escape(c[0]) for c in cols) + "</tr>")
+    for row in report["rows"]:
+        if "failed" in row:
+            parts.append("<tr><td>%g</td><td class='failed' colspan='%d'>failed: %s</td></tr>" % (row["eps"], len(cols) - 1, html.escape(row["failed"])))
+            continue
+        cells = []
+        for c in cols:
+            v = str(c[1](row))
+            cls = " class='failed'" if v.startswith("failed") else ""
+            cells.append("<td%s>%s</td>" % (cls, html.escape(v)))
+        parts.append("<tr>" + "".join(cells) + "</tr>")
+    parts.append("</table><h2>Charts</h2>")
+    for name, caption in [("pareto", "render time against image error (Pareto front)"), ("sizes", "file size against eps per format"),
+                          ("sigma", "sigma and sigma_amr against eps"), ("render_time", "render time against sigma (paper's Figure 5)"),
+                          ("convert_time", "conversion time and memory per format")]:
+        p = os.path.join(out, "charts", name + ".png")
+        if os.path.exists(p):
+            parts.append(img(p, caption))
+    parts.append("<h2>Images</h2>")
+    ref = os.path.join(out, "img", "uniform.png")
+    if os.path.exists(ref):
+        parts.append("<div>" + img(ref, "ground truth (uniform)") + "</div>")
+    for row in report["rows"]:
+        tag = ("%g" % row["eps"]).replace(".", "p")
+        figs = []
+        for r in report["renderers"]:
+            p = os.path.join(out, "img", "%s_%s.png" % (r, tag))
+            d = os.path.join(out, "img", "%s_%s_diff.png" % (r, tag))
+            e = row.get("render", {}).get(r, {})
+            if os.path.exists(p):
+                figs.append(img(p, "%s, eps %g, PSNR %s dB" % (r, row["eps"], fmt(e.get("psnr")))))
+            if os.path.exists(d):
+                figs.append(img(d, "difference, %s, eps %g" % (r, row["eps"])))
+        if figs:
+            parts.append("<div>" + "".join(figs) + "</div>")
+    if report.get("stability"):
+        parts.append("<h2>Stability</h2>")
+        for sec in report["stability"]:
+            parts.append("<h3>%s</h3><p>%s</p>" % (html.escape(sec["title"]), html.escape(sec["text"])))
+            if sec.get("table"):
+                parts.append("<table>" + "".join("<tr>" + "".join("<td>%s</td>" % html.escape(str(x)) for x in r) + "</tr>" for r in sec["table"]) + "</table>")
+            if sec.get("image") and os.path.exists(os.path.join(out, sec["image"])):
+                parts.append(img(os.path.join(out, sec["image"]), sec["title"]))
+    parts.append("<p>Files: <a href='report.json'>report.json</a>, <a href='report.csv'>report.csv</a>, <a href='report.md'>report.md</a>.</p></body></html>")
+    return "\n".join(parts)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
