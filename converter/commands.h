@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #define WAVAMR_COMMANDS(X) \
+    X(Sample)              \
     X(Encode)              \
     X(Decode)              \
     X(Info)

@@ -7,10 +7,14 @@
 namespace wavamr::detail {
 
 Volume readNpy(const std::string& path);
+/// Headerless samples, x fastest; options.dims, dtype and endian say how to read them.
 Volume readRaw(const std::string& path, const ReadOptions& options);
-Volume readVti(const std::string& path);
+/// VTK XML image data: point data, options.array or the first scalar array.
+Volume readVti(const std::string& path, const ReadOptions& options);
+/// NRRD, attached (.nrrd) or detached (.nhdr) header, through vtkNrrdReader.
 Volume readNrrd(const std::string& path);
-/// @param spec "FILE.h5:/dataset"
+/// One numeric dataset of rank 1 to 3, C order (nz, ny, nx) (see volume_hdf5.cpp
+/// for the origin/spacing attributes it honours).
 Volume readHdf5Dataset(const std::string& file, const std::string& dataset);
 
 /// Converts raw samples of a named dtype ("uint8", "int16", "float32", ...,

@@ -164,7 +164,7 @@ Volume readVolume(const std::string& path, const ReadOptions& opt) {
     Volume v;
     if (e == ".npy") v = detail::readNpy(path);
     else if (e == ".raw") v = detail::readRaw(path, opt);
-    else if (e == ".vti") v = detail::readVti(path);
+    else if (e == ".vti") v = detail::readVti(path, opt);
     else if (e == ".nrrd" || e == ".nhdr") v = detail::readNrrd(path);
     else throw InputError(fileMessage(path, "unknown volume format '" + e + "' (expected .npy, .raw, .vti, .nrrd, .nhdr or FILE.h5:/dataset)"));
     return v;

@@ -14,7 +14,9 @@ namespace wavamr {
 struct ReadOptions {
     std::array<int, 3> dims{0, 0, 0};  ///< required for .raw
     std::string dtype;                 ///< required for .raw: uint8 int8 uint16 int16 uint32 int32 float32 float64
-    std::string endian = "little";     ///< .raw byte order: little or big
+    std::string endian = "little";     ///< .raw byte order: little or big. Default little.
+    std::string array;                 ///< .vti: point-data array to read; empty (default): the active
+                                       ///< scalars, else the first one-component point-data array
 };
 
 /// Reads a uniform volume, choosing the reader by extension: .npy, .raw, .vti,
@@ -26,6 +28,12 @@ Volume readVolume(const std::string& path, const ReadOptions& options = {});
 
 /// True if @p path names a uniform volume by its extension (see readVolume).
 bool isVolumePath(const std::string& path);
+
+/// Writes a headerless .raw file (x fastest, little-endian), atomically.
+/// @param dtype uint8 int8 uint16 int16 uint32 int32 float32 float64; integer
+///        types round to nearest and clamp to their range.
+/// @throws InputError for an unknown dtype, RuntimeError if the write fails.
+void writeRaw(const std::string& path, const std::vector<double>& values, const std::string& dtype);
 
 /// Writes a .npy (little-endian float32 or float64, shape (nz, ny, nx) without
 /// the unit axes of 1-D/2-D volumes), atomically.

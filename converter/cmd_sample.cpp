@@ -1,0 +1,160 @@
+// wavamr sample NAME -o FILE [--n N | --dims X,Y,Z] [sample options] [--eps E --order N]
+// FILE: .npy, .raw (x fastest, little-endian) or .wlt.h5 (encoded right away).
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "cli.h"
+#include "commands.h"
+#include "field_figures.h"
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+#include "wavamr/io/volume.h"
+#include "wavamr/io/wavelet_file.h"
+#include "wavamr/samples/samples.h"
+#include "wavamr/wavelet/threshold.h"
+
+namespace wavamr::cli {
+
+namespace {
+
+struct SampleArgs {
+    Common common;
+    std::string name, output, dims, dtype = "float32", qn = "4,2,0", norm = "max";
+    int n = 64, order = 4;
+    double eps = 1e-2, box = 0.0, width = 0.15, edgeWidth = 1.0, plumes = 12.0;
+    bool real = false, bounded = false;
+    std::uint64_t seed = 1;
+};
+
+bool endsWith(const std::string& s, const std::string& tail) {
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+samples::HydrogenOptions parseQuantumNumbers(const std::string& s) {
+    samples::HydrogenOptions o;
+    int* slots[3] = {&o.n, &o.l, &o.m};
+    std::size_t pos = 0;
+    for (int i = 0; i < 3; ++i) {
+        const auto comma = s.find(',', pos);
+        if ((i < 2) != (comma != std::string::npos)) throw InputError("--qn: '" + s + "' is not N,L,M (three integers)");
+        const std::string tok = s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        char* end = nullptr;
+        const long v = std::strtol(tok.c_str(), &end, 10);
+        if (tok.empty() || *end != '\0' || v < -1000 || v > 1000) throw InputError("--qn: '" + s + "' is not N,L,M (three integers)");
+        *slots[i] = int(v);
+        pos = comma + 1;
+    }
+    return o;
+}
+
+}  // namespace
+
+void addSampleCommand(CLI::App& app) {
+    auto a = std::make_shared<SampleArgs>();
+    std::string help = "Make a sample field:";
+    std::vector<std::string> choices;
+    for (const auto& s : samples::sampleCatalogue()) {
+        choices.push_back(s.name);
+        help += "\n  " + s.name + ": " + s.description;
+    }
+    CLI::App* cmd = app.add_subcommand("sample", help);
+    cmd->add_option("name", a->name, "Sample name")->required()->check(CLI::IsMember(choices));
+    cmd->add_option("-o,--output", a->output, "Output: .npy, .raw (x fastest, little-endian), or .wlt.h5 (encoded at once)")->required();
+    cmd->add_option("--n", a->n, "Points per axis (default 64)")->check(CLI::Range(1, 16384));
+    cmd->add_option("--dims", a->dims, "Points per axis X,Y,Z instead of --n (z is the vertical of convection)");
+    cmd->add_option("--dtype", a->dtype, "Sample type of the values written: float32 or float64 (default float32; "
+                                         "a .wlt.h5 encodes these rounded values too)")
+        ->check(CLI::IsMember({"float32", "float64"}));
+    cmd->add_option("--qn", a->qn, "hydrogen: quantum numbers N,L,M (default 4,2,0)");
+    cmd->add_flag("--real", a->real, "hydrogen: real orbital (cos/sin of m*phi) rather than |psi_nlm|^2");
+    cmd->add_option("--box", a->box, "hydrogen: cube edge in Bohr radii (default 5*N^2+10)");
+    cmd->add_option("--seed", a->seed, "convection: random seed (default 1)");
+    cmd->add_flag("--bounded", a->bounded, "convection: bounded side walls instead of periodic x and y");
+    cmd->add_option("--edge-width", a->edgeWidth, "convection: tanh width of layers and plume surfaces, in grid spacings (default 1)");
+    cmd->add_option("--plumes", a->plumes, "convection: plumes per unit wall area on each wall (default 12)");
+    cmd->add_option("--width", a->width, "gaussian: standard deviation on the unit cube (default 0.15)");
+    cmd->add_option("--order", a->order, ".wlt.h5: wavelet order 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
+    cmd->add_option("--eps", a->eps, ".wlt.h5: relative threshold (default 1e-2)");
+    cmd->add_option("--norm", a->norm, ".wlt.h5: max or l2 (default max)");
+    addCommon(cmd, a->common);
+    cmd->callback([a]() {
+        ThreadScope threads(a->common.threads);
+        Stopwatch total;
+        const std::string ext = extensionOf(a->output);
+        const bool wavelet = endsWith(a->output, ".wlt.h5");
+        if (!wavelet && ext != ".npy" && ext != ".raw")
+            throw InputError(fileMessage(a->output, "sample writes .npy, .raw or .wlt.h5 files"));
+        checkOutputPath(a->output);
+        if (wavelet && !(a->eps > 0)) throw InputError("--eps must be a positive number");
+        const std::array<int, 3> dims = a->dims.empty() ? std::array<int, 3>{a->n, a->n, a->n} : parseDims(a->dims);
+
+        Stopwatch genTime;
+        Volume v;
+        std::array<bool, 3> periodic{false, false, false};
+        if (a->name == "hydrogen") {
+            samples::HydrogenOptions o = parseQuantumNumbers(a->qn);
+            o.real = a->real;
+            o.box = a->box;
+            v = samples::hydrogen(dims, o);
+        } else if (a->name == "convection") {
+            samples::ConvectionOptions o;
+            o.seed = a->seed;
+            o.periodic = !a->bounded;
+            o.edgeWidth = a->edgeWidth;
+            o.plumeDensity = a->plumes;
+            v = samples::convection(dims, o);
+            for (int ax = 0; ax < 2; ++ax) periodic[ax] = o.periodic && dims[ax] > 1;
+        } else if (a->name == "gaussian") {
+            v = samples::gaussian(dims, a->width);
+        } else if (a->name == "ramp") {
+            v = samples::ramp(dims);
+        } else {
+            v = samples::step(dims);
+        }
+        if (a->dtype == "float32") {
+            for (double& x : v.values) x = double(float(x));
+            v.dtype = "float32";
+        }
+        const double tGenerate = genTime.seconds();
+
+        nlohmann::json j;
+        Stopwatch writeTime;
+        if (wavelet) {
+            EncodeOptions eo;
+            eo.order = a->order;
+            eo.eps = a->eps;
+            eo.norm = parseNorm(a->norm);
+            eo.periodic = periodic;
+            Progress bar(a->common, "encode");
+            eo.progress = bar.callback();
+            const WaveletField f = encode(v, eo);
+            writeWaveletFile(a->output, f);
+            j = fieldFigures(f);
+        } else if (ext == ".npy") {
+            writeNpy(a->output, v.values, v.dims, a->dtype == "float64");
+        } else {
+            writeRaw(a->output, v.values, a->dtype);
+            j["read_with"] = "--dims " + std::to_string(dims[0]) + "," + std::to_string(dims[1]) + "," +
+                             std::to_string(dims[2]) + " --dtype " + a->dtype + " --endian little";
+        }
+        const auto mm = std::minmax_element(v.values.begin(), v.values.end());
+        j["name"] = a->name;
+        j["output"] = a->output;
+        j["dims"] = v.dims;
+        j["origin"] = v.origin;
+        j["spacing"] = v.spacing;
+        j["periodic"] = periodic;
+        j["dtype"] = v.dtype;
+        j["field"] = v.name;
+        j["range"] = {*mm.first, *mm.second};
+        j["bytes"] = fileBytes(a->output);
+        j["seconds_generate"] = tGenerate;
+        j["seconds_write"] = writeTime.seconds();
+        j["seconds"] = total.seconds();
+        j["peak_rss_bytes"] = peakRssBytes();
+        emit(a->common, j);
+    });
+}
+
+}  // namespace wavamr::cli

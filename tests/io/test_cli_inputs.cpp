@@ -1,0 +1,39 @@
+// Bad inputs through the tool: exit status 2, one message naming the file,
+// no output file left behind.
+#include <gtest/gtest.h>
+
+#include "io_test_util.h"
+
+using wavamr::test::runCommand;
+using wavamr::test::ScratchDir;
+
+TEST(CliInputs, BadVolumesExitTwoWithoutOutput) {
+    const std::string bin = wavamr::test::wavamrBinary();
+    if (bin.empty()) GTEST_SKIP() << "WAVAMR_BINARY is not set (run through ctest)";
+    ScratchDir dir("cli");
+    wavamr::test::writeBytes(dir.file("short.raw"), std::vector<unsigned char>(100, 1));
+    wavamr::test::writeText(dir.file("junk.vti"), "<nope/>");
+    wavamr::test::writeText(dir.file("junk.nrrd"), "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 4 4\nencoding: raw\nendian: little\n\nxx");
+    const std::string out = dir.file("out.wlt.h5");
+    const std::string cases[] = {
+        "'" + dir.file("short.raw") + "' --dims 10,10,10 --dtype uint8",
+        "'" + dir.file("short.raw") + "' --dims 10,10 --dtype float32",
+        "'" + dir.file("junk.vti") + "'",
+        "'" + dir.file("junk.nrrd") + "'",
+        "'" + dir.file("missing.h5") + ":/u'",
+    };
+    for (const std::string& c : cases) {
+        std::string log;
+        const int rc = runCommand("'" + bin + "' encode " + c + " -o '" + out + "'", &log);
+        EXPECT_EQ(rc, 2) << c << "\n" << log;
+        const std::string file = c.substr(1, c.find('\'', 1) - 1);
+        const std::string shown = file.substr(0, file.find(".h5:") == std::string::npos ? std::string::npos : file.find(".h5:") + 3);
+        EXPECT_NE(log.find(shown), std::string::npos) << log;
+        EXPECT_FALSE(std::filesystem::exists(out)) << c;
+        std::filesystem::remove(out);
+    }
+    // And a good one goes through: 100 bytes as 10x10 uint8.
+    std::string log;
+    EXPECT_EQ(runCommand("'" + bin + "' encode '" + dir.file("short.raw") + "' --dims 10,10 --dtype uint8 -o '" + out + "'", &log), 0) << log;
+    EXPECT_TRUE(std::filesystem::exists(out));
+}
