@@ -75,15 +75,28 @@ inline void runPython(const ScratchDir& dir, const std::string& script) {
     ASSERT_EQ(rc, 0) << "python failed:\n" << out;
 }
 
+/// An environment variable, else the value CMake compiled in (see tests/CMakeLists.txt).
+inline std::string testSetting(const char* name, const char* compiledIn) {
+    const char* v = std::getenv(name);
+    return v && *v ? v : compiledIn;
+}
+
 inline std::string wavamrBinary() {
-    const char* b = std::getenv("WAVAMR_BINARY");
-    return b ? b : "";
+#ifdef WAVAMR_TEST_BINARY
+    return testSetting("WAVAMR_BINARY", WAVAMR_TEST_BINARY);
+#else
+    return testSetting("WAVAMR_BINARY", "");
+#endif
 }
 
 /// The shared sample data folder, or "" when it is missing.
 inline std::string sharedVolumes() {
-    const char* d = std::getenv("WAVAMR_SHARED_DATA");
-    if (!d) return "";
+#ifdef WAVAMR_TEST_SHARED_DATA
+    const std::string d = testSetting("WAVAMR_SHARED_DATA", WAVAMR_TEST_SHARED_DATA);
+#else
+    const std::string d = testSetting("WAVAMR_SHARED_DATA", "");
+#endif
+    if (d.empty()) return "";
     const std::filesystem::path p = std::filesystem::path(d) / "volumes";
     return std::filesystem::is_directory(p) ? p.string() : "";
 }
