@@ -22,6 +22,12 @@ struct ReadOptions {
 /// Reads a uniform volume, choosing the reader by extension: .npy, .raw, .vti,
 /// .nrrd/.nhdr, or "FILE.h5:/path/to/dataset" (also .hdf5).
 /// A .npy of shape (nz, ny, nx) gives dims (nx, ny, nz); 2-D (ny, nx) and 1-D too.
+/// .vti: point data, options.array or the active scalars (else the first
+/// one-component array); origin (shifted by the extent's start) and spacing
+/// carried. .nrrd/.nhdr: samples in the file's order, x fastest; spacings or
+/// space directions, space origin. HDF5: a numeric dataset of rank 1-3 in C
+/// order, geometry from its optional attributes `origin` and `spacing` (one
+/// value, or one per axis in x, y, z order). Details: docs/inputs.md.
 /// @throws InputError naming the file and the problem: missing, truncated,
 ///         unknown dtype, dims that do not match the data, NaN/Inf values.
 Volume readVolume(const std::string& path, const ReadOptions& options = {});
