@@ -16,7 +16,7 @@ namespace wavamr::cli {
 namespace {
 struct EncodeArgs {
     Common common;
-    std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little";
+    std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little", array;
     int order = 4, levels = -1;
     double eps = 1e-2;
 };
@@ -37,6 +37,7 @@ void addEncodeCommand(CLI::App& app) {
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw only: uint8 int8 uint16 int16 uint32 int32 float32 float64");
     cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
+    cmd->add_option("--array", a->array, ".vti only: point-data array to read (default: the active scalars)");
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         ThreadScope threads(a->common.threads);
@@ -55,6 +56,7 @@ void addEncodeCommand(CLI::App& app) {
         if (!a->dims.empty()) ro.dims = parseDims(a->dims);
         ro.dtype = a->dtype;
         ro.endian = a->endian;
+        ro.array = a->array;
         Stopwatch readTime;
         const Volume vol = readVolume(a->input, ro);
         const double tRead = readTime.seconds();

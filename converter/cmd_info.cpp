@@ -16,7 +16,7 @@ namespace wavamr::cli {
 namespace {
 struct InfoArgs {
     Common common;
-    std::string input, dims, dtype, endian = "little";
+    std::string input, dims, dtype, endian = "little", array;
 };
 }  // namespace
 
@@ -27,6 +27,7 @@ void addInfoCommand(CLI::App& app) {
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw only: sample type");
     cmd->add_option("--endian", a->endian, ".raw only: little or big");
+    cmd->add_option("--array", a->array, ".vti only: point-data array to read (default: the active scalars)");
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         nlohmann::json j;
@@ -39,6 +40,7 @@ void addInfoCommand(CLI::App& app) {
             if (!a->dims.empty()) ro.dims = parseDims(a->dims);
             ro.dtype = a->dtype;
             ro.endian = a->endian;
+            ro.array = a->array;
             const Volume v = readVolume(a->input, ro);
             j["kind"] = "volume";
             j["dims"] = v.dims;

@@ -37,3 +37,28 @@ TEST(CliInputs, BadVolumesExitTwoWithoutOutput) {
     EXPECT_EQ(runCommand("'" + bin + "' encode '" + dir.file("short.raw") + "' --dims 10,10 --dtype uint8 -o '" + out + "'", &log), 0) << log;
     EXPECT_TRUE(std::filesystem::exists(out));
 }
+
+TEST(CliInputs, ArrayOptionPicksTheVtiArray) {
+    const std::string bin = wavamr::test::wavamrBinary();
+    if (bin.empty()) GTEST_SKIP() << "WAVAMR_BINARY is not set (run through ctest)";
+    ScratchDir dir("cli");
+    const std::string vti = dir.file("two.vti");
+    wavamr::test::runPython(dir, "import vtk\n"
+                                 "img = vtk.vtkImageData(); img.SetDimensions(4, 3, 2)\n"
+                                 "for name, t, v in (('first', vtk.vtkShortArray, 7), ('second', vtk.vtkFloatArray, 2.5)):\n"
+                                 "    a = t(); a.SetName(name); a.SetNumberOfTuples(24); a.Fill(v)\n"
+                                 "    img.GetPointData().AddArray(a)\n"
+                                 "w = vtk.vtkXMLImageDataWriter(); w.SetFileName('" + vti + "'); w.SetInputData(img)\n"
+                                 "assert w.Write() == 1\n");
+    std::string log;
+    ASSERT_EQ(runCommand("'" + bin + "' info '" + vti + "' --json", &log), 0) << log;
+    EXPECT_NE(log.find("\"field\":\"first\""), std::string::npos) << log;
+    EXPECT_NE(log.find("\"dtype\":\"int16\""), std::string::npos) << log;
+    ASSERT_EQ(runCommand("'" + bin + "' info '" + vti + "' --array second --json", &log), 0) << log;
+    EXPECT_NE(log.find("\"field\":\"second\""), std::string::npos) << log;
+    EXPECT_NE(log.find("\"range\":[2.5,2.5]"), std::string::npos) << log;
+    const std::string out = dir.file("x.wlt.h5");
+    EXPECT_EQ(runCommand("'" + bin + "' encode '" + vti + "' --array third -o '" + out + "'", &log), 2) << log;
+    EXPECT_NE(log.find("'third'"), std::string::npos) << log;
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
