@@ -298,3 +298,24 @@ TEST(NrrdReader, HeadsqThroughADetachedHeader) {
     const std::string msg = inputErrorOf([&] { readVolume(shared + "/headsq_quarter.nhdr"); });
     EXPECT_NE(msg.find("quarter.1"), std::string::npos) << msg;
 }
+
+// Hand-written XML: an empty axis, and too few ASCII values for the extent.
+TEST(VtiReader, ZeroSizeAxisAndShortData) {
+    ScratchDir dir("vti");
+    auto vti = [](const std::string& extent, const std::string& values) {
+        return "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+               "<ImageData WholeExtent=\"" + extent + "\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n<Piece Extent=\"" + extent +
+               "\">\n<PointData Scalars=\"u\">\n<DataArray type=\"Float32\" Name=\"u\" format=\"ascii\">" + values +
+               "</DataArray>\n</PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n";
+    };
+    const std::string empty = dir.file("empty.vti"), shortData = dir.file("short.vti"), good = dir.file("good.vti");
+    wavamr::test::writeText(empty, vti("0 3 0 -1 0 2", ""));
+    wavamr::test::writeText(shortData, vti("0 1 0 1 0 1", "1 2 3"));
+    wavamr::test::writeText(good, vti("0 1 0 1 0 1", "1 2 3 4 5 6 7 8"));
+    std::string msg = inputErrorOf([&] { readVolume(empty); });
+    EXPECT_NE(msg.find("zero-size axis y"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(empty), std::string::npos) << msg;
+    msg = inputErrorOf([&] { readVolume(shortData); });
+    EXPECT_NE(msg.find(shortData), std::string::npos) << msg;
+    EXPECT_EQ(readVolume(good).at(1, 1, 1), 8.0);
+}
