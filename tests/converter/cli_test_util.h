@@ -8,16 +8,15 @@
 #include <filesystem>
 #include <string>
 
+#include "test_env.h"
+
 struct RunResult {
     int status = -1;
     std::string out;  ///< stdout
     std::string err;  ///< stderr
 };
 
-inline std::string wavamrBinary() {
-    const char* b = std::getenv("WAVAMR_BINARY");
-    return b ? b : "wavamr";
-}
+inline std::string wavamrBinary() { return wavamr::test::binary(); }
 
 /// Runs `wavamr ARGS` through the shell; stdout and stderr captured apart.
 inline RunResult runWavamr(const std::string& args) {

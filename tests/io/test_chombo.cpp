@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "test_env.h"
 #include "wavamr/error.h"
 #include "wavamr/io/chombo.h"
 
@@ -25,7 +26,7 @@ void fill(ChomboLevel& L, int dim) {
                     L.data.push_back(f((i + 0.5) * L.dx, (j + 0.5) * L.dx, dim == 3 ? (k + 0.5) * L.dx : 0.0));
 }
 
-std::string source() { return std::getenv("WAVAMR_SOURCE_DIR") ? std::getenv("WAVAMR_SOURCE_DIR") : "."; }
+std::string source() { return wavamr::test::sourceDir(); }
 }  // namespace
 
 TEST(Chombo, TwoLevelFileOpensInYtWithTheRightGridsParentsAndValues) {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "test_env.h"
 #include "wavamr/error.h"
 #include "wavamr/io/vdb.h"
 
@@ -38,7 +39,7 @@ TEST(Vdb, GridsReadBackWithPyopenvdbAndVdbPrint) {
     writeVdb(path, grids);
     const std::string ej = (dir / "e.json").string();
     std::ofstream(ej) << expect.dump();
-    const std::string src = std::getenv("WAVAMR_SOURCE_DIR") ? std::getenv("WAVAMR_SOURCE_DIR") : ".";
+    const std::string src = wavamr::test::sourceDir();
     const std::string cmd = "/usr/bin/python3 " + src + "/tests/interop/vdb_check.py " + path + " " + ej;
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
     grids[0].values.pop_back();

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "test_env.h"
 #include "wavamr/error.h"
 #include "wavamr/io/wabbit.h"
 
@@ -21,7 +22,7 @@ struct Wabbit : ::testing::Test {
     }
     void TearDown() override { fs::remove_all(dir); }
     std::string make(int dim, const std::string& version, int ghosts, const std::string& mode) {
-        const std::string src = std::getenv("WAVAMR_SOURCE_DIR") ? std::getenv("WAVAMR_SOURCE_DIR") : ".";
+        const std::string src = wavamr::test::sourceDir();
         const std::string out = (dir / ("w" + std::to_string(dim) + version + std::to_string(ghosts) + mode + "_000000000100.h5")).string();
         const std::string cmd = "/usr/bin/python3 " + src + "/tests/io/make_wabbit.py " + out + " " + std::to_string(dim) + " " + version +
                                 " " + std::to_string(ghosts) + " " + mode;
@@ -127,9 +128,8 @@ TEST_F(Wabbit, BlocksThatDisagreeOnSharedNodesAreReportedWithTheLargestDifferenc
 }
 
 TEST_F(Wabbit, RealSolverFilesReadWithConsistentSharedNodes) {
-    const char* shared = std::getenv("WAVAMR_SHARED_DATA");
-    const fs::path folder = fs::path(shared ? shared : "") / "wabbit";
-    if (!shared || !fs::is_directory(folder)) GTEST_SKIP() << "no ../shared/data/wabbit folder; the synthetic files above cover the same code";
+    const fs::path folder = fs::path(wavamr::test::sharedData()) / "wabbit";
+    if (!fs::is_directory(folder)) GTEST_SKIP() << "no ../shared/data/wabbit folder; the synthetic files above cover the same code";
     int n = 0;
     for (const auto& e : fs::directory_iterator(folder)) {
         if (e.path().extension() != ".h5") continue;
