@@ -18,7 +18,7 @@ namespace wavamr::cli {
 namespace {
 struct EncodeArgs {
     Common common;
-    std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little";
+    std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little", array;
     int order = 4, levels = -1;
     double eps = 1e-2;
     bool check = false;
@@ -41,6 +41,7 @@ void addEncodeCommand(CLI::App& app) {
     cmd->add_option("--dtype", a->dtype, ".raw only: uint8 int8 uint16 int16 uint32 int32 float32 float64");
     cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
     cmd->add_flag("--check", a->check, "Also decode and report the max and RMS error against the input");
+    cmd->add_option("--array", a->array, ".vti only: point-data array to read (default: the active scalars)");
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         ThreadScope threads(a->common.threads);
@@ -59,6 +60,7 @@ void addEncodeCommand(CLI::App& app) {
         if (!a->dims.empty()) ro.dims = parseDims(a->dims);
         ro.dtype = a->dtype;
         ro.endian = a->endian;
+        ro.array = a->array;
         Stopwatch readTime;
         Volume vol;
         nlohmann::json solver;
@@ -66,7 +68,7 @@ void addEncodeCommand(CLI::App& app) {
             // Solver output: blocks on their levels, prolongated onto the finest
             // level present, then encoded like any volume (docs/formats.md).
             const WabbitData w = readWabbit({a->input});
-            if (w.sharedNodeMismatch > 1e-12 * std::max(1.0, std::abs(w.sharedNodeMismatch)))
+            if (w.sharedNodeMismatch > 0)
                 std::cerr << "wavamr: warning: " << a->input << ": blocks disagree on shared nodes by up to "
                           << w.sharedNodeMismatch << " (" << w.sharedNodeMismatchAt << ")\n";
             vol = wabbitToVolume(w, 0);

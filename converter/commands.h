@@ -4,9 +4,11 @@
 #include <CLI/CLI.hpp>
 
 #define WAVAMR_COMMANDS(X) \
+    X(Sample)              \
     X(Encode)              \
     X(Decode)              \
     X(Info)                \
+    X(Report)              \
     X(Convert)
 
 namespace wavamr::cli {
