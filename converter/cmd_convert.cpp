@@ -42,6 +42,7 @@ struct ConvertArgs {
 
 /// State shared by the stages; figures collects the JSON output.
 struct ConvertJob {
+    explicit ConvertJob(const ConvertArgs& a) : args(a) {}
     const ConvertArgs& args;
     WaveletField field;
     AmrTree tree;
@@ -258,7 +259,7 @@ void addConvertCommand(CLI::App& app) {
         format.validate(*a);
         checkOutputPath(a->output);
         if (a->eps < 0 || !std::isfinite(a->eps)) throw InputError("--eps must be a positive number");
-        ConvertJob job{*a, {}, {}, {}, 0, {}, {}, {}, 0};
+        ConvertJob job(*a);
         job.maxMemory = a->maxMemory.empty() ? availableMemoryBytes() : parseBytes(a->maxMemory);
 
         Progress bar(a->common, "convert");
