@@ -40,15 +40,23 @@ Plan plan(const AmrNodes& nodes, const GridHierarchy& g, NodeValueOptions::Fines
         p.last = J - 1;
         return p;
     }
+    const std::int64_t chunk = 1 << 14;
+    const std::int64_t nChunks = (nodes.count() + chunk - 1) / chunk;
+    std::vector<std::int64_t> part(static_cast<std::size_t>(nChunks), 0);
+    parallelFor(0, nChunks, [&](std::int64_t ci) {
+        std::int64_t terms = 0;
+        for (std::int64_t n = ci * chunk; n < std::min(nodes.count(), (ci + 1) * chunk); ++n) {
+            const std::array<int, 3> c = wrapped(nodes, g, n);
+            if (onLevelGrid(g, J - 1, c)) continue;
+            std::int64_t t = 1;
+            for (int a = 0; a < 3; ++a)
+                if (c[a] % g.stride(a, J - 1) != 0) t *= g.order();
+            terms += t;
+        }
+        part[std::size_t(ci)] = terms;
+    });
     std::int64_t terms = 0;
-    for (std::int64_t n = 0; n < nodes.count(); ++n) {
-        const std::array<int, 3> c = wrapped(nodes, g, n);
-        if (onLevelGrid(g, J - 1, c)) continue;
-        std::int64_t t = 1;
-        for (int a = 0; a < 3; ++a)
-            if (c[a] % g.stride(a, J - 1) != 0) t *= g.order();
-        terms += t;
-    }
+    for (std::int64_t t : part) terms += t;
     p.pointWiseTerms = terms;
     if (terms < 2 * g.order() * g.levelCount(J)) p.last = J - 1;
     return p;
@@ -112,52 +120,79 @@ std::vector<double> nodeValues(const AmrNodes& nodes, const WaveletField& field,
     const int sL[3] = {g.stride(0, L), g.stride(1, L), g.stride(2, L)};
     const int order = g.order();
     std::vector<double> out(std::size_t(nodes.count()));
-    parallelFor(0, nodes.count(), [&](std::int64_t n) {
-        const std::array<int, 3> c = wrapped(nodes, g, n);
-        if (onLevelGrid(g, L, c)) {
-            out[std::size_t(n)] = w[std::size_t(c[0] / sL[0] + std::int64_t(nL[0]) * (c[1] / sL[1] + std::int64_t(nL[1]) * (c[2] / sL[2])))];
-            return;
-        }
-        // A level-J point (L == J-1): prediction from the level-(J-1) values
-        // summed in the transform's order (x innermost, then y, then z), plus
-        // its detail if kept.
-        int start[3], len[3];
-        const double* wt[3];
-        static const double one = 1.0;
-        int fam = 0;
-        for (int a = 0; a < 3; ++a) {
-            const int k = c[a] / sL[a];
-            if (c[a] % sL[a] == 0) {
-                start[a] = k;
-                len[a] = 1;
-                wt[a] = &one;
+    // Nodes in key order visit the fine grid in linear order (except those on a
+    // periodic duplicate plane), as do the details of each family: one cursor
+    // per family per chunk finds a node's detail without searching.
+    const std::int64_t chunk = 4096;
+    parallelFor(0, (nodes.count() + chunk - 1) / chunk, [&](std::int64_t ci) {
+        const std::int64_t nb = ci * chunk, ne = std::min(nodes.count(), nb + chunk);
+        std::int64_t cursor[8];
+        bool started[8] = {false, false, false, false, false, false, false, false};
+        for (std::int64_t n = nb; n < ne; ++n) {
+            std::array<int, 3> c = nodes.coord(n);
+            bool seam = false;
+            for (int a = 0; a < 3; ++a)
+                if (g.axis(a).periodic && c[a] == g.axis(a).paddedSize) {
+                    c[a] = 0;
+                    seam = true;
+                }
+            if (onLevelGrid(g, L, c)) {
+                out[std::size_t(n)] = w[std::size_t(c[0] / sL[0] + std::int64_t(nL[0]) * (c[1] / sL[1] + std::int64_t(nL[1]) * (c[2] / sL[2])))];
                 continue;
             }
-            fam |= 1 << a;
-            const Stencil st = predictionStencil(order, nL[a], k, g.axis(a).periodic);
-            start[a] = st.start;
-            len[a] = st.size;
-            wt[a] = st.weights;
-        }
-        auto at = [&](int a, int q) {
-            int i = start[a] + q;
-            if (g.axis(a).periodic) i = ((i % nL[a]) + nL[a]) % nL[a];
-            return i;
-        };
-        double sz = 0.0;
-        for (int qz = 0; qz < len[2]; ++qz) {
-            double sy = 0.0;
-            for (int qy = 0; qy < len[1]; ++qy) {
-                const double* row = w.data() + std::int64_t(nL[0]) * (at(1, qy) + std::int64_t(nL[1]) * at(2, qz));
-                double sx = 0.0;
-                for (int qx = 0; qx < len[0]; ++qx) sx += wt[0][qx] * row[at(0, qx)];
-                sy += wt[1][qy] * sx;
+            // A level-J point (L == J-1): the tensor prediction from the level
+            // J-1 values summed in the transform's order (x innermost, then y,
+            // then z, each from q = 0 up), plus its detail if kept.
+            int idx[3][6], len[3];
+            const double* wt[3];
+            static const double one = 1.0;
+            int fam = 0;
+            for (int a = 0; a < 3; ++a) {
+                const int k = c[a] / sL[a];
+                if (c[a] % sL[a] == 0) {
+                    idx[a][0] = k;
+                    len[a] = 1;
+                    wt[a] = &one;
+                    continue;
+                }
+                fam |= 1 << a;
+                const Stencil st = predictionStencil(order, nL[a], k, g.axis(a).periodic);
+                len[a] = st.size;
+                wt[a] = st.weights;
+                for (int q = 0; q < st.size; ++q) {
+                    int i = st.start + q;
+                    if (g.axis(a).periodic) i = ((i % nL[a]) + nL[a]) % nL[a];
+                    idx[a][q] = i;
+                }
             }
-            sz += wt[2][qz] * sy;
+            double sz = 0.0;
+            for (int qz = 0; qz < len[2]; ++qz) {
+                double sy = 0.0;
+                for (int qy = 0; qy < len[1]; ++qy) {
+                    const double* row = w.data() + std::int64_t(nL[0]) * (idx[1][qy] + std::int64_t(nL[1]) * idx[2][qz]);
+                    double sx = 0.0;
+                    for (int qx = 0; qx < len[0]; ++qx) sx += wt[0][qx] * row[idx[0][qx]];
+                    sy += wt[1][qy] * sx;
+                }
+                sz += wt[2][qz] * sy;
+            }
+            const std::uint64_t lin = std::uint64_t(g.linear(c[0], c[1], c[2]));
+            const std::int64_t gb = field.groupOffset[std::size_t(J * 8 + fam)], ge = field.groupOffset[std::size_t(J * 8 + fam + 1)];
+            double d = 0.0;
+            if (seam) {
+                d = detailAt(field, J, fam, lin);
+            } else {
+                std::int64_t& at = cursor[fam];
+                if (!started[fam]) {
+                    at = std::int64_t(std::lower_bound(field.index.begin() + gb, field.index.begin() + ge, lin) - field.index.begin());
+                    started[fam] = true;
+                }
+                while (at < ge && field.index[std::size_t(at)] < lin) ++at;
+                if (at < ge && field.index[std::size_t(at)] == lin) d = field.value[std::size_t(at)];
+            }
+            out[std::size_t(n)] = sz + d;
         }
-        const double d = detailAt(field, J, fam, std::uint64_t(g.linear(c[0], c[1], c[2])));
-        out[std::size_t(n)] = sz + d;
-    }, 1024);
+    });
     report(100.0);
     return out;
 }
