@@ -124,7 +124,7 @@ void writeVtkFormat(ConvertJob& job);
 const std::vector<OutputFormat>& outputFormats() {
     static const std::vector<OutputFormat> formats = {
         {".vtu", "vtu", [](const ConvertArgs& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat},
-        {".vtk", "vtk", [](const ConvertArgs& a) { findCellKind(a.cells); }, writeVtkFormat},
+        {".vtk", "vtk", [](const ConvertArgs& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat},
     };
     return formats;
 }
