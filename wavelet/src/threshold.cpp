@@ -1,5 +1,6 @@
 #include "wavamr/wavelet/threshold.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -23,21 +24,14 @@ double fieldNorm(const double* values, std::int64_t count, NormKind norm) {
     return double(std::sqrt(s / (long double)count));
 }
 
-std::vector<std::uint8_t> keepMask(const GridHierarchy& g, const std::vector<double>& dense, double threshold) {
-    const std::int64_t total = g.paddedCount();
-    std::unique_ptr<std::atomic<std::uint8_t>[]> mark(new std::atomic<std::uint8_t>[std::size_t(total)]);
-    parallelForRange(0, total, [&](std::int64_t b, std::int64_t e) {
-        for (std::int64_t t = b; t < e; ++t) {
-            int x, y, z;
-            g.unlinear(t, x, y, z);
-            const bool coarse = g.pointLevel(x, y, z) == 0;
-            mark[t].store(coarse || std::abs(dense[std::size_t(t)]) > threshold, std::memory_order_relaxed);
-        }
-    }, 1 << 14);
+namespace {
 
+using MarkArray = std::unique_ptr<std::atomic<std::uint8_t>[]>;
+
+/// Fine to coarse: the stencil points of a marked level-j point lie on level
+/// j-1's grid, so one descending pass closes the set.
+void closeMarks(const GridHierarchy& g, MarkArray& mark) {
     const int order = g.order();
-    // Fine to coarse: the stencil points of a marked level-j point lie on level
-    // j-1's grid, so one descending pass closes the set.
     for (int j = g.maxLevel(); j >= 1; --j) {
         const int n[3] = {g.count(0, j), g.count(1, j), g.count(2, j)};
         const int s[3] = {g.stride(0, j), g.stride(1, j), g.stride(2, j)};
@@ -82,11 +76,45 @@ std::vector<std::uint8_t> keepMask(const GridHierarchy& g, const std::vector<dou
             }
         }, 4);
     }
+}
+
+/// Marks from a per-point predicate, level-0 points always.
+template <class Pred>
+MarkArray initialMarks(const GridHierarchy& g, Pred keep) {
+    const std::int64_t total = g.paddedCount();
+    MarkArray mark(new std::atomic<std::uint8_t>[std::size_t(total)]);
+    parallelForRange(0, total, [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t t = b; t < e; ++t) {
+            int x, y, z;
+            g.unlinear(t, x, y, z);
+            const bool coarse = g.pointLevel(x, y, z) == 0;
+            mark[t].store(coarse || keep(t), std::memory_order_relaxed);
+        }
+    }, 1 << 14);
+    return mark;
+}
+
+std::vector<std::uint8_t> toMask(const GridHierarchy& g, const MarkArray& mark) {
+    const std::int64_t total = g.paddedCount();
     std::vector<std::uint8_t> out(static_cast<std::size_t>(total));
     parallelForRange(0, total, [&](std::int64_t b, std::int64_t e) {
         for (std::int64_t t = b; t < e; ++t) out[std::size_t(t)] = mark[t].load(std::memory_order_relaxed);
     }, 1 << 16);
     return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> keepMask(const GridHierarchy& g, const std::vector<double>& dense, double threshold) {
+    MarkArray mark = initialMarks(g, [&](std::int64_t t) { return std::abs(dense[std::size_t(t)]) > threshold; });
+    closeMarks(g, mark);
+    return toMask(g, mark);
+}
+
+void closeKeepMask(const GridHierarchy& g, std::vector<std::uint8_t>& mask) {
+    MarkArray mark = initialMarks(g, [&](std::int64_t t) { return mask[std::size_t(t)] != 0; });
+    closeMarks(g, mark);
+    mask = toMask(g, mark);
 }
 
 WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeOptions& opt) {
@@ -129,6 +157,28 @@ WaveletField encode(const Volume& v, const EncodeOptions& opt) {
     f.spacing = v.spacing;
     f.name = v.name;
     f.sourceType = v.dtype;
+    return f;
+}
+
+WaveletField encodeWithMask(const Volume& v, std::vector<std::uint8_t> keep, const EncodeOptions& opt) {
+    if (std::int64_t(v.values.size()) != v.count() || v.count() == 0)
+        throw InputError("volume '" + v.name + "' has " + std::to_string(v.values.size()) + " samples for its dims");
+    GridHierarchy g(v.dims, opt.periodic, opt.order, opt.maxLevels);
+    if (std::int64_t(keep.size()) != g.paddedCount()) throw InputError("keep mask does not match the padded grid");
+    const std::vector<double> padded = padVolume(g, v.values.data());
+    const std::vector<double> dense = forwardTransform(g, padded);
+    closeKeepMask(g, keep);
+    WaveletField f = fieldFromDense(g, dense, keep);
+    f.origin = v.origin;
+    f.spacing = v.spacing;
+    f.name = v.name;
+    f.sourceType = v.dtype;
+    f.eps = 0.0;
+    f.norm = opt.norm;
+    f.normValue = fieldNorm(v.values.data(), v.count(), opt.norm);
+    const auto mm = std::minmax_element(v.values.begin(), v.values.end());
+    f.inputMin = *mm.first;
+    f.inputMax = *mm.second;
     return f;
 }
 

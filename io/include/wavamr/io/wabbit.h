@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "wavamr/amr/nodes.h"
+#include "wavamr/amr/tree.h"
+#include "wavamr/wavelet/field.h"
 #include "wavamr/wavelet/volume.h"
 
 namespace wavamr {
@@ -68,5 +71,24 @@ WabbitData readWabbit(const std::vector<std::string>& paths);
 /// trees) is 0. Geometry: origin 0, spacing domain / fineCells.
 /// @param[out] covered if given, 1 where a block covers the fine point.
 Volume wabbitToVolume(const WabbitData& data, int component = 0, std::vector<std::uint8_t>* covered = nullptr);
+
+/// The wavelet field of a WABBIT file (component @p component): the fine-grid
+/// volume of wabbitToVolume, transformed with order 4 (WABBIT's CDF40 is the
+/// same interpolating wavelet), keeping every block node (and the points their
+/// stencils need) whatever its detail. So the field equals the blocks' data at
+/// every block node exactly, and the prolongation in between. eps is 0.
+/// @throws InputError if the block size cannot be laid on wavamr's grid
+///         hierarchy without padding (docs/formats.md).
+WaveletField wabbitField(const WabbitData& data, int component = 0);
+
+/// The AMR tree whose leaves are the blocks' cells, Bs^dim cells of the
+/// block's level each (WABBIT level L is wavamr level J - (Lmax - L)).
+/// Pruned trees leave holes: no leaf where no block is.
+/// @param grid [in] wabbitField(data).grid.
+AmrTree wabbitTree(const WabbitData& data, const GridHierarchy& grid);
+
+/// Node values straight from the blocks' data (finer blocks last), one per
+/// node of @p nodes. Used to check nodeValues() of the field against the file.
+std::vector<double> wabbitNodeValues(const WabbitData& data, const AmrNodes& nodes, int component = 0);
 
 }  // namespace wavamr

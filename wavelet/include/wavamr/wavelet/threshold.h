@@ -30,6 +30,16 @@ double fieldNorm(const double* values, std::int64_t count, NormKind norm);
 /// @param dense coefficients in the in-place layout.
 std::vector<std::uint8_t> keepMask(const GridHierarchy& grid, const std::vector<double>& dense, double threshold);
 
+/// Closes a keep mask under the prediction stencils in place (the closure step
+/// of keepMask), and marks every level-0 point.
+/// @param mask [in,out] one byte per padded fine point; nonzero = kept.
+void closeKeepMask(const GridHierarchy& grid, std::vector<std::uint8_t>& mask);
+
+/// Encodes a volume keeping exactly the points of @p keep (closed under the
+/// stencils first), whatever their details: for inputs whose adaptive grid is
+/// given (solver output) rather than found by thresholding. eps is recorded as 0.
+WaveletField encodeWithMask(const Volume& volume, std::vector<std::uint8_t> keep, const EncodeOptions& options);
+
 /// Encodes a volume. @param values input samples (dims x fastest).
 /// @throws InputError for NaN/Inf values or a non-positive eps.
 WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeOptions& options);
