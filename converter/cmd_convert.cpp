@@ -7,6 +7,7 @@
 // and cell kinds are rows of two tables below: a later format (.hdf5, .vdb,
 // .htg) or cell kind (conforming, delaunay) adds a row and its function.
 #include <cctype>
+#include <filesystem>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -24,7 +25,9 @@
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/vtk_mesh.h"
+#include "wavamr/io/wabbit.h"
 #include "wavamr/io/wavelet_file.h"
+#include "wavamr/io/pvd.h"
 #include "wavamr/wavelet/threshold.h"
 
 namespace wavamr::cli {
@@ -33,6 +36,7 @@ namespace {
 
 struct ConvertArgs {
     Common common;
+    std::vector<std::string> inputs;  ///< one field, or the steps of a time series
     std::string input, output, cells = "tetra", compression = "zlib", maxMemory;
     std::string norm = "max", periodic = "none", dims, dtype, endian = "little";
     double eps = 0.0;
@@ -230,27 +234,42 @@ void writeVtkFormat(ConvertJob& job) {
 
 }  // namespace
 
-void addConvertCommand(CLI::App& app) {
-    auto a = std::make_shared<ConvertArgs>();
-    CLI::App* cmd = app.add_subcommand("convert", "Complete a wavelet field to AMR and write it for ParaView/VisIt (.vtu, .vtk)");
-    cmd->add_option("input", a->input, "Wavelet file (*.wlt.h5), or a volume (.npy, .raw, .vti, .nrrd, FILE.h5:/dataset) to encode first")->required();
-    cmd->add_option("-o,--output", a->output, "Output: .vtu (XML, appended binary) or .vtk (legacy binary)")->required();
-    cmd->add_option("--cells", a->cells, "Cells per AMR leaf: tetra (six VTK_TETRA, the paper's split) or voxel (one VTK_VOXEL) (default tetra)");
-    cmd->add_option("--eps", a->eps, "Threshold: a wavelet file is re-thresholded when this is larger than its own; "
-                                     "a volume is encoded with it (default: the file's own; 1e-2 for a volume)");
-    cmd->add_option("--compression", a->compression, ".vtu block compression: zlib, lz4 or none (default zlib)");
-    cmd->add_option("--compression-level", a->compressionLevel, "1 (fast) .. 9 (small); 0: VTK's default (default 1)")->check(CLI::Range(0, 9));
-    cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) a conversion predicted to need more, e.g. 8G (default: available memory)");
-    cmd->add_flag("--check", a->check, "Validate the AMR tree with isComplete (slow) and report it");
-    cmd->add_option("--order", a->order, "Volume input: wavelet order 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
-    cmd->add_option("--norm", a->norm, "Volume input: scale ||u||, max or l2 (default max)");
-    cmd->add_option("--periodic", a->periodic, "Volume input: periodic axes, e.g. xyz, xz, all, none (default none)");
-    cmd->add_option("--levels", a->levels, "Volume input: cap on the levels of each axis");
-    cmd->add_option("--dims", a->dims, ".raw input only: X,Y,Z");
-    cmd->add_option("--dtype", a->dtype, ".raw input only: sample type");
-    cmd->add_option("--endian", a->endian, ".raw input only: little or big");
-    addCommon(cmd, a->common);
-    cmd->callback([a]() {
+/// One step of a time series.
+struct SeriesStep {
+    std::string input, output, label;
+    double time = 0;
+};
+
+/// Steps in input order; label = the trailing digits of the file stem (the
+/// solver's step number) or the position; time = the file's own time when it
+/// has one (WABBIT), else the step number.
+std::vector<SeriesStep> seriesSteps(const std::vector<std::string>& inputs) {
+    std::vector<SeriesStep> steps;
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+        SeriesStep st;
+        st.input = inputs[i];
+        std::string stem = std::filesystem::path(inputs[i]).filename().string();
+        stem = stem.substr(0, stem.find('.'));
+        std::size_t k = stem.size();
+        while (k > 0 && std::isdigit(static_cast<unsigned char>(stem[k - 1]))) --k;
+        st.label = k < stem.size() ? stem.substr(k) : std::to_string(i);
+        st.time = k < stem.size() ? std::stod(st.label) : double(i);
+        if (isWabbitFile(inputs[i])) st.time = wabbitTime(inputs[i]);
+        for (const SeriesStep& o : steps)
+            if (o.label == st.label) st.label = std::to_string(i);  // repeated numbers: fall back to the position
+        steps.push_back(st);
+    }
+    return steps;
+}
+
+void writePvd(const std::string& path, const std::vector<SeriesStep>& steps) {
+    std::vector<std::pair<double, std::string>> entries;
+    for (const SeriesStep& s : steps) entries.emplace_back(s.time, s.output);
+    writePvdCollection(path, entries);
+}
+
+/// Converts one input into one output (a->input, a->output) and returns the figures.
+nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         ThreadScope threads(a->common.threads);
         Stopwatch total;
         // Everything that can be refused is refused before any work.
@@ -288,6 +307,27 @@ void addConvertCommand(CLI::App& app) {
             job.begin();
             job.field = encode(vol, eo);
             job.end("encode");
+        } else if (isWabbitFile(a->input)) {
+            // Solver output: the blocks' cells are the AMR leaves, the field is
+            // exact at every block node (io/wabbit.h). A larger --eps re-adapts.
+            const WabbitData w = readWabbit({a->input});
+            if (w.sharedNodeMismatch > 0)
+                std::cerr << "wavamr: warning: " << a->input << ": blocks disagree on shared nodes by up to " << w.sharedNodeMismatch
+                          << " (" << w.sharedNodeMismatchAt << ")\n";
+            job.end("read");
+            job.begin();
+            job.field = wabbitField(w);
+            job.end("encode");
+            job.figures["solver"] = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs},
+                                     {"levels", {w.minLevel, w.maxLevel}}, {"time", w.time}, {"pruned", w.pruned},
+                                     {"shared_node_mismatch", w.sharedNodeMismatch}};
+            if (a->eps > 0) {
+                job.begin();
+                job.field = rethreshold(job.field, a->eps);
+                job.end("rethreshold");
+            } else {
+                job.tree = wabbitTree(w, job.field.grid);
+            }
         } else {
             job.field = readWaveletFile(a->input);
             job.end("read");
@@ -301,12 +341,14 @@ void addConvertCommand(CLI::App& app) {
             }
         }
 
-        job.begin();
-        CompleteOptions co;
-        co.progress = [&](double p) { job.progress(15, 25, p); return false; };
-        job.tree = completeByBisection(job.field, co);
-        job.end("complete");
-        if (a->check) {
+        if (job.tree.corner.empty()) {
+            job.begin();
+            CompleteOptions co;
+            co.progress = [&](double p) { job.progress(15, 25, p); return false; };
+            job.tree = completeByBisection(job.field, co);
+            job.end("complete");
+        }
+        if (a->check && !job.figures.contains("solver")) {
             Stopwatch tk;
             std::string why;
             const bool ok = isComplete(job.tree, job.field, &why);
@@ -329,7 +371,7 @@ void addConvertCommand(CLI::App& app) {
         fig.update(job.figures);
         job.figures = fig;
         job.figures["input"] = a->input;
-        job.figures["input_kind"] = volumeInput ? "volume" : "wavelet";
+        job.figures["input_kind"] = volumeInput ? "volume" : fig.contains("solver") ? "wabbit" : "wavelet";
         job.figures["output"] = a->output;
         job.figures["format"] = format.name;
         job.figures["cells_kind"] = a->cells;
@@ -346,7 +388,62 @@ void addConvertCommand(CLI::App& app) {
         job.figures["bytes"] = fileBytes(a->output);
         job.figures["seconds"] = total.seconds();
         job.figures["peak_rss_bytes"] = std::max(job.maxPeak, peakRssBytes());
-        emit(a->common, job.figures);
+        return job.figures;
+}
+
+void addConvertCommand(CLI::App& app) {
+    auto a = std::make_shared<ConvertArgs>();
+    CLI::App* cmd = app.add_subcommand("convert", "Complete a wavelet field to AMR and write it for ParaView/VisIt (.vtu, .vtk)");
+    cmd->add_option("input", a->inputs, "Wavelet file (*.wlt.h5), WABBIT file, or a volume (.npy, .raw, .vti, .nrrd, FILE.h5:/dataset) "
+                                        "to encode first; several files: the steps of a time series (one output each plus a .pvd)")->required();
+    cmd->add_option("-o,--output", a->output, "Output: .vtu (XML, appended binary) or .vtk (legacy binary)")->required();
+    cmd->add_option("--cells", a->cells, "Cells per AMR leaf: tetra (six VTK_TETRA, the paper's split) or voxel (one VTK_VOXEL) (default tetra)");
+    cmd->add_option("--eps", a->eps, "Threshold: a wavelet file is re-thresholded when this is larger than its own; "
+                                     "a volume is encoded with it (default: the file's own; 1e-2 for a volume)");
+    cmd->add_option("--compression", a->compression, ".vtu block compression: zlib, lz4 or none (default zlib)");
+    cmd->add_option("--compression-level", a->compressionLevel, "1 (fast) .. 9 (small); 0: VTK's default (default 1)")->check(CLI::Range(0, 9));
+    cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) a conversion predicted to need more, e.g. 8G (default: available memory)");
+    cmd->add_flag("--check", a->check, "Validate the AMR tree with isComplete (slow) and report it");
+    cmd->add_option("--order", a->order, "Volume input: wavelet order 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
+    cmd->add_option("--norm", a->norm, "Volume input: scale ||u||, max or l2 (default max)");
+    cmd->add_option("--periodic", a->periodic, "Volume input: periodic axes, e.g. xyz, xz, all, none (default none)");
+    cmd->add_option("--levels", a->levels, "Volume input: cap on the levels of each axis");
+    cmd->add_option("--dims", a->dims, ".raw input only: X,Y,Z");
+    cmd->add_option("--dtype", a->dtype, ".raw input only: sample type");
+    cmd->add_option("--endian", a->endian, ".raw input only: little or big");
+    addCommon(cmd, a->common);
+    cmd->callback([a]() {
+        if (a->inputs.size() == 1) {
+            a->input = a->inputs.front();
+            emit(a->common, convertOne(a));
+            return;
+        }
+        // A time series: one output per step, named <stem>_<step><ext>, and a
+        // ParaView collection <stem>.pvd carrying each step's time.
+        findFormat(a->output);
+        checkOutputPath(a->output);
+        const std::string ext = extensionOf(a->output);
+        const std::string stem = a->output.substr(0, a->output.size() - ext.size());
+        std::vector<SeriesStep> steps = seriesSteps(a->inputs);
+        nlohmann::json all = nlohmann::json::array();
+        const std::string finalOutput = a->output;
+        for (SeriesStep& st : steps) {
+            a->input = st.input;
+            a->output = stem + "_" + st.label + ext;
+            nlohmann::json f = convertOne(a);
+            st.output = a->output;
+            all.push_back({{"input", st.input}, {"output", st.output}, {"time", st.time}, {"bytes", f["bytes"]},
+                           {"sigma", f["sigma"]}, {"sigma_amr", f["sigma_amr"]}, {"cells", f.value("cells", nlohmann::json())},
+                           {"seconds", f["seconds"]}});
+        }
+        a->output = finalOutput;
+        nlohmann::json out = {{"steps", all}};
+        if (ext == ".vtu" || ext == ".vtk") {
+            const std::string pvd = stem + ".pvd";
+            writePvd(pvd, steps);
+            out["collection"] = pvd;
+        }
+        emit(a->common, out);
     });
 }
 

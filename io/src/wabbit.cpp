@@ -183,6 +183,14 @@ std::vector<double> refineAxis(const std::vector<double>& in, std::array<int, 3>
 
 }  // namespace
 
+double wabbitTime(const std::string& path) {
+    h5::Silence quiet;
+    h5::File f = h5::File::openChecked(path);
+    if (!h5::hasLink(f.id(), "blocks")) throw InputError(fileMessage(path, "not a WABBIT file (no 'blocks' dataset)"));
+    h5::Handle ds(H5Dopen2(f.id(), "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
+    return h5::hasAttr(ds.id(), "time") ? h5::readAttr<double>(path, ds.id(), "time") : 0.0;
+}
+
 bool isWabbitFile(const std::string& path) {
     h5::Silence quiet;
     if (H5Fis_hdf5(path.c_str()) <= 0) return false;
@@ -397,10 +405,11 @@ Volume wabbitToVolume(const WabbitData& d, int component, std::vector<std::uint8
             for (int y = 0; y < n[1]; ++y)
                 for (int x = 0; x < n[0]; ++x) {
                     std::array<int, 3> f = {b.lower[0] + x, b.lower[1] + y, b.lower[2] + z};
-                    bool inside = true;
+                    // The periodic upper node is the same point as node 0: a finer
+                    // block's value there (a hanging node across the seam) wins
+                    // over a coarser block's prolongation, as anywhere else.
                     for (int a = 0; a < 3; ++a)
-                        if (f[std::size_t(a)] >= v.dims[std::size_t(a)]) inside = false;  // periodic upper node: the same as 0
-                    if (!inside) continue;
+                        if (f[std::size_t(a)] >= v.dims[std::size_t(a)]) f[std::size_t(a)] -= v.dims[std::size_t(a)];
                     const std::size_t at = std::size_t(f[0] + std::int64_t(v.dims[0]) * (f[1] + std::int64_t(v.dims[1]) * f[2]));
                     v.values[at] = vals[std::size_t(x + n[0] * (y + std::int64_t(n[1]) * z))];
                     if (covered) (*covered)[at] = 1;

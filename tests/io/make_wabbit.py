@@ -1,6 +1,6 @@
 """Writes small files in WABBIT's HDF5 layout (an independent writer, h5py) for the
 reader tests. Values are f(x, y, z) sampled at each node, so every block's data is
-known exactly. Usage: make_wabbit.py OUT.h5 DIM VERSION GHOSTS MODE
+known exactly. Usage: make_wabbit.py OUT.h5 DIM VERSION GHOSTS MODE [TIME]
 VERSION: new (block_treecode_num + level, 20240410) or old (block_treecode, 20231602)
 MODE: full, pruned, overlap, outside, badshape, badorigin, mismatch"""
 import sys
@@ -8,6 +8,7 @@ import h5py
 import numpy as np
 
 out, dim, version, ghosts, mode = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4]), sys.argv[5]
+time_attr = float(sys.argv[6]) if len(sys.argv) > 6 else 0.5
 Bs, max_level = 8, 4
 
 
@@ -76,7 +77,7 @@ with h5py.File(out, "w") as h:
     ds = h.create_dataset("blocks", data=data)
     ds.attrs["block-size"] = np.array([Bs + 2 * g, Bs + 2 * g, Bs + 2 * g if dim == 3 else 1], dtype=np.int32)
     ds.attrs["domain-size"] = np.ones(dim)
-    ds.attrs["time"] = np.array([0.5])
+    ds.attrs["time"] = np.array([time_attr])
     ds.attrs["iteration"] = np.array([7], dtype=np.int32)
     ds.attrs["total_number_blocks"] = np.array([N], dtype=np.int32)
     ds.attrs["periodic_BC"] = np.zeros(3, dtype=np.int32)

@@ -6,6 +6,7 @@
 
 #include "test_env.h"
 #include "wavamr/error.h"
+#include "wavamr/amr/evaluate.h"
 #include "wavamr/io/wabbit.h"
 
 using namespace wavamr;
@@ -149,4 +150,60 @@ TEST_F(Wabbit, RealSolverFilesReadWithConsistentSharedNodes) {
         ++n;
     }
     EXPECT_EQ(n, 5);
+}
+
+// Converted like a wavamr field: the blocks' cells are the leaves and the node
+// values are the blocks' data, exactly (library and real VTK reader).
+TEST_F(Wabbit, ConvertedMeshesCarryTheBlockValuesExactly) {
+    std::vector<std::string> files = {make(3, "new", 0, "full"), make(2, "old", 2, "full"), make(3, "new", 0, "pruned")};
+    const fs::path folder = fs::path(wavamr::test::sharedData()) / "wabbit";
+    if (fs::is_directory(folder))
+        for (const auto& e : fs::directory_iterator(folder))
+            if (e.path().extension() == ".h5") files.push_back(e.path().string());
+    for (const std::string& path : files) {
+        SCOPED_TRACE(path);
+        const WabbitData d = readWabbit({path});
+        const WaveletField f = wabbitField(d);
+        const AmrTree t = wabbitTree(d, f.grid);
+        std::int64_t cells = 0;
+        for (const auto& b : d.blocks) cells += std::int64_t(d.bs[0]) * (d.dim > 1 ? d.bs[1] : 1) * (d.dim > 2 ? d.bs[2] : 1), (void)b;
+        EXPECT_EQ(t.leafCount(), cells);
+        const AmrNodes nodes = amrNodes(t);
+        const std::vector<double> fromField = nodeValues(nodes, f);
+        const std::vector<double> fromBlocks = wabbitNodeValues(d, nodes);
+        double worst = 0;
+        for (std::size_t i = 0; i < fromField.size(); ++i) worst = std::max(worst, std::abs(fromField[i] - fromBlocks[i]));
+        EXPECT_LT(worst, 1e-12);
+        const std::string vtu = (dir / "conv.vtu").string();
+        const std::string cmd = wavamr::test::binary() + " convert " + path + " -o " + vtu + " --cells voxel > /dev/null";
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        const std::string check = "/usr/bin/python3 " + wavamr::test::sourceDir() + "/tests/interop/wabbit_check.py " + path + " " + vtu;
+        EXPECT_EQ(std::system(check.c_str()), 0) << check;
+    }
+}
+
+// A time series: one output per step and a ParaView collection with the
+// solver's times; each listed file opens in VTK.
+TEST_F(Wabbit, TimeSeriesWritesOneFilePerStepAndAPvdCollection) {
+    std::vector<std::string> steps;
+    for (int s : {100, 250}) {
+        const std::string out = (dir / ("phi_" + std::string(s == 100 ? "000000000100" : "000000000250") + ".h5")).string();
+        const std::string cmd = "/usr/bin/python3 " + wavamr::test::sourceDir() + "/tests/io/make_wabbit.py " + out + " 3 new 0 full " +
+                                std::to_string(s / 100.0);
+        ASSERT_EQ(std::system(cmd.c_str()), 0);
+        steps.push_back(out);
+    }
+    const std::string out = (dir / "series.vtu").string();
+    const std::string cmd = wavamr::test::binary() + " convert " + steps[0] + " " + steps[1] + " -o " + out + " --json > " + (dir / "s.json").string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::string py = "/usr/bin/python3 -c \"import xml.etree.ElementTree as E, os, sys\n"
+                           "from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader\n"
+                           "d='" + dir.string() + "'\nr=E.parse(os.path.join(d,'series.pvd')).getroot()\n"
+                           "ds=r.find('Collection').findall('DataSet')\n"
+                           "assert [float(x.get('timestep')) for x in ds]==[1.0,2.5], [x.get('timestep') for x in ds]\n"
+                           "for x in ds:\n  g=vtkXMLUnstructuredGridReader(); g.SetFileName(os.path.join(d,x.get('file'))); g.Update()\n"
+                           "  assert g.GetOutput().GetNumberOfCells()>0\nprint('pvd ok')\"";
+    EXPECT_EQ(std::system(py.c_str()), 0) << py;
+    EXPECT_TRUE(fs::exists(dir / "series_000000000100.vtu"));
+    EXPECT_TRUE(fs::exists(dir / "series_000000000250.vtu"));
 }

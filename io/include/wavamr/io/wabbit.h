@@ -56,6 +56,9 @@ struct WabbitData {
     std::array<int, 3> finePoints() const;
 };
 
+/// The `time` attribute of a WABBIT file (0 if absent). @throws InputError.
+double wabbitTime(const std::string& path);
+
 /// True if @p path is an HDF5 file with WABBIT's `blocks` dataset and its attributes.
 bool isWabbitFile(const std::string& path);
 

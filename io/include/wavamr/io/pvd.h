@@ -1,0 +1,16 @@
+#pragma once
+/// @file pvd.h
+/// ParaView's collection file (.pvd): a time series of VTK files that ParaView
+/// plays as one dataset.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace wavamr {
+
+/// Writes @p path (atomically) listing (time, file) pairs; files are written
+/// relative to the collection's folder when they lie inside it.
+void writePvdCollection(const std::string& path, const std::vector<std::pair<double, std::string>>& steps);
+
+}  // namespace wavamr
