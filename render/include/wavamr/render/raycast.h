@@ -1,0 +1,61 @@
+#pragma once
+/// @file raycast.h
+/// Emission-absorption ray casting (Eq. 3-4 of the seed paper), front to back.
+///
+/// Each ray is clipped to the sampler's box and cut into the sampler's spans
+/// (consecutive spans with the same step are merged); a span of length l with
+/// step h gets n = ceil(l / h) equal steps d = l / n, sampled at their
+/// midpoints. With colour C_i = C(f_i) and extinction a_i = a(f_i) at sample i,
+///     alpha_i = 1 - exp(-a_i d_i),
+///     I = sum_i C_i alpha_i prod_{j<i} (1 - alpha_j),
+/// which is Eq. (4) with a_i d_i replaced by the opacity of a slab of constant
+/// extinction a_i and thickness d_i: equal to it to first order, exact for
+/// piecewise-constant a, and never above 1 however large a_i d_i is.
+/// A ray stops once its transmittance prod (1 - alpha_j) is below a threshold.
+
+#include <cstdint>
+
+#include "wavamr/parallel.h"
+#include "wavamr/render/camera.h"
+#include "wavamr/render/image.h"
+#include "wavamr/render/sampler.h"
+#include "wavamr/render/transfer_function.h"
+
+namespace wavamr {
+
+/// Options of renderImage().
+struct RenderOptions {
+    /// Step length as a fraction of the local step hint (the sampler's span
+    /// step; for the uniform volume the smallest spacing). Default 0.5.
+    double stepFactor = 0.5;
+    /// Adaptive stepping: follow the sampler's per-region steps. false: the
+    /// same step, stepFactor * finestStep(), everywhere. Default true.
+    bool adaptive = true;
+    /// Early ray termination once the transmittance is below this. 0: never. Default 1e-3.
+    double minTransmittance = 1e-3;
+    ProgressCallback progress;  ///< optional progress (called from worker threads, serialised).
+};
+
+/// Figures of one rendering.
+struct RenderStats {
+    std::int64_t rays = 0;        ///< pixels whose ray hits the box
+    std::int64_t samples = 0;     ///< field samples taken
+    std::int64_t termsSummed = 0; ///< wavelet terms summed (wavelet sampler)
+    std::int64_t termsSkipped = 0;///< wavelet terms skipped by the screen-space rule
+    std::int64_t terminated = 0;  ///< rays stopped early by the transmittance threshold
+    std::int64_t spans = 0;       ///< merged spans marched
+};
+
+/// Renders @p sampler seen by @p camera through @p tf. Parallel over 16x16
+/// tiles; every pixel is computed by the same code whatever the thread count,
+/// so the image is identical for any number of threads.
+/// @param[out] stats optional figures.
+RadianceImage renderImage(const FieldSampler& sampler, const Camera& camera, const TransferFunction& tf,
+                          const RenderOptions& options = {}, RenderStats* stats = nullptr);
+
+/// The colour of one ray (its 4 radiance values, see RadianceImage).
+/// @param[in,out] counters incremented by the work done.
+void castRay(const FieldSampler& sampler, const RayContext& ray, const TransferFunction& tf, const RenderOptions& options,
+             double out[4], SampleCounters& counters, RenderStats& stats);
+
+}  // namespace wavamr

@@ -1,0 +1,56 @@
+#pragma once
+/// @file sampler.h
+/// The field-sampler interface of the ray caster. A sampler answers two
+/// questions along a ray: which step length suits the region the ray is in
+/// (and where that region ends), and what the field's values are at a run of
+/// equally spaced points. The uniform volume (volume_sampler.h) and the direct
+/// wavelet summation (wavelet_sampler.h) implement it; an AMR-tree sampler
+/// plugs in the same way (its regions: the leaf cells, leaf to leaf).
+
+#include <cstdint>
+
+#include "wavamr/render/geometry.h"
+
+namespace wavamr {
+
+/// A primary ray and the world size of a pixel along it (for screen-space
+/// level-of-detail): footprint(t) = footprintBase + footprintSlope * t.
+struct RayContext {
+    Ray ray;                     ///< unit direction
+    double footprintBase = 0;    ///< pixel size at t = 0 (orthographic: everywhere)
+    double footprintSlope = 0;   ///< growth per unit distance (perspective)
+    double footprint(double t) const { return footprintBase + footprintSlope * t; }
+};
+
+/// A region along a ray with one step length: from the queried t to @c end.
+struct Span {
+    double end = 0;   ///< ray parameter where the region ends (may be past the ray's exit)
+    double step = 0;  ///< world step length suited to the region's resolution (> 0)
+};
+
+/// Work counters, summed over all samples (deterministic integers).
+struct SampleCounters {
+    std::int64_t samples = 0;         ///< field evaluations
+    std::int64_t termsSummed = 0;     ///< wavelet terms added (wavelet sampler)
+    std::int64_t termsSkipped = 0;    ///< wavelet terms left out by the screen-space rule
+};
+
+/// A field the ray caster can sample. Implementations are immutable after
+/// construction and safe to call from many threads at once.
+class FieldSampler {
+public:
+    virtual ~FieldSampler() = default;
+    /// World box the field occupies; rays are clipped to it.
+    virtual Box bounds() const = 0;
+    /// Step length of the finest resolution anywhere (used for fixed stepping).
+    virtual double finestStep() const = 0;
+    /// The region that the ray enters at parameter @p t (just past t) and its
+    /// step length. @pre the point ray.at(t) is in or on bounds().
+    virtual Span span(const RayContext& ray, double t) const = 0;
+    /// Values at the @p n points ray.at(t0 + i * dt), i = 0..n-1, into @p values.
+    /// @param[in,out] counters incremented by the work done.
+    virtual void sample(const RayContext& ray, double t0, double dt, int n, double* values,
+                        SampleCounters& counters) const = 0;
+};
+
+}  // namespace wavamr

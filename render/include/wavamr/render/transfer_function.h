@@ -1,0 +1,66 @@
+#pragma once
+/// @file transfer_function.h
+/// Transfer functions: data value -> colour C and extinction a (Eq. 3 of the
+/// seed paper), both piecewise linear in the data value and clamped to their
+/// end points outside the control points (as VTK's transfer functions with
+/// clamping on).
+///
+/// JSON file format:
+///   {"range": [lo, hi], "colors": [[x, r, g, b], ...], "opacity": [[x, a], ...]}
+/// x in data units (non-decreasing, inside range), r, g, b in [0, 1], a >= 0 the
+/// extinction per unit world length. "range" is optional (default: the span of
+/// the control points); it documents the intended data range and bounds x.
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace wavamr {
+
+/// A colour with linear components in [0, 1].
+struct Rgb {
+    double r = 0, g = 0, b = 0;
+};
+
+/// "R,G,B" with components in [0, 1] (or 0..255 integers when one exceeds 1). @throws InputError.
+Rgb parseRgb(const std::string& s);
+
+struct TransferFunction {
+    double lo = 0.0, hi = 1.0;                   ///< data range
+    std::vector<std::array<double, 4>> colors;   ///< (x, r, g, b), x non-decreasing
+    std::vector<std::array<double, 2>> opacity;  ///< (x, extinction per unit length), x non-decreasing
+
+    /// Colour at data value @p v.
+    Rgb color(double v) const;
+    /// Extinction per unit length at data value @p v.
+    double extinction(double v) const;
+    /// Largest extinction of any control point.
+    double maxExtinction() const;
+};
+
+/// Checks the invariants (at least one point each, finite, sorted, in range,
+/// rgb in [0,1], a >= 0). @throws InputError naming @p source.
+void validate(const TransferFunction& tf, const std::string& source = "");
+
+/// Parses the JSON text of a transfer function. @throws InputError naming @p source.
+TransferFunction parseTransferFunction(const std::string& json, const std::string& source = "");
+/// Reads a transfer-function JSON file. @throws InputError naming the file.
+TransferFunction readTransferFunction(const std::string& path);
+/// JSON text of @p tf (the file format above).
+std::string transferFunctionJson(const TransferFunction& tf);
+
+/// Colour maps of the presets.
+std::vector<std::string> colorMapNames();
+/// Opacity ramps of the presets.
+std::vector<std::string> opacityRampNames();
+
+/// A preset "MAP" or "MAP:RAMP" (ramp default "linear") over [lo, hi]: the
+/// colour map stretched over the range, and the ramp (0..1) scaled by
+/// @p maxExtinction (per unit world length).
+/// Maps: grayscale, viridis, coolwarm, hot, rainbow. Ramps: linear (0 at lo,
+/// 1 at hi), quadratic, constant (1 everywhere), tent (0 at the ends, 1 in the
+/// middle), step (0 below the middle, 1 above, linear over the middle tenth).
+/// @pre lo < hi, maxExtinction >= 0. @throws InputError for an unknown name.
+TransferFunction presetTransferFunction(const std::string& name, double lo, double hi, double maxExtinction);
+
+}  // namespace wavamr

@@ -1,0 +1,150 @@
+#pragma once
+/// @file wavelet_sampler.h
+/// Direct wavelet summation during ray casting: the data structure of section
+/// 5.3 of the seed paper (Figure 2).
+///
+/// A partial inverse transform gives the values of the coarse level L (the
+/// level whose grid is closest to coarseSize points per axis). The cells of the
+/// level-L grid are the coarse blocks; each block is a CoarseMeshNode that holds
+/// the 8 level-L scaling coefficients at its corners (redundantly, for cache
+/// coherence) and an array of WaveletNodes: every kept detail of a level above
+/// L whose support (as cut off) overlaps the block, not only those inside it,
+/// sorted by level, family and index. A sample x in block b is
+///     f(x) = sum_k c^L_k phi^L_k(x) + sum_{j>L} sum_{nodes of b} d^j_k psi^j_k(x),
+/// the 1-D factors of phi and psi read from tables of the exact functions
+/// sampled on the fine grid (wavamr::AxisBasis), linear in between.
+/// Without cutoffs this equals the trilinear interpolant of decode(field).
+///
+/// Cutoffs (as EvaluateOptions): a factor phi(xi) along an axis is taken as 0
+/// for |xi| > xi_0, xi in units of that function's level spacing. A scaling
+/// cutoff of at most 1 leaves exactly the block's 8 corner coefficients.
+///
+/// Step lengths: per block, the spacing of the finest level among its wavelet
+/// nodes (coarse spacing where there are none). Screen space: levels whose
+/// wavelet support is narrower than screenSpacePixels pixels at the sample are
+/// skipped, and the step follows the finest level kept.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "wavamr/parallel.h"
+#include "wavamr/render/sampler.h"
+#include "wavamr/wavelet/field.h"
+
+namespace wavamr {
+
+/// Options of WaveletSampler.
+struct WaveletSamplerOptions {
+    /// Coarse mesh size: the level whose grid is closest to this many points
+    /// per axis (chooseCoarseLevel). Default 64.
+    int coarseSize = 64;
+    /// Coarse level to use instead (0..J); negative: from coarseSize. Default -1.
+    int coarseLevel = -1;
+    /// Support cutoff xi_0 of the scaling functions (level spacings); 0: exact. Default 0.
+    double scalingCutoff = 0.0;
+    /// Support cutoff xi_0 of the wavelets; 0: exact. Default 0.
+    double waveletCutoff = 0.0;
+    /// Screen-space rule: skip the wavelets of levels whose support projects
+    /// to fewer than this many pixels; 0: off. Default 0.
+    double screenSpacePixels = 0.0;
+    ProgressCallback progress;  ///< optional, while building
+};
+
+/// A coarse block (paper: CoarseMeshNode).
+struct CoarseMeshNode {
+    /// Level-L values at the corners, corner c = dx + 2 dy + 4 dz.
+    double scaling[8];
+    /// First of the block's wavelet nodes.
+    std::int64_t firstNode;
+    /// Finest level among the block's wavelet nodes (L when there are none).
+    std::int32_t finestLevel;
+};
+
+/// A wavelet overlapping a block (paper: WaveletNode).
+struct WaveletNode {
+    double coefficient;
+    /// Index on its level's grid per axis: fine index / stride. On periodic axes
+    /// the image of the centre nearest the block (may lie outside 0..count-1).
+    std::int32_t k[3];
+    std::uint8_t level;   ///< global level j
+    std::uint8_t family;  ///< 1..7: axes on which the index is odd
+};
+
+/// The level of @p grid whose point counts are closest to @p n per axis (the
+/// smallest sum over the axes of |log(count / n)|; ties to the finer level).
+int chooseCoarseLevel(const GridHierarchy& grid, int n);
+
+class WaveletSampler : public FieldSampler {
+public:
+    /// Builds the coarse mesh and the per-block wavelet arrays.
+    /// @pre the field is 3-D (every axis at least 2 points). The field must
+    /// outlive the sampler. @throws InputError for a 1-D/2-D field or bad options.
+    explicit WaveletSampler(const WaveletField& field, const WaveletSamplerOptions& options = {});
+
+    Box bounds() const override { return bounds_; }
+    double finestStep() const override { return finestStep_; }
+    Span span(const RayContext& ray, double t) const override;
+    void sample(const RayContext& ray, double t0, double dt, int n, double* values,
+                SampleCounters& counters) const override;
+
+    /// Field value at fine-grid coordinates (index units, 0..size-1 per axis),
+    /// with all levels (no screen-space rule). @param[in,out] counters optional.
+    double value(double x, double y, double z, SampleCounters* counters = nullptr) const;
+
+    int coarseLevel() const { return L_; }
+    std::array<int, 3> blockDims() const { return nb_; }
+    std::int64_t blockCount() const { return std::int64_t(blocks_.size()); }
+    std::int64_t nodeCount() const { return std::int64_t(nodes_.size()); }
+    std::int64_t detailCount() const { return details_; }  ///< details above level L
+    const CoarseMeshNode& block(std::int64_t b) const { return blocks_[std::size_t(b)]; }
+    /// Wavelet nodes of block @p b on level j: [first, last).
+    void levelRange(std::int64_t b, int j, std::int64_t& first, std::int64_t& last) const;
+    const std::vector<WaveletNode>& nodes() const { return nodes_; }
+    /// Bytes held by the coarse mesh, the wavelet nodes and the tables.
+    std::int64_t bytes() const;
+
+private:
+    /// Exact 1-D functions of one axis-local level, sampled at fine offsets
+    /// -halfWidth..halfWidth from their centres.
+    struct LevelTable {
+        int stride = 1, count = 1, halfWidth = 1;
+        bool wrapCheck = false;   ///< periodic and wide: node indices need reducing mod count
+        double radius = 1;        ///< support radius in fine cells (exact: reach + 1)
+        std::vector<double> values;  ///< count x (2*halfWidth + 1)
+        std::vector<int> nonzeroLo, nonzeroHi;  ///< per function: first/last offset with a nonzero sample
+        double lookup(int kw, double offset) const;
+    };
+    /// Candidate functions of one axis at a sample: k = kmin .. kmin+n-1.
+    struct Candidates {
+        int kmin = 0, n = 0;
+        int* kw;      ///< index reduced onto 0..count-1
+        double* v;    ///< function values
+    };
+    void candidates(int a, int j, double u, double cutoff, Candidates& c) const;
+    double evaluate(const double u[3], int jmax, double* scratch, int* iscratch, SampleCounters& c) const;
+    int allowedLevel(double footprint) const;
+    std::int64_t blockOf(const double u[3]) const;
+
+    const WaveletField& field_;
+    WaveletSamplerOptions opt_;
+    int L_ = 0, J_ = 0;
+    std::array<int, 3> nb_{1, 1, 1};       ///< blocks per axis
+    std::array<int, 3> blockSize_{1, 1, 1};///< fine cells per block (level-L stride)
+    std::array<int, 3> coarseCount_{1, 1, 1};
+    std::array<bool, 3> periodic_{};
+    std::array<int, 3> fineSize_{1, 1, 1};
+    std::array<std::vector<LevelTable>, 3> tables_;  ///< by axis-local level
+    std::vector<double> coarse_;                     ///< level-L grid values (for wide scaling supports)
+    std::vector<CoarseMeshNode> blocks_;
+    std::vector<std::int64_t> levelStart_;  ///< per block, J-L+1 offsets into nodes_
+    std::vector<WaveletNode> nodes_;
+    std::vector<double> levelStep_;         ///< world step of level j (index j)
+    std::vector<double> levelSupport_;      ///< world support width of level j's wavelets
+    std::int64_t details_ = 0;
+    int maxCandidates_ = 1;
+    Box bounds_;
+    double finestStep_ = 1;
+};
+
+}  // namespace wavamr

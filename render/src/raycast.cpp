@@ -1,0 +1,132 @@
+#include "wavamr/render/raycast.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include "wavamr/error.h"
+
+namespace wavamr {
+
+namespace {
+constexpr int kTile = 16;
+constexpr int kBatch = 32;  ///< samples per sampler call (bounds the work wasted past early termination)
+}  // namespace
+
+void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferFunction& tf, const RenderOptions& opt,
+             double out[4], SampleCounters& counters, RenderStats& stats) {
+    out[0] = out[1] = out[2] = out[3] = 0.0;
+    double t0, t1;
+    intersect(ctx.ray, sampler.bounds(), t0, t1);
+    if (ctx.footprintSlope > 0) t0 = std::max(t0, 0.0);  // perspective: nothing behind the eye
+    if (!(t1 > t0)) return;
+    ++stats.rays;
+    double T = 1.0, r = 0, g = 0, b = 0;
+    double values[kBatch];
+    const double fixedStep = opt.stepFactor * sampler.finestStep();
+    double t = t0;
+    bool stopped = false;
+    while (t < t1 && !stopped) {
+        double end, step;
+        if (opt.adaptive) {
+            Span s = sampler.span(ctx, t);
+            step = s.step;
+            end = std::min(s.end, t1);
+            while (end < t1) {  // merge the following spans of the same step
+                const Span next = sampler.span(ctx, end);
+                if (next.step != step) break;
+                end = std::min(next.end, t1);
+            }
+            step *= opt.stepFactor;
+        } else {
+            step = fixedStep;
+            end = t1;
+        }
+        if (!(end > t)) end = std::min(t1, t + step);  // guard against a span that does not advance
+        ++stats.spans;
+        const double len = end - t;
+        const std::int64_t n = std::max<std::int64_t>(1, std::int64_t(std::ceil(len / step - 1e-9)));
+        const double d = len / double(n);
+        for (std::int64_t i0 = 0; i0 < n && !stopped; i0 += kBatch) {
+            const int m = int(std::min<std::int64_t>(kBatch, n - i0));
+            sampler.sample(ctx, t + (double(i0) + 0.5) * d, d, m, values, counters);
+            for (int i = 0; i < m; ++i) {
+                const double a = tf.extinction(values[i]);
+                if (a <= 0) continue;
+                const double alpha = 1.0 - std::exp(-a * d);
+                const Rgb c = tf.color(values[i]);
+                const double w = T * alpha;
+                r += w * c.r;
+                g += w * c.g;
+                b += w * c.b;
+                T *= 1.0 - alpha;
+                if (T < opt.minTransmittance) {
+                    stopped = true;
+                    ++stats.terminated;
+                    break;
+                }
+            }
+        }
+        t = end;
+    }
+    out[0] = r;
+    out[1] = g;
+    out[2] = b;
+    out[3] = 1.0 - T;
+}
+
+RadianceImage renderImage(const FieldSampler& sampler, const Camera& camera, const TransferFunction& tf,
+                          const RenderOptions& opt, RenderStats* statsOut) {
+    if (camera.width < 1 || camera.height < 1) throw InputError("image size must be at least 1x1");
+    if (!(opt.stepFactor > 0) || !std::isfinite(opt.stepFactor)) throw InputError("step factor must be positive");
+    validate(tf);
+    RadianceImage img;
+    img.width = camera.width;
+    img.height = camera.height;
+    img.rgba.assign(std::size_t(img.width) * std::size_t(img.height) * 4, 0.0);
+    const CameraFrame frame = cameraFrame(camera);
+    double fBase, fSlope;
+    pixelFootprint(camera, fBase, fSlope);
+    const int tilesX = (img.width + kTile - 1) / kTile, tilesY = (img.height + kTile - 1) / kTile;
+    const std::int64_t tiles = std::int64_t(tilesX) * tilesY;
+    std::vector<RenderStats> tileStats(static_cast<std::size_t>(tiles));
+    std::vector<SampleCounters> tileCounters(static_cast<std::size_t>(tiles));
+    std::atomic<std::int64_t> done{0};
+    std::mutex progressMutex;
+    parallelFor(0, tiles, [&](std::int64_t tile) {
+        const int tx = int(tile % tilesX), ty = int(tile / tilesX);
+        RenderStats& st = tileStats[std::size_t(tile)];
+        SampleCounters& sc = tileCounters[std::size_t(tile)];
+        for (int y = ty * kTile; y < std::min(img.height, (ty + 1) * kTile); ++y)
+            for (int x = tx * kTile; x < std::min(img.width, (tx + 1) * kTile); ++x) {
+                RayContext ctx;
+                ctx.ray = primaryRay(camera, frame, x + 0.5, y + 0.5);
+                ctx.footprintBase = fBase;
+                ctx.footprintSlope = fSlope;
+                castRay(sampler, ctx, tf, opt, &img.rgba[(std::size_t(y) * std::size_t(img.width) + std::size_t(x)) * 4],
+                        sc, st);
+            }
+        const std::int64_t k = ++done;
+        if (opt.progress) {
+            std::unique_lock<std::mutex> lock(progressMutex, std::try_to_lock);
+            if (lock.owns_lock()) opt.progress(100.0 * double(k) / double(tiles));
+        }
+    });
+    if (statsOut) {
+        RenderStats s;
+        for (std::size_t i = 0; i < tileStats.size(); ++i) {
+            s.rays += tileStats[i].rays;
+            s.terminated += tileStats[i].terminated;
+            s.spans += tileStats[i].spans;
+            s.samples += tileCounters[i].samples;
+            s.termsSummed += tileCounters[i].termsSummed;
+            s.termsSkipped += tileCounters[i].termsSkipped;
+        }
+        *statsOut = s;
+    }
+    return img;
+}
+
+}  // namespace wavamr

@@ -1,0 +1,435 @@
+#include "wavamr/render/wavelet_sampler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "wavamr/error.h"
+#include "wavamr/wavelet/basis.h"
+#include "wavamr/wavelet/evaluate.h"
+
+namespace wavamr {
+
+namespace {
+int mod(int a, int b) {
+    const int r = a % b;
+    return r < 0 ? r + b : r;
+}
+}  // namespace
+
+int chooseCoarseLevel(const GridHierarchy& grid, int n) {
+    if (n < 2) throw InputError("--coarse must be at least 2");
+    int best = 0;
+    double bestScore = INFINITY;
+    for (int j = 0; j <= grid.maxLevel(); ++j) {
+        double score = 0;
+        for (int a = 0; a < 3; ++a)
+            if (grid.axis(a).size > 1) score += std::abs(std::log(double(grid.count(a, j)) / n));
+        if (score <= bestScore + 1e-12) {
+            best = j;
+            bestScore = score;
+        }
+    }
+    return best;
+}
+
+double WaveletSampler::LevelTable::lookup(int kw, double offset) const {
+    int i = int(std::floor(offset));
+    if (i < -halfWidth) i = -halfWidth;
+    if (i > halfWidth - 1) i = halfWidth - 1;
+    const double f = offset - i;
+    const double* v = values.data() + std::size_t(kw) * std::size_t(2 * halfWidth + 1) + std::size_t(halfWidth + i);
+    return v[0] + f * (v[1] - v[0]);
+}
+
+WaveletSampler::WaveletSampler(const WaveletField& field, const WaveletSamplerOptions& options)
+    : field_(field), opt_(options) {
+    const GridHierarchy& g = field.grid;
+    for (int a = 0; a < 3; ++a)
+        if (g.axis(a).size < 2)
+            throw InputError("the wavelet renderer needs a 3-D field (at least 2 points per axis); this one is " +
+                             std::to_string(g.axis(0).size) + "x" + std::to_string(g.axis(1).size) + "x" +
+                             std::to_string(g.axis(2).size));
+    if (!(opt_.scalingCutoff >= 0 && std::isfinite(opt_.scalingCutoff))) throw InputError("--scaling-cutoff must be >= 0");
+    if (!(opt_.waveletCutoff >= 0 && std::isfinite(opt_.waveletCutoff))) throw InputError("--wavelet-cutoff must be >= 0");
+    if (!(opt_.screenSpacePixels >= 0 && std::isfinite(opt_.screenSpacePixels))) throw InputError("--screen-space must be >= 0");
+    J_ = g.maxLevel();
+    if (opt_.coarseLevel > J_)
+        throw InputError("coarse level " + std::to_string(opt_.coarseLevel) + " is past the finest level " + std::to_string(J_));
+    L_ = opt_.coarseLevel >= 0 ? opt_.coarseLevel : chooseCoarseLevel(g, opt_.coarseSize);
+    auto progress = [&](double p) {
+        if (opt_.progress) opt_.progress(p);
+    };
+
+    // Per-axis geometry and the 1-D function tables.
+    for (int a = 0; a < 3; ++a) {
+        const AxisLayout& ax = g.axis(a);
+        periodic_[a] = ax.periodic;
+        fineSize_[a] = ax.paddedSize;
+        blockSize_[a] = g.stride(a, L_);
+        coarseCount_[a] = g.count(a, L_);
+        nb_[a] = std::max(1, (ax.size - 1 + blockSize_[a] - 1) / blockSize_[a]);
+        const AxisBasis basis(g, a);
+        tables_[a].resize(std::size_t(basis.levels() + 1));
+        for (int la = 0; la <= basis.levels(); ++la) {
+            LevelTable& T = tables_[a][std::size_t(la)];
+            T.stride = basis.stride(la);
+            T.count = basis.count(la);
+            T.radius = basis.reach(la) + 1;
+            T.halfWidth = basis.reach(la) + 1;
+            if (ax.periodic && 2 * (basis.reach(la) + 1) + blockSize_[a] + 2 >= ax.paddedSize) {
+                T.halfWidth = ax.paddedSize;
+                T.wrapCheck = true;
+            }
+            const int w = 2 * T.halfWidth + 1;
+            T.values.assign(std::size_t(T.count) * std::size_t(w), 0.0);
+            T.nonzeroLo.assign(std::size_t(T.count), 0);
+            T.nonzeroHi.assign(std::size_t(T.count), 0);
+            for (int k = 0; k < T.count; ++k) {
+                int lo = T.halfWidth, hi = -T.halfWidth;
+                for (int o = -T.halfWidth; o <= T.halfWidth; ++o) {
+                    const double v = basis.sample(la, k, k * T.stride + o);
+                    T.values[std::size_t(k) * std::size_t(w) + std::size_t(o + T.halfWidth)] = v;
+                    if (v != 0.0) {
+                        lo = std::min(lo, o);
+                        hi = std::max(hi, o);
+                    }
+                }
+                T.nonzeroLo[std::size_t(k)] = std::min(lo, 0);
+                T.nonzeroHi[std::size_t(k)] = std::max(hi, 0);
+            }
+            const int cand = T.wrapCheck ? T.count : int(std::floor(2 * T.radius / T.stride)) + 2;
+            maxCandidates_ = std::max(maxCandidates_, cand);
+        }
+    }
+    for (int a = 0; a < 3; ++a) {
+        bounds_.lo[a] = field.origin[std::size_t(a)];
+        bounds_.hi[a] = field.origin[std::size_t(a)] + field.spacing[std::size_t(a)] * (g.axis(a).size - 1);
+    }
+    // Per-level world step and wavelet support width.
+    levelStep_.assign(std::size_t(J_ + 1), 0.0);
+    levelSupport_.assign(std::size_t(J_ + 1), 0.0);
+    for (int j = 0; j <= J_; ++j) {
+        double step = INFINITY, support = 0;
+        for (int a = 0; a < 3; ++a) {
+            const LevelTable& T = tables_[a][std::size_t(g.axisLevel(a, j))];
+            step = std::min(step, T.stride * field.spacing[std::size_t(a)]);
+            double r = T.radius;
+            if (opt_.waveletCutoff > 0) r = std::min(r, opt_.waveletCutoff * T.stride);
+            support = std::max(support, 2 * r * field.spacing[std::size_t(a)]);
+        }
+        levelStep_[std::size_t(j)] = step;
+        levelSupport_[std::size_t(j)] = support;
+    }
+    finestStep_ = levelStep_[std::size_t(J_)];
+    progress(5);
+
+    // Coarse mesh: partial inverse to level L, corner coefficients per block.
+    coarse_ = L_ == 0 ? field.coarse : partialInverse(field, L_);
+    progress(40);
+    const std::int64_t nblocks = std::int64_t(nb_[0]) * nb_[1] * nb_[2];
+    blocks_.resize(std::size_t(nblocks));
+    const std::int64_t cx = coarseCount_[0], cy = coarseCount_[1];
+    for (int bz = 0; bz < nb_[2]; ++bz)
+        for (int by = 0; by < nb_[1]; ++by)
+            for (int bx = 0; bx < nb_[0]; ++bx) {
+                CoarseMeshNode& node = blocks_[std::size_t(bx + nb_[0] * (by + std::int64_t(nb_[1]) * bz))];
+                for (int c = 0; c < 8; ++c) {
+                    int k[3] = {bx + (c & 1), by + ((c >> 1) & 1), bz + (c >> 2)};
+                    for (int a = 0; a < 3; ++a)
+                        if (periodic_[a]) k[a] = mod(k[a], coarseCount_[a]);
+                    node.scaling[c] = coarse_[std::size_t(k[0] + cx * (k[1] + cy * k[2]))];
+                }
+                node.firstNode = 0;
+                node.finestLevel = L_;
+            }
+
+    // Wavelet nodes: every detail above L, in every block its support overlaps.
+    const int nfl = J_ - L_;
+    levelStart_.assign(std::size_t(nblocks) * std::size_t(nfl + 1), 0);
+    const std::int64_t first = field.groupOffset[std::size_t((L_ + 1) * 8)];
+    details_ = field.detailCount() - first;
+    struct AxisHit {
+        int b, k;
+    };
+    std::vector<AxisHit> hits[3];
+    // For detail t of level j: the blocks (and the centre's image) per axis.
+    auto axisHits = [&](int a, int j, int x) {
+        hits[a].clear();
+        const LevelTable& T = tables_[a][std::size_t(g.axisLevel(a, j))];
+        const int s = T.stride, B = blockSize_[a];
+        const int k = x / s;
+        // Where the function can be nonzero: the open interval between the
+        // zero samples next to its nonzero ones, cut to the closed cutoff
+        // interval. A block [bB, (b+1)B] is hit if a point of it is inside.
+        const double openLo = x + T.nonzeroLo[std::size_t(k)] - 1, openHi = x + T.nonzeroHi[std::size_t(k)] + 1;
+        int blo = int(std::floor(openLo / B)), bhi = int(std::ceil(openHi / B)) - 1;
+        if (opt_.waveletCutoff > 0) {
+            const double r = opt_.waveletCutoff * s;
+            if (x - r > openLo) blo = int(std::ceil((x - r) / B)) - 1;
+            if (x + r < openHi) bhi = int(std::floor((x + r) / B));
+        }
+        if (!periodic_[a]) {
+            for (int b = std::max(blo, 0); b <= std::min(bhi, nb_[a] - 1); ++b) hits[a].push_back({b, k});
+            return;
+        }
+        const int n = fineSize_[a], perLevel = n / s;
+        if (bhi - blo + 1 >= coarseCount_[a]) {
+            for (int b = 0; b < nb_[a]; ++b) {
+                const double centre = (b + 0.5) * B;
+                const int m = int(std::lround((centre - x) / n));
+                hits[a].push_back({b, k + m * perLevel});
+            }
+            return;
+        }
+        for (int bu = blo; bu <= bhi; ++bu) {
+            const int b = mod(bu, coarseCount_[a]);
+            if (b >= nb_[a]) continue;
+            const int shift = (b - bu) / coarseCount_[a];  // periods between the unwrapped and the stored block
+            hits[a].push_back({b, k + shift * perLevel});
+        }
+    };
+    std::vector<std::int64_t> counts(std::size_t(nblocks) * std::size_t(std::max(nfl, 1)), 0);
+    for (int pass = 0; pass < 2; ++pass) {
+        for (int j = L_ + 1; j <= J_; ++j) {
+            const std::int64_t b0 = field.groupOffset[std::size_t(j * 8 + 1)], b1 = field.groupOffset[std::size_t(j * 8 + 8)];
+            for (std::int64_t t = b0; t < b1; ++t) {
+                int xyz[3];
+                g.unlinear(std::int64_t(field.index[std::size_t(t)]), xyz[0], xyz[1], xyz[2]);
+                for (int a = 0; a < 3; ++a) axisHits(a, j, xyz[a]);
+                int family = 0;
+                for (int a = 0; a < 3; ++a)
+                    if (g.refines(a, j) && ((xyz[a] / tables_[a][std::size_t(g.axisLevel(a, j))].stride) & 1)) family |= 1 << a;
+                for (const AxisHit& hz : hits[2])
+                    for (const AxisHit& hy : hits[1])
+                        for (const AxisHit& hx : hits[0]) {
+                            const std::int64_t b = hx.b + nb_[0] * (hy.b + std::int64_t(nb_[1]) * hz.b);
+                            std::int64_t& slot = counts[std::size_t(b * nfl + (j - L_ - 1))];
+                            if (pass == 0) {
+                                ++slot;
+                            } else {
+                                WaveletNode& w = nodes_[std::size_t(slot++)];
+                                w.coefficient = field.value[std::size_t(t)];
+                                w.k[0] = hx.k;
+                                w.k[1] = hy.k;
+                                w.k[2] = hz.k;
+                                w.level = std::uint8_t(j);
+                                w.family = std::uint8_t(family);
+                            }
+                        }
+            }
+            progress(40 + 30 * pass + 30.0 * (j - L_) / std::max(1, nfl));
+        }
+        if (pass == 0) {
+            // Offsets: blocks in order, levels in order within a block.
+            std::int64_t total = 0;
+            for (std::int64_t b = 0; b < nblocks; ++b) {
+                blocks_[std::size_t(b)].firstNode = total;
+                for (int l = 0; l < nfl; ++l) {
+                    levelStart_[std::size_t(b * (nfl + 1) + l)] = total;
+                    const std::int64_t c = counts[std::size_t(b * nfl + l)];
+                    if (c > 0) blocks_[std::size_t(b)].finestLevel = L_ + 1 + l;
+                    counts[std::size_t(b * nfl + l)] = total;  // becomes the fill cursor
+                    total += c;
+                }
+                levelStart_[std::size_t(b * (nfl + 1) + nfl)] = total;
+            }
+            nodes_.resize(std::size_t(total));
+        }
+    }
+    progress(100);
+}
+
+void WaveletSampler::levelRange(std::int64_t b, int j, std::int64_t& first, std::int64_t& last) const {
+    const int nfl = J_ - L_;
+    if (j <= L_ || j > J_) {
+        first = last = 0;
+        return;
+    }
+    first = levelStart_[std::size_t(b * (nfl + 1) + (j - L_ - 1))];
+    last = levelStart_[std::size_t(b * (nfl + 1) + (j - L_))];
+}
+
+std::int64_t WaveletSampler::bytes() const {
+    std::int64_t t = std::int64_t(blocks_.size() * sizeof(CoarseMeshNode) + nodes_.size() * sizeof(WaveletNode) +
+                                  levelStart_.size() * sizeof(std::int64_t) + coarse_.size() * sizeof(double));
+    for (const auto& axis : tables_)
+        for (const auto& T : axis) t += std::int64_t(T.values.size() * sizeof(double));
+    return t;
+}
+
+std::int64_t WaveletSampler::blockOf(const double u[3]) const {
+    int b[3];
+    for (int a = 0; a < 3; ++a) b[a] = std::clamp(int(std::floor(u[a] / blockSize_[a])), 0, nb_[a] - 1);
+    return b[0] + nb_[0] * (b[1] + std::int64_t(nb_[1]) * b[2]);
+}
+
+int WaveletSampler::allowedLevel(double footprint) const {
+    if (opt_.screenSpacePixels <= 0) return J_;
+    const double limit = opt_.screenSpacePixels * footprint;
+    int j = J_;
+    while (j > L_ && levelSupport_[std::size_t(j)] < limit) --j;
+    return j;
+}
+
+void WaveletSampler::candidates(int a, int j, double u, double cutoff, Candidates& c) const {
+    const LevelTable& T = tables_[a][std::size_t(field_.grid.axisLevel(a, j))];
+    const int s = T.stride;
+    double rc = T.radius;
+    if (cutoff > 0) rc = std::min(rc, cutoff * s);
+    int kmin, kmax;
+    if (periodic_[a] && 2 * rc >= fineSize_[a] - s) {
+        // The support spans the period: every function once, nearest image.
+        kmin = int(std::ceil((u - 0.5 * fineSize_[a]) / s));
+        kmax = kmin + T.count - 1;
+    } else {
+        kmin = int(std::ceil((u - rc) / s));
+        kmax = int(std::floor((u + rc) / s));
+        if (!periodic_[a]) {
+            kmin = std::max(kmin, 0);
+            kmax = std::min(kmax, T.count - 1);
+        }
+    }
+    c.kmin = kmin;
+    c.n = std::max(0, kmax - kmin + 1);
+    for (int i = 0; i < c.n; ++i) {
+        const int k = kmin + i;
+        const int kw = periodic_[a] ? mod(k, T.count) : k;
+        const double o = u - double(k) * s;
+        c.kw[i] = kw;
+        c.v[i] = (cutoff > 0 && std::abs(o) > cutoff * s) ? 0.0 : T.lookup(kw, o);
+    }
+}
+
+double WaveletSampler::evaluate(const double u[3], int jmax, double* scratch, int* iscratch, SampleCounters& sc) const {
+    const GridHierarchy& g = field_.grid;
+    const std::int64_t b = blockOf(u);
+    const CoarseMeshNode& node = blocks_[std::size_t(b)];
+    Candidates cand[3];
+    for (int a = 0; a < 3; ++a) {
+        cand[a].kw = iscratch + a * maxCandidates_;
+        cand[a].v = scratch + a * maxCandidates_;
+    }
+    double sum = 0.0;
+    const double sc0 = opt_.scalingCutoff;
+    if (sc0 > 0 && sc0 <= 1) {
+        // Only the 8 corners can be within the cutoff: the paper's coarse mesh node.
+        double w[3][2];
+        const std::int64_t bi[3] = {b % nb_[0], (b / nb_[0]) % nb_[1], b / (std::int64_t(nb_[0]) * nb_[1])};
+        for (int a = 0; a < 3; ++a) {
+            const LevelTable& T = tables_[a][std::size_t(g.axisLevel(a, L_))];
+            const int B = blockSize_[a];
+            for (int d = 0; d < 2; ++d) {
+                const int k = int(bi[a]) + d;
+                const double o = u[a] - double(k) * B;
+                const int kw = periodic_[a] ? mod(k, T.count) : k;
+                w[a][d] = std::abs(o) > sc0 * B ? 0.0 : T.lookup(kw, o);
+            }
+        }
+        for (int c = 0; c < 8; ++c) sum += node.scaling[c] * (w[0][c & 1] * w[1][(c >> 1) & 1] * w[2][c >> 2]);
+    } else {
+        for (int a = 0; a < 3; ++a) candidates(a, L_, u[a], sc0, cand[a]);
+        const std::int64_t cx = coarseCount_[0], cy = coarseCount_[1];
+        for (int iz = 0; iz < cand[2].n; ++iz) {
+            double sy = 0.0;
+            for (int iy = 0; iy < cand[1].n; ++iy) {
+                const double* row = coarse_.data() + cx * (cand[1].kw[iy] + cy * cand[2].kw[iz]);
+                double sx = 0.0;
+                for (int ix = 0; ix < cand[0].n; ++ix) sx += row[cand[0].kw[ix]] * cand[0].v[ix];
+                sy += sx * cand[1].v[iy];
+            }
+            sum += sy * cand[2].v[iz];
+        }
+    }
+    // Wavelets of the finer levels, level by level from the block's array.
+    const int jtop = std::min(jmax, int(node.finestLevel));
+    const int nfl = J_ - L_;
+    const std::int64_t* starts = levelStart_.data() + b * (nfl + 1);
+    for (int j = L_ + 1; j <= jtop; ++j) {
+        const std::int64_t n0 = starts[j - L_ - 1], n1 = starts[j - L_];
+        if (n0 == n1) continue;
+        bool wrap[3];
+        for (int a = 0; a < 3; ++a) {
+            candidates(a, j, u[a], opt_.waveletCutoff, cand[a]);
+            wrap[a] = tables_[a][std::size_t(g.axisLevel(a, j))].wrapCheck;
+        }
+        if (cand[0].n == 0 || cand[1].n == 0 || cand[2].n == 0) continue;
+        const int cnt[3] = {tables_[0][std::size_t(g.axisLevel(0, j))].count, tables_[1][std::size_t(g.axisLevel(1, j))].count,
+                            tables_[2][std::size_t(g.axisLevel(2, j))].count};
+        double acc = 0.0;
+        std::int64_t terms = 0;
+        for (std::int64_t t = n0; t < n1; ++t) {
+            const WaveletNode& w = nodes_[std::size_t(t)];
+            int i0 = w.k[0] - cand[0].kmin, i1 = w.k[1] - cand[1].kmin, i2 = w.k[2] - cand[2].kmin;
+            if (wrap[0]) i0 = mod(i0, cnt[0]);
+            if (wrap[1]) i1 = mod(i1, cnt[1]);
+            if (wrap[2]) i2 = mod(i2, cnt[2]);
+            if (unsigned(i0) >= unsigned(cand[0].n) || unsigned(i1) >= unsigned(cand[1].n) || unsigned(i2) >= unsigned(cand[2].n))
+                continue;
+            acc += w.coefficient * (cand[0].v[i0] * cand[1].v[i1] * cand[2].v[i2]);
+            ++terms;
+        }
+        sum += acc;
+        sc.termsSummed += terms;
+    }
+    for (int j = jtop + 1; j <= int(node.finestLevel); ++j) sc.termsSkipped += starts[j - L_] - starts[j - L_ - 1];
+    return sum;
+}
+
+double WaveletSampler::value(double x, double y, double z, SampleCounters* counters) const {
+    std::vector<double> scratch(std::size_t(3 * maxCandidates_));
+    std::vector<int> iscratch(std::size_t(3 * maxCandidates_));
+    const double u[3] = {std::clamp(x, 0.0, double(field_.grid.axis(0).size - 1)),
+                         std::clamp(y, 0.0, double(field_.grid.axis(1).size - 1)),
+                         std::clamp(z, 0.0, double(field_.grid.axis(2).size - 1))};
+    SampleCounters local;
+    const double v = evaluate(u, J_, scratch.data(), iscratch.data(), counters ? *counters : local);
+    if (counters) ++counters->samples;
+    return v;
+}
+
+Span WaveletSampler::span(const RayContext& ctx, double t) const {
+    const Ray& r = ctx.ray;
+    const Vec3 p = r.at(t + 1e-6 * finestStep_);  // just past t: the region the ray enters
+    double u[3];
+    for (int a = 0; a < 3; ++a) u[a] = (p[a] - field_.origin[std::size_t(a)]) / field_.spacing[std::size_t(a)];
+    double end = INFINITY;
+    std::int64_t bidx[3];
+    for (int a = 0; a < 3; ++a) {
+        bidx[a] = std::clamp(int(std::floor(u[a] / blockSize_[a])), 0, nb_[a] - 1);
+        const double d = r.direction[a];
+        if (d == 0) continue;
+        int face;
+        if (d > 0) {
+            if (bidx[a] == nb_[a] - 1) continue;
+            face = int(bidx[a] + 1) * blockSize_[a];
+        } else {
+            if (bidx[a] == 0) continue;
+            face = int(bidx[a]) * blockSize_[a];
+        }
+        const double world = field_.origin[std::size_t(a)] + field_.spacing[std::size_t(a)] * face;
+        end = std::min(end, (world - r.origin[a]) / d);
+    }
+    const CoarseMeshNode& node = blocks_[std::size_t(bidx[0] + nb_[0] * (bidx[1] + std::int64_t(nb_[1]) * bidx[2]))];
+    const int level = std::min(int(node.finestLevel), allowedLevel(ctx.footprint(t)));
+    return {end, levelStep_[std::size_t(level)]};
+}
+
+void WaveletSampler::sample(const RayContext& ctx, double t0, double dt, int n, double* values,
+                            SampleCounters& counters) const {
+    std::vector<double> scratch(std::size_t(3 * maxCandidates_));
+    std::vector<int> iscratch(std::size_t(3 * maxCandidates_));
+    const GridHierarchy& g = field_.grid;
+    for (int i = 0; i < n; ++i) {
+        const double t = t0 + i * dt;
+        const Vec3 p = ctx.ray.at(t);
+        double u[3];
+        for (int a = 0; a < 3; ++a)
+            u[a] = std::clamp((p[a] - field_.origin[std::size_t(a)]) / field_.spacing[std::size_t(a)], 0.0,
+                              double(g.axis(a).size - 1));
+        values[i] = evaluate(u, allowedLevel(ctx.footprint(t)), scratch.data(), iscratch.data(), counters);
+    }
+    counters.samples += n;
+}
+
+}  // namespace wavamr
