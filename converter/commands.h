@@ -6,7 +6,9 @@
 #define WAVAMR_COMMANDS(X) \
     X(Encode)              \
     X(Decode)              \
-    X(Info)
+    X(Info)                \
+    X(Render)              \
+    X(Compare)
 
 namespace wavamr::cli {
 #define WAVAMR_DECLARE(Name) void add##Name##Command(CLI::App& app);

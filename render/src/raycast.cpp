@@ -15,7 +15,7 @@ constexpr int kTile = 16;
 constexpr int kBatch = 32;  ///< samples per sampler call (bounds the work wasted past early termination)
 }  // namespace
 
-void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferFunction& tf, const RenderOptions& opt,
+void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferLookup& tf, const RenderOptions& opt,
              double out[4], SampleCounters& counters, RenderStats& stats) {
     out[0] = out[1] = out[2] = out[3] = 0.0;
     double t0, t1;
@@ -25,6 +25,7 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferF
     ++stats.rays;
     double T = 1.0, r = 0, g = 0, b = 0;
     double values[kBatch];
+    double ignored;
     const double fixedStep = opt.stepFactor * sampler.finestStep();
     double t = t0;
     bool stopped = false;
@@ -56,7 +57,8 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferF
                 const double a = tf.extinction(values[i]);
                 if (a <= 0) continue;
                 const double alpha = 1.0 - std::exp(-a * d);
-                const Rgb c = tf.color(values[i]);
+                Rgb c;
+                tf.evaluate(values[i], c, ignored);
                 const double w = T * alpha;
                 r += w * c.r;
                 g += w * c.g;
@@ -87,6 +89,7 @@ RadianceImage renderImage(const FieldSampler& sampler, const Camera& camera, con
     img.height = camera.height;
     img.rgba.assign(std::size_t(img.width) * std::size_t(img.height) * 4, 0.0);
     const CameraFrame frame = cameraFrame(camera);
+    const TransferLookup lookup(tf);
     double fBase, fSlope;
     pixelFootprint(camera, fBase, fSlope);
     const int tilesX = (img.width + kTile - 1) / kTile, tilesY = (img.height + kTile - 1) / kTile;
@@ -105,7 +108,7 @@ RadianceImage renderImage(const FieldSampler& sampler, const Camera& camera, con
                 ctx.ray = primaryRay(camera, frame, x + 0.5, y + 0.5);
                 ctx.footprintBase = fBase;
                 ctx.footprintSlope = fSlope;
-                castRay(sampler, ctx, tf, opt, &img.rgba[(std::size_t(y) * std::size_t(img.width) + std::size_t(x)) * 4],
+                castRay(sampler, ctx, lookup, opt, &img.rgba[(std::size_t(y) * std::size_t(img.width) + std::size_t(x)) * 4],
                         sc, st);
             }
         const std::int64_t k = ++done;
@@ -123,6 +126,7 @@ RadianceImage renderImage(const FieldSampler& sampler, const Camera& camera, con
             s.samples += tileCounters[i].samples;
             s.termsSummed += tileCounters[i].termsSummed;
             s.termsSkipped += tileCounters[i].termsSkipped;
+            s.termsVisited += tileCounters[i].termsVisited;
         }
         *statsOut = s;
     }

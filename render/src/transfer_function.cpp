@@ -116,6 +116,75 @@ double TransferFunction::maxExtinction() const {
     return m;
 }
 
+void TransferLookup::Curve::build(std::vector<double> xs, std::vector<double> ys, int d) {
+    x = std::move(xs);
+    y = std::move(ys);
+    dims = d;
+    const std::size_t n = x.size();
+    const int buckets = int(std::max<std::size_t>(1, 4 * n));
+    x0 = x.front();
+    const double span = x.back() - x.front();
+    inv = span > 0 ? buckets / span : 0.0;
+    bucket.assign(std::size_t(buckets) + 1, 0);
+    // bucket[b]: the last segment start i with x[i] <= the bucket's left edge.
+    std::size_t i = 0;
+    for (int b = 0; b <= buckets; ++b) {
+        const double edge = x0 + (span > 0 ? b / inv : 0.0);
+        while (i + 1 < n && x[i + 1] <= edge) ++i;
+        bucket[std::size_t(b)] = int(i);
+    }
+}
+
+void TransferLookup::Curve::eval(double v, double* out) const {
+    const std::size_t n = x.size();
+    if (!(v > x.front())) {  // also NaN
+        for (int c = 0; c < dims; ++c) out[c] = y[std::size_t(c)];
+        return;
+    }
+    if (v >= x.back()) {
+        for (int c = 0; c < dims; ++c) out[c] = y[(n - 1) * std::size_t(dims) + std::size_t(c)];
+        return;
+    }
+    std::size_t i = std::size_t(bucket[std::size_t(std::min<double>(double(bucket.size() - 1), (v - x0) * inv))]);
+    while (i > 0 && x[i] > v) --i;  // the bucket's rounding may point one past
+    while (i + 1 < n && x[i + 1] <= v) ++i;  // v in [x_i, x_{i+1})
+    // Same formula as lerpPoints: t = (v - a) / (b - a), a + t (b - a).
+    const double span = x[i + 1] - x[i];
+    const double t = span > 0 ? (v - x[i]) / span : 1.0;
+    const double* a = &y[i * std::size_t(dims)];
+    const double* b = a + dims;
+    for (int c = 0; c < dims; ++c) out[c] = a[c] + t * (b[c] - a[c]);
+}
+
+TransferLookup::TransferLookup(const TransferFunction& tf) {
+    std::vector<double> xs, ys;
+    for (const auto& c : tf.colors) {
+        xs.push_back(c[0]);
+        ys.insert(ys.end(), {c[1], c[2], c[3]});
+    }
+    color_.build(xs, ys, 3);
+    xs.clear();
+    ys.clear();
+    for (const auto& p : tf.opacity) {
+        xs.push_back(p[0]);
+        ys.push_back(p[1]);
+    }
+    opacity_.build(xs, ys, 1);
+}
+
+void TransferLookup::evaluate(double v, Rgb& color, double& extinction) const {
+    double c[3];
+    color_.eval(v, c);
+    color = {c[0], c[1], c[2]};
+    opacity_.eval(v, &extinction);
+}
+
+double TransferLookup::extinction(double v) const {
+    double a;
+    opacity_.eval(v, &a);
+    return a;
+}
+
 void validate(const TransferFunction& tf, const std::string& source) {
     if (!(std::isfinite(tf.lo) && std::isfinite(tf.hi) && tf.lo <= tf.hi)) fail(source, "range must be [lo, hi] with lo <= hi");
     if (tf.colors.empty()) fail(source, "no colour points");

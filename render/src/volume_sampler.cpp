@@ -21,6 +21,7 @@ VolumeSampler::VolumeSampler(const Volume& volume) : volume_(volume) {
     bounds_.hi = {volume.origin[0] + volume.spacing[0] * (volume.dims[0] - 1),
                   volume.origin[1] + volume.spacing[1] * (volume.dims[1] - 1),
                   volume.origin[2] + volume.spacing[2] * (volume.dims[2] - 1)};
+    for (int a = 0; a < 3; ++a) inverseSpacing_[a] = 1.0 / volume.spacing[std::size_t(a)];
     step_ = std::min({volume.spacing[0], volume.spacing[1], volume.spacing[2]});
 }
 
@@ -31,7 +32,7 @@ double VolumeSampler::value(Vec3 p) const {
     double t[3];
     for (int a = 0; a < 3; ++a) {
         const int n = volume_.dims[std::size_t(a)];
-        double u = (p[a] - volume_.origin[std::size_t(a)]) / volume_.spacing[std::size_t(a)];
+        double u = (p[a] - volume_.origin[std::size_t(a)]) * inverseSpacing_[a];
         u = std::clamp(u, 0.0, double(n - 1));
         int i = int(u);
         if (i > n - 2) i = n - 2;

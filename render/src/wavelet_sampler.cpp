@@ -11,6 +11,16 @@
 namespace wavamr {
 
 namespace {
+// floor and ceil of doubles in int range, without relying on SSE4.1's roundsd
+// (the baseline x86-64 build would call libm for std::floor).
+inline int fastFloor(double x) {
+    const int i = int(x);
+    return i - (x < double(i));
+}
+inline int fastCeil(double x) {
+    const int i = int(x);
+    return i + (x > double(i));
+}
 int mod(int a, int b) {
     const int r = a % b;
     return r < 0 ? r + b : r;
@@ -33,8 +43,8 @@ int chooseCoarseLevel(const GridHierarchy& grid, int n) {
     return best;
 }
 
-double WaveletSampler::LevelTable::lookup(int kw, double offset) const {
-    int i = int(std::floor(offset));
+inline double WaveletSampler::LevelTable::lookup(int kw, double offset) const {
+    int i = fastFloor(offset);
     if (i < -halfWidth) i = -halfWidth;
     if (i > halfWidth - 1) i = halfWidth - 1;
     const double f = offset - i;
@@ -74,6 +84,7 @@ WaveletSampler::WaveletSampler(const WaveletField& field, const WaveletSamplerOp
         for (int la = 0; la <= basis.levels(); ++la) {
             LevelTable& T = tables_[a][std::size_t(la)];
             T.stride = basis.stride(la);
+            T.inverseStride = 1.0 / T.stride;
             T.count = basis.count(la);
             T.radius = basis.reach(la) + 1;
             T.halfWidth = basis.reach(la) + 1;
@@ -237,6 +248,21 @@ WaveletSampler::WaveletSampler(const WaveletField& field, const WaveletSamplerOp
             nodes_.resize(std::size_t(total));
         }
     }
+    // Macro cells.
+    for (int a = 0; a < 3; ++a) {
+        nm_[a] = (nb_[a] + kMacro - 1) / kMacro;
+        inverseBlock_[a] = 1.0 / blockSize_[a];
+    }
+    macroMin_.assign(std::size_t(nm_[0]) * nm_[1] * nm_[2], J_ + 1);
+    macroMax_.assign(macroMin_.size(), -1);
+    for (int bz = 0; bz < nb_[2]; ++bz)
+        for (int by = 0; by < nb_[1]; ++by)
+            for (int bx = 0; bx < nb_[0]; ++bx) {
+                const int lev = blocks_[std::size_t(bx + nb_[0] * (by + std::int64_t(nb_[1]) * bz))].finestLevel;
+                const std::size_t m = std::size_t(bx / kMacro + nm_[0] * (by / kMacro + std::int64_t(nm_[1]) * (bz / kMacro)));
+                macroMin_[m] = std::min(macroMin_[m], lev);
+                macroMax_[m] = std::max(macroMax_[m], lev);
+            }
     progress(100);
 }
 
@@ -260,7 +286,7 @@ std::int64_t WaveletSampler::bytes() const {
 
 std::int64_t WaveletSampler::blockOf(const double u[3]) const {
     int b[3];
-    for (int a = 0; a < 3; ++a) b[a] = std::clamp(int(std::floor(u[a] / blockSize_[a])), 0, nb_[a] - 1);
+    for (int a = 0; a < 3; ++a) b[a] = std::min(int(u[a] * inverseBlock_[a]), nb_[a] - 1);  // u >= 0
     return b[0] + nb_[0] * (b[1] + std::int64_t(nb_[1]) * b[2]);
 }
 
@@ -272,7 +298,7 @@ int WaveletSampler::allowedLevel(double footprint) const {
     return j;
 }
 
-void WaveletSampler::candidates(int a, int j, double u, double cutoff, Candidates& c) const {
+__attribute__((always_inline)) inline void WaveletSampler::candidates(int a, int j, double u, double cutoff, Candidates& c) const {
     const LevelTable& T = tables_[a][std::size_t(field_.grid.axisLevel(a, j))];
     const int s = T.stride;
     double rc = T.radius;
@@ -280,25 +306,47 @@ void WaveletSampler::candidates(int a, int j, double u, double cutoff, Candidate
     int kmin, kmax;
     if (periodic_[a] && 2 * rc >= fineSize_[a] - s) {
         // The support spans the period: every function once, nearest image.
-        kmin = int(std::ceil((u - 0.5 * fineSize_[a]) / s));
+        kmin = fastCeil((u - 0.5 * fineSize_[a]) * T.inverseStride);
         kmax = kmin + T.count - 1;
     } else {
-        kmin = int(std::ceil((u - rc) / s));
-        kmax = int(std::floor((u + rc) / s));
+        kmin = fastCeil((u - rc) * T.inverseStride);
+        kmax = fastFloor((u + rc) * T.inverseStride);
         if (!periodic_[a]) {
             kmin = std::max(kmin, 0);
             kmax = std::min(kmax, T.count - 1);
         }
     }
-    c.kmin = kmin;
-    c.n = std::max(0, kmax - kmin + 1);
-    for (int i = 0; i < c.n; ++i) {
-        const int k = kmin + i;
-        const int kw = periodic_[a] ? mod(k, T.count) : k;
-        const double o = u - double(k) * s;
-        c.kw[i] = kw;
-        c.v[i] = (cutoff > 0 && std::abs(o) > cutoff * s) ? 0.0 : T.lookup(kw, o);
+    // Values, then the zeros at both ends trimmed (they add nothing). All
+    // candidates share the fine cell of u: offset u - k s has integer part
+    // i0 - k s and fraction f.
+    const int i0 = fastFloor(u);
+    const double f = u - i0;
+    const int w = 2 * T.halfWidth + 1;
+    const double* base = T.values.data() + T.halfWidth + i0;
+    const double cut = cutoff > 0 ? cutoff * s : INFINITY;
+    int kw = periodic_[a] ? mod(kmin, T.count) : kmin;
+    int n = 0, first = kmin;
+    bool found = false;
+    for (int k = kmin; k <= kmax; ++k, ++kw) {
+        if (kw == T.count) kw = 0;
+        const int oi = i0 - k * s;
+        double v = 0.0;
+        if (std::abs(u - double(k) * s) <= cut && oi >= -T.halfWidth && oi < T.halfWidth) {
+            const double* p = base + std::ptrdiff_t(kw) * w - std::ptrdiff_t(k) * s;
+            v = p[0] + f * (p[1] - p[0]);
+        }
+        if (!found) {
+            if (v == 0.0) continue;
+            found = true;
+            first = k;
+        }
+        c.kw[n] = kw;
+        c.v[n] = v;
+        ++n;
     }
+    while (n > 0 && c.v[n - 1] == 0.0) --n;
+    c.kmin = first;
+    c.n = n;
 }
 
 double WaveletSampler::evaluate(const double u[3], int jmax, double* scratch, int* iscratch, SampleCounters& sc) const {
@@ -330,12 +378,21 @@ double WaveletSampler::evaluate(const double u[3], int jmax, double* scratch, in
     } else {
         for (int a = 0; a < 3; ++a) candidates(a, L_, u[a], sc0, cand[a]);
         const std::int64_t cx = coarseCount_[0], cy = coarseCount_[1];
+        // Rows along x are contiguous unless they wrap around a periodic axis.
+        const bool contiguous = cand[0].n == 0 || cand[0].kw[cand[0].n - 1] - cand[0].kw[0] == cand[0].n - 1;
+        const int nx = cand[0].n;
+        const double* vx = cand[0].v;
         for (int iz = 0; iz < cand[2].n; ++iz) {
             double sy = 0.0;
             for (int iy = 0; iy < cand[1].n; ++iy) {
                 const double* row = coarse_.data() + cx * (cand[1].kw[iy] + cy * cand[2].kw[iz]);
                 double sx = 0.0;
-                for (int ix = 0; ix < cand[0].n; ++ix) sx += row[cand[0].kw[ix]] * cand[0].v[ix];
+                if (contiguous) {
+                    const double* r0 = row + cand[0].kw[0];
+                    for (int ix = 0; ix < nx; ++ix) sx += r0[ix] * vx[ix];
+                } else {
+                    for (int ix = 0; ix < nx; ++ix) sx += row[cand[0].kw[ix]] * vx[ix];
+                }
                 sy += sx * cand[1].v[iy];
             }
             sum += sy * cand[2].v[iz];
@@ -371,6 +428,7 @@ double WaveletSampler::evaluate(const double u[3], int jmax, double* scratch, in
         }
         sum += acc;
         sc.termsSummed += terms;
+        sc.termsVisited += n1 - n0;
     }
     for (int j = jtop + 1; j <= int(node.finestLevel); ++j) sc.termsSkipped += starts[j - L_] - starts[j - L_ - 1];
     return sum;
@@ -391,27 +449,29 @@ double WaveletSampler::value(double x, double y, double z, SampleCounters* count
 Span WaveletSampler::span(const RayContext& ctx, double t) const {
     const Ray& r = ctx.ray;
     const Vec3 p = r.at(t + 1e-6 * finestStep_);  // just past t: the region the ray enters
-    double u[3];
-    for (int a = 0; a < 3; ++a) u[a] = (p[a] - field_.origin[std::size_t(a)]) / field_.spacing[std::size_t(a)];
-    double end = INFINITY;
-    std::int64_t bidx[3];
+    int bidx[3], midx[3];
     for (int a = 0; a < 3; ++a) {
-        bidx[a] = std::clamp(int(std::floor(u[a] / blockSize_[a])), 0, nb_[a] - 1);
+        const double u = (p[a] - field_.origin[std::size_t(a)]) / field_.spacing[std::size_t(a)];
+        bidx[a] = std::clamp(fastFloor(u * inverseBlock_[a]), 0, nb_[a] - 1);
+        midx[a] = bidx[a] / kMacro;
+    }
+    const std::size_t m = std::size_t(midx[0] + nm_[0] * (midx[1] + std::int64_t(nm_[1]) * midx[2]));
+    const int allowed = allowedLevel(ctx.footprint(t));
+    // A macro cell whose blocks all have the same finest level is one region.
+    const bool macro = macroMin_[m] == macroMax_[m] || macroMax_[m] <= L_ || allowed <= std::min(macroMin_[m], macroMax_[m]);
+    const int cells = macro ? kMacro : 1;
+    double end = INFINITY;
+    for (int a = 0; a < 3; ++a) {
         const double d = r.direction[a];
         if (d == 0) continue;
-        int face;
-        if (d > 0) {
-            if (bidx[a] == nb_[a] - 1) continue;
-            face = int(bidx[a] + 1) * blockSize_[a];
-        } else {
-            if (bidx[a] == 0) continue;
-            face = int(bidx[a]) * blockSize_[a];
-        }
-        const double world = field_.origin[std::size_t(a)] + field_.spacing[std::size_t(a)] * face;
+        const int c = (macro ? midx[a] : bidx[a]) + (d > 0 ? 1 : 0);
+        const int face = c * cells;  // in blocks
+        if (face <= 0 || face >= nb_[a]) continue;  // the box's own faces clip the ray anyway
+        const double world = field_.origin[std::size_t(a)] + field_.spacing[std::size_t(a)] * double(face) * blockSize_[a];
         end = std::min(end, (world - r.origin[a]) / d);
     }
-    const CoarseMeshNode& node = blocks_[std::size_t(bidx[0] + nb_[0] * (bidx[1] + std::int64_t(nb_[1]) * bidx[2]))];
-    const int level = std::min(int(node.finestLevel), allowedLevel(ctx.footprint(t)));
+    const int finest = macro ? macroMax_[m] : blocks_[std::size_t(bidx[0] + nb_[0] * (bidx[1] + std::int64_t(nb_[1]) * bidx[2]))].finestLevel;
+    const int level = std::min(finest, allowed);
     return {end, levelStep_[std::size_t(level)]};
 }
 

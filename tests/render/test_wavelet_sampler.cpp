@@ -203,3 +203,25 @@ TEST(WaveletSampler, RejectsFieldsThatAreNotThreeDimensional) {
     const WaveletField f = encode(v.data(), {32, 32, 1}, opt);
     EXPECT_THROW(WaveletSampler s(f), InputError);
 }
+
+// The partial inverse (compact, level by level) equals the dense inverse
+// transform restricted to the level grid, on bounded and periodic axes.
+TEST(WaveletSampler, PartialInverseEqualsTheDenseInverseOnTheLevelGrid) {
+    const Case cases[] = {{{33, 17, 25}, {false, false, false}, 4}, {{32, 20, 16}, {true, false, true}, 6}};
+    for (const Case& c : cases) {
+        const WaveletField f = encodeFunction(c.n, c.order, 1e-3, c.periodic);
+        for (int L = 0; L <= f.grid.maxLevel(); ++L) {
+            const std::vector<double> p = partialInverse(f, L);
+            std::array<int, 3> shape{};
+            const std::vector<double> d = decode(f, L, &shape);
+            const int n0 = f.grid.count(0, L), n1 = f.grid.count(1, L);
+            double worst = 0;
+            for (int k = 0; k < shape[2]; ++k)
+                for (int j = 0; j < shape[1]; ++j)
+                    for (int i = 0; i < shape[0]; ++i)
+                        worst = std::max(worst, std::abs(p[std::size_t(i + n0 * (j + std::size_t(n1) * k))] -
+                                                         d[std::size_t(i + shape[0] * (j + std::size_t(shape[1]) * k))]));
+            EXPECT_EQ(worst, 0.0) << "L " << L;
+        }
+    }
+}

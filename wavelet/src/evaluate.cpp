@@ -11,17 +11,33 @@ namespace wavamr {
 std::vector<double> partialInverse(const WaveletField& field, int level) {
     const GridHierarchy& g = field.grid;
     if (level < 0 || level > g.maxLevel()) throw InputError("level " + std::to_string(level) + " is not in 0.." + std::to_string(g.maxLevel()));
-    std::vector<double> data = field.toDense();
-    inverseTransform(g, data, level);
-    const int n[3] = {g.count(0, level), g.count(1, level), g.count(2, level)};
-    const int s[3] = {g.stride(0, level), g.stride(1, level), g.stride(2, level)};
-    std::vector<double> out(std::size_t(g.levelCount(level)));
-    for (int k = 0; k < n[2]; ++k)
-        for (int j = 0; j < n[1]; ++j)
-            for (int i = 0; i < n[0]; ++i)
-                out[std::size_t(i + std::int64_t(n[0]) * (j + std::int64_t(n[1]) * k))] =
-                    data[std::size_t(g.linear(i * s[0], j * s[1], k * s[2]))];
-    return out;
+    // Level by level on compact arrays of the level grids (never the fine grid):
+    // the level-(j-1) values go to their positions on the level-j grid, the
+    // subdivision predicts the others, and the level-j details are added. The
+    // same operations as inverseTransform, so the same values.
+    std::vector<double> prev = field.coarse;
+    for (int j = 1; j <= level; ++j) {
+        const int n[3] = {g.count(0, j), g.count(1, j), g.count(2, j)};
+        const int np[3] = {g.count(0, j - 1), g.count(1, j - 1), g.count(2, j - 1)};
+        int r[3];  // 2 where the axis is refined from j-1 to j, else 1
+        for (int a = 0; a < 3; ++a) r[a] = g.refines(a, j) ? 2 : 1;
+        std::vector<double> cur(std::size_t(g.levelCount(j)), 0.0);
+        for (int k = 0; k < np[2]; ++k)
+            for (int jj = 0; jj < np[1]; ++jj)
+                for (int i = 0; i < np[0]; ++i)
+                    cur[std::size_t(i * r[0] + std::int64_t(n[0]) * (jj * r[1] + std::int64_t(n[1]) * (k * r[2])))] =
+                        prev[std::size_t(i + std::int64_t(np[0]) * (jj + std::int64_t(np[1]) * k))];
+        subdivideLevel(g, j, cur);
+        const int s[3] = {g.stride(0, j), g.stride(1, j), g.stride(2, j)};
+        for (std::int64_t t = field.groupOffset[std::size_t(j * 8)]; t < field.groupOffset[std::size_t(j * 8 + 8)]; ++t) {
+            int x, y, z;
+            g.unlinear(std::int64_t(field.index[std::size_t(t)]), x, y, z);
+            double& c = cur[std::size_t(x / s[0] + std::int64_t(n[0]) * (y / s[1] + std::int64_t(n[1]) * (z / s[2])))];
+            c = field.value[std::size_t(t)] + c;
+        }
+        prev.swap(cur);
+    }
+    return prev;
 }
 
 FieldEvaluator::FieldEvaluator(const WaveletField& field, EvaluateOptions options)

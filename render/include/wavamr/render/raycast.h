@@ -42,6 +42,7 @@ struct RenderStats {
     std::int64_t samples = 0;     ///< field samples taken
     std::int64_t termsSummed = 0; ///< wavelet terms summed (wavelet sampler)
     std::int64_t termsSkipped = 0;///< wavelet terms skipped by the screen-space rule
+    std::int64_t termsVisited = 0;///< wavelet nodes looked at
     std::int64_t terminated = 0;  ///< rays stopped early by the transmittance threshold
     std::int64_t spans = 0;       ///< merged spans marched
 };
@@ -55,7 +56,7 @@ RadianceImage renderImage(const FieldSampler& sampler, const Camera& camera, con
 
 /// The colour of one ray (its 4 radiance values, see RadianceImage).
 /// @param[in,out] counters incremented by the work done.
-void castRay(const FieldSampler& sampler, const RayContext& ray, const TransferFunction& tf, const RenderOptions& options,
+void castRay(const FieldSampler& sampler, const RayContext& ray, const TransferLookup& tf, const RenderOptions& options,
              double out[4], SampleCounters& counters, RenderStats& stats);
 
 }  // namespace wavamr

@@ -33,6 +33,7 @@ struct SampleCounters {
     std::int64_t samples = 0;         ///< field evaluations
     std::int64_t termsSummed = 0;     ///< wavelet terms added (wavelet sampler)
     std::int64_t termsSkipped = 0;    ///< wavelet terms left out by the screen-space rule
+    std::int64_t termsVisited = 0;    ///< wavelet nodes looked at (summed or not: support missing the sample)
 };
 
 /// A field the ray caster can sample. Implementations are immutable after

@@ -38,6 +38,29 @@ struct TransferFunction {
     double maxExtinction() const;
 };
 
+/// Fast exact evaluation of a transfer function for the ray caster: the same
+/// piecewise-linear values as TransferFunction::color/extinction, with the
+/// segment found through a uniform bucket index instead of a binary search.
+class TransferLookup {
+public:
+    explicit TransferLookup(const TransferFunction& tf);
+    /// Colour and extinction at data value @p v.
+    void evaluate(double v, Rgb& color, double& extinction) const;
+    double extinction(double v) const;
+
+private:
+    struct Curve {
+        std::vector<double> x;       ///< control points
+        std::vector<double> y;       ///< values, dims per point
+        int dims = 1;
+        double x0 = 0, inv = 0;      ///< bucket origin and buckets per unit
+        std::vector<int> bucket;     ///< first segment of each bucket
+        void build(std::vector<double> xs, std::vector<double> ys, int d);
+        void eval(double v, double* out) const;
+    };
+    Curve color_, opacity_;
+};
+
 /// Checks the invariants (at least one point each, finite, sorted, in range,
 /// rgb in [0,1], a >= 0). @throws InputError naming @p source.
 void validate(const TransferFunction& tf, const std::string& source = "");

@@ -28,6 +28,7 @@ private:
     const Volume& volume_;
     Box bounds_;
     double step_ = 1;
+    double inverseSpacing_[3] = {1, 1, 1};
 };
 
 }  // namespace wavamr

@@ -109,6 +109,7 @@ private:
     /// -halfWidth..halfWidth from their centres.
     struct LevelTable {
         int stride = 1, count = 1, halfWidth = 1;
+        double inverseStride = 1;  ///< 1 / stride (a power of two: exact)
         bool wrapCheck = false;   ///< periodic and wide: node indices need reducing mod count
         double radius = 1;        ///< support radius in fine cells (exact: reach + 1)
         std::vector<double> values;  ///< count x (2*halfWidth + 1)
@@ -141,6 +142,12 @@ private:
     std::vector<WaveletNode> nodes_;
     std::vector<double> levelStep_;         ///< world step of level j (index j)
     std::vector<double> levelSupport_;      ///< world support width of level j's wavelets
+    /// Macro cells of kMacro^3 blocks: the range of the blocks' finest levels,
+    /// so that a ray crosses a region of uniform step in one span.
+    static constexpr int kMacro = 8;
+    std::array<int, 3> nm_{1, 1, 1};
+    std::vector<std::int32_t> macroMin_, macroMax_;
+    std::array<double, 3> inverseBlock_{1, 1, 1};  ///< 1 / block size (fine cells)
     std::int64_t details_ = 0;
     int maxCandidates_ = 1;
     Box bounds_;

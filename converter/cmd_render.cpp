@@ -1,0 +1,255 @@
+// wavamr render INPUT -o IMAGE.png [--method wavelet|uniform|amr] [--size WxH] [camera] [transfer function]
+#include <tbb/global_control.h>
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "cli.h"
+#include "commands.h"
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+#include "wavamr/io/volume.h"
+#include "wavamr/io/wavelet_file.h"
+#include "wavamr/render/camera.h"
+#include "wavamr/render/png.h"
+#include "wavamr/render/raycast.h"
+#include "wavamr/render/transfer_function.h"
+#include "wavamr/render/volume_sampler.h"
+#include "wavamr/render/wavelet_sampler.h"
+
+namespace wavamr::cli {
+
+namespace {
+struct RenderArgs {
+    Common common;
+    std::string input, output, method, size = "500x500", projection = "perspective", tf = "viridis", range,
+                background = "0,0,0", dims, dtype, endian = "little";
+    double azimuth = 0, elevation = 0, zoom = 1, viewAngle = 30, density = 10, step = 0.5, minTransmittance = 1e-3;
+    double scalingCutoff = 0, waveletCutoff = 0, screenSpacePixels = 1;
+    int coarse = 64, coarseLevel = -1;
+    bool alpha = false, screenSpace = false, fixedStep = false;
+};
+
+constexpr int kMaxSize = 16384;
+
+void parseSize(const std::string& s, int& w, int& h) {
+    const auto x = s.find_first_of("xX");
+    auto num = [&](const std::string& t) {
+        char* end = nullptr;
+        const long v = std::strtol(t.c_str(), &end, 10);
+        if (t.empty() || *end != '\0') throw InputError("--size: '" + s + "' is not WxH (e.g. 500x500)");
+        if (v < 1 || v > kMaxSize)
+            throw InputError("--size: '" + s + "': width and height must be in 1.." + std::to_string(kMaxSize));
+        return int(v);
+    };
+    if (x == std::string::npos) w = h = num(s);
+    else {
+        w = num(s.substr(0, x));
+        h = num(s.substr(x + 1));
+    }
+}
+
+void parseRange(const std::string& s, double& lo, double& hi) {
+    const auto c = s.find(',');
+    char *e1 = nullptr, *e2 = nullptr;
+    if (c != std::string::npos) {
+        const std::string a = s.substr(0, c), b = s.substr(c + 1);
+        lo = std::strtod(a.c_str(), &e1);
+        hi = std::strtod(b.c_str(), &e2);
+        if (!a.empty() && !b.empty() && *e1 == '\0' && *e2 == '\0' && std::isfinite(lo) && std::isfinite(hi) && lo < hi) return;
+    }
+    throw InputError("--range: '" + s + "' is not LO,HI with LO < HI");
+}
+
+nlohmann::json vec(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+/// CPU time of the whole process (all threads), for timings on a shared machine.
+double processCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+}  // namespace
+
+void addRenderCommand(CLI::App& app) {
+    auto a = std::make_shared<RenderArgs>();
+    CLI::App* cmd = app.add_subcommand("render", "Ray-cast a wavelet field or a uniform volume into a PNG (emission-absorption)");
+    cmd->add_option("input", a->input, "A *.wlt.h5 field, or a volume: .npy, .raw (with --dims/--dtype), .vti, .nrrd/.nhdr, FILE.h5:/dataset")->required();
+    cmd->add_option("-o,--output", a->output, "Output image (.png)")->required();
+    cmd->add_option("--method", a->method, "wavelet (direct summation, *.wlt.h5 only), uniform (trilinear on the volume or the decoded field) or amr (default: wavelet for fields, uniform for volumes)");
+    cmd->add_option("--size", a->size, "Image size WxH, each 1..16384 (default 500x500)");
+    cmd->add_option("--projection", a->projection, "perspective or orthographic (default perspective)");
+    cmd->add_option("--azimuth", a->azimuth, "Camera azimuth in degrees, as vtkCamera::Azimuth (default 0)");
+    cmd->add_option("--elevation", a->elevation, "Camera elevation in degrees, as vtkCamera::Elevation (default 0)");
+    cmd->add_option("--zoom", a->zoom, "Zoom factor, as vtkCamera::Zoom (default 1)");
+    cmd->add_option("--view-angle", a->viewAngle, "Vertical view angle in degrees (default 30)");
+    cmd->add_option("--tf", a->tf, "Transfer function: a preset MAP[:RAMP] (maps grayscale viridis coolwarm hot rainbow; ramps linear quadratic constant tent step) or a .json file (default viridis)");
+    cmd->add_option("--range", a->range, "Data range LO,HI of a preset (default: the data's range)");
+    cmd->add_option("--density", a->density, "Preset opacity: peak extinction = DENSITY / largest side of the box, i.e. the optical depth across it (default 10)");
+    cmd->add_option("--background", a->background, "Background colour R,G,B in [0,1] (or 0..255) (default 0,0,0)");
+    cmd->add_flag("--alpha", a->alpha, "Write RGBA (straight alpha, no background) instead of RGB");
+    cmd->add_option("--coarse", a->coarse, "wavelet: coarse mesh of the level closest to N points per axis (default 64)");
+    cmd->add_option("--coarse-level", a->coarseLevel, "wavelet: use this level as the coarse mesh instead of --coarse");
+    cmd->add_option("--scaling-cutoff", a->scalingCutoff, "wavelet: support cutoff of the scaling functions in level spacings; 0 exact (default 0; the paper used 1)");
+    cmd->add_option("--wavelet-cutoff", a->waveletCutoff, "wavelet: support cutoff of the wavelets; 0 exact (default 0; the paper used 2)");
+    cmd->add_flag("--screen-space", a->screenSpace, "wavelet: skip wavelets whose support projects below --screen-space-pixels pixels");
+    cmd->add_option("--screen-space-pixels", a->screenSpacePixels, "wavelet: pixel threshold of --screen-space (default 1)");
+    cmd->add_option("--step", a->step, "Step length as a fraction of the local level's spacing (default 0.5)");
+    cmd->add_flag("--fixed-step", a->fixedStep, "Same step everywhere (--step times the finest spacing) instead of adaptive steps");
+    cmd->add_option("--min-transmittance", a->minTransmittance, "Early ray termination below this transmittance; 0 never (default 1e-3)");
+    cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
+    cmd->add_option("--dtype", a->dtype, ".raw only: uint8 int8 uint16 int16 uint32 int32 float32 float64");
+    cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
+    addCommon(cmd, a->common);
+    cmd->callback([a]() {
+        ThreadScope threads(a->common.threads);
+        Stopwatch total;
+        // Options first, so that bad usage fails before any work.
+        if (extensionOf(a->output) != ".png") throw InputError(fileMessage(a->output, "render writes .png images"));
+        checkOutputPath(a->output);
+        ViewOptions view;
+        parseSize(a->size, view.width, view.height);
+        view.projection = parseProjection(a->projection);
+        view.azimuth = a->azimuth;
+        view.elevation = a->elevation;
+        view.zoom = a->zoom;
+        view.viewAngle = a->viewAngle;
+        const Rgb background = parseRgb(a->background);
+        if (!(a->step > 0) || !std::isfinite(a->step)) throw InputError("--step must be a positive number");
+        if (!(a->minTransmittance >= 0 && a->minTransmittance < 1)) throw InputError("--min-transmittance must be in [0, 1)");
+        if (!(a->density >= 0) || !std::isfinite(a->density)) throw InputError("--density must be a number >= 0");
+        if (a->screenSpace && !(a->screenSpacePixels > 0)) throw InputError("--screen-space-pixels must be positive");
+        const bool tfFile = extensionOf(a->tf) == ".json" || std::filesystem::is_regular_file(a->tf);
+        TransferFunction tf;
+        if (tfFile) tf = readTransferFunction(a->tf);
+
+        // Input kind and method.
+        const bool isField = isWaveletFile(a->input);
+        std::string method = a->method.empty() ? (isField ? "wavelet" : "uniform") : a->method;
+        if (method != "wavelet" && method != "uniform" && method != "amr")
+            throw InputError("--method: unknown method '" + method + "' (expected wavelet, uniform or amr)");
+        if (method == "amr")
+            throw InputError("--method amr: the AMR ray caster is not part of this build yet (use wavelet or uniform)");
+        if (method == "wavelet" && !isField)
+            throw InputError(fileMessage(a->input, "--method wavelet needs a wavelet field (*.wlt.h5); this input is a uniform volume (use --method uniform, or encode it first)"));
+
+        Stopwatch readTime;
+        WaveletField field;
+        Volume volume;
+        if (isField) field = readWaveletFile(a->input);
+        else {
+            ReadOptions ro;
+            if (!a->dims.empty()) ro.dims = parseDims(a->dims);
+            ro.dtype = a->dtype;
+            ro.endian = a->endian;
+            volume = readVolume(a->input, ro);
+        }
+        const double tRead = readTime.seconds();
+
+        Progress bar(a->common, "render");
+        Stopwatch setupTime;
+        std::unique_ptr<FieldSampler> sampler;
+        std::unique_ptr<WaveletSampler> wavelet;
+        nlohmann::json j;
+        double lo, hi;
+        if (method == "wavelet") {
+            WaveletSamplerOptions wo;
+            wo.coarseSize = a->coarse;
+            wo.coarseLevel = a->coarseLevel;
+            wo.scalingCutoff = a->scalingCutoff;
+            wo.waveletCutoff = a->waveletCutoff;
+            wo.screenSpacePixels = a->screenSpace ? a->screenSpacePixels : 0.0;
+            wavelet = std::make_unique<WaveletSampler>(field, wo);
+            lo = field.inputMin;
+            hi = field.inputMax;
+            j["coarse_level"] = wavelet->coarseLevel();
+            j["coarse_dims"] = {field.grid.count(0, wavelet->coarseLevel()), field.grid.count(1, wavelet->coarseLevel()),
+                                field.grid.count(2, wavelet->coarseLevel())};
+            j["blocks"] = wavelet->blockCount();
+            j["details"] = wavelet->detailCount();
+            j["wavelet_nodes"] = wavelet->nodeCount();
+            j["structure_bytes"] = wavelet->bytes();
+            j["scaling_cutoff"] = a->scalingCutoff;
+            j["wavelet_cutoff"] = a->waveletCutoff;
+            j["screen_space_pixels"] = a->screenSpace ? a->screenSpacePixels : 0.0;
+        } else {
+            if (isField) {
+                std::array<int, 3> shape{};
+                volume.values = decode(field, -1, &shape);
+                volume.dims = shape;
+                volume.origin = field.origin;
+                volume.spacing = field.spacing;
+                volume.name = field.name;
+                lo = field.inputMin;
+                hi = field.inputMax;
+            } else {
+                const auto [mn, mx] = std::minmax_element(volume.values.begin(), volume.values.end());
+                lo = *mn;
+                hi = *mx;
+            }
+            sampler = std::make_unique<VolumeSampler>(volume);
+        }
+        const FieldSampler& s = wavelet ? static_cast<const FieldSampler&>(*wavelet) : *sampler;
+        const double tSetup = setupTime.seconds();
+        if (!a->range.empty()) parseRange(a->range, lo, hi);
+        if (!(hi > lo)) {  // constant data: a range around it
+            const double pad = std::max(1.0, std::abs(lo)) * 0.5;
+            lo -= pad;
+            hi += pad;
+        }
+        const Box box = s.bounds();
+        if (!tfFile) tf = presetTransferFunction(a->tf, lo, hi, a->density / std::max(box.largestSide(), 1e-300));
+
+        const Camera camera = cameraForBounds(box, view);
+        RenderOptions ro;
+        ro.stepFactor = a->step;
+        ro.adaptive = !a->fixedStep;
+        ro.minTransmittance = a->minTransmittance;
+        ro.progress = bar.callback();
+        RenderStats st;
+        Stopwatch renderTime;
+        const double cpu0 = processCpuSeconds();
+        const RadianceImage img = renderImage(s, camera, tf, ro, &st);
+        const double tRender = renderTime.seconds(), cpuRender = processCpuSeconds() - cpu0;
+        Stopwatch writeTime;
+        writePng(a->output, toPixels(img, background, a->alpha));
+        const double tWrite = writeTime.seconds();
+
+        j["input"] = a->input;
+        j["output"] = a->output;
+        j["method"] = method;
+        j["width"] = view.width;
+        j["height"] = view.height;
+        j["projection"] = projectionName(view.projection);
+        j["camera"] = {{"position", vec(camera.position)}, {"focal_point", vec(camera.focalPoint)},
+                       {"view_up", vec(camera.viewUp)}, {"view_angle", camera.viewAngle},
+                       {"parallel_scale", camera.parallelScale}};
+        j["tf_range"] = {tf.lo, tf.hi};
+        j["rays"] = st.rays;
+        j["samples"] = st.samples;
+        j["samples_per_ray"] = st.rays ? double(st.samples) / double(st.rays) : 0.0;
+        j["terminated_rays"] = st.terminated;
+        if (wavelet) {
+            j["wavelets_summed"] = st.termsSummed;
+            j["wavelets_per_sample"] = st.samples ? double(st.termsSummed) / double(st.samples) : 0.0;
+            j["wavelets_skipped"] = st.termsSkipped;
+            j["wavelet_nodes_visited"] = st.termsVisited;
+        }
+        j["threads"] = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+        j["bytes"] = fileBytes(a->output);
+        j["seconds_read"] = tRead;
+        j["seconds_setup"] = tSetup;
+        j["seconds_render"] = tRender;
+        j["cpu_seconds_render"] = cpuRender;  // all threads; wall time on an idle machine is about this / threads
+        j["seconds_write"] = tWrite;
+        j["seconds"] = total.seconds();
+        j["peak_rss_bytes"] = peakRssBytes();
+        emit(a->common, j);
+    });
+}
+
+}  // namespace wavamr::cli
