@@ -72,6 +72,12 @@ const std::vector<Ramp>& ramps() {
     return r;
 }
 
+std::string str(double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+}
+
 [[noreturn]] void fail(const std::string& source, const std::string& what) {
     throw InputError(fileMessage(source, "transfer function: " + what));
 }
@@ -193,8 +199,8 @@ void validate(const TransferFunction& tf, const std::string& source) {
     auto checkX = [&](double x, double prev, std::size_t i, const char* what) {
         if (!std::isfinite(x)) fail(source, std::string(what) + " point " + std::to_string(i) + ": x is not finite");
         if (x < tf.lo - tol || x > tf.hi + tol)
-            fail(source, std::string(what) + " point " + std::to_string(i) + ": x = " + std::to_string(x) +
-                             " is outside the range [" + std::to_string(tf.lo) + ", " + std::to_string(tf.hi) + "]");
+            fail(source, std::string(what) + " point " + std::to_string(i) + ": x = " + str(x) + " is outside the range [" +
+                             str(tf.lo) + ", " + str(tf.hi) + "]");
         if (i > 0 && x < prev) fail(source, std::string(what) + " points are not sorted by x (point " + std::to_string(i) + ")");
     };
     for (std::size_t i = 0; i < tf.colors.size(); ++i) {
@@ -251,8 +257,10 @@ TransferFunction parseTransferFunction(const std::string& text, const std::strin
         tf.hi = number(r[1], source, "range[1]");
         if (!(tf.lo < tf.hi)) fail(source, "\"range\" must have lo < hi");
     } else {
-        tf.lo = std::min(tf.colors.front()[0], tf.opacity.front()[0]);
-        tf.hi = std::max(tf.colors.back()[0], tf.opacity.back()[0]);
+        tf.lo = INFINITY;
+        tf.hi = -INFINITY;
+        for (const auto& c : tf.colors) tf.lo = std::min(tf.lo, c[0]), tf.hi = std::max(tf.hi, c[0]);
+        for (const auto& p : tf.opacity) tf.lo = std::min(tf.lo, p[0]), tf.hi = std::max(tf.hi, p[0]);
     }
     validate(tf, source);
     return tf;
