@@ -2,7 +2,7 @@
 """Smooth test fields for the render benchmark (written here, not sample data):
   hydrogen   electron density |psi_320|^2 + |psi_211|^2-like mix on [-20, 20]^3 (Bohr radii)
   convection a Rayleigh-Benard-like temperature: thin boundary layers at the
-             bottom and top, rising and sinking plumes, periodic in x and y.
+             bottom and top (y), rising and sinking plumes, periodic in x and z.
 Usage: make_fields.py NAME N OUT.npy  (float32, shape (N, N, N))."""
 import sys
 
@@ -25,23 +25,26 @@ def hydrogen(n):
 
 
 def convection(n):
-    s = np.arange(n) / n  # periodic in x, y
-    zc = np.linspace(0.0, 1.0, n)
-    z, y, x = np.meshgrid(zc, s, s, indexing="ij")
+    """Temperature of a Rayleigh-Benard-like cell, gravity along y (upright in
+    the default view): thin hot and cold boundary layers at the bottom and top,
+    rising hot and sinking cold plumes; periodic in x and z."""
+    s = np.arange(n) / n  # periodic in x, z
+    yc = np.linspace(0.0, 1.0, n)
+    z, y, x = np.meshgrid(s, yc, s, indexing="ij")
     delta = 0.03
-    base = 0.5 + 0.5 * (np.exp(-z / delta) - np.exp(-(1 - z) / delta))
+    base = 0.5 + 0.5 * (np.exp(-y / delta) - np.exp(-(1 - y) / delta))
     plumes = np.zeros_like(x)
     rng = np.random.default_rng(5)
     for k in range(9):
-        cx, cy = rng.random(2)
+        cx, cz = rng.random(2)
         w = 0.02 + 0.04 * rng.random()
         sign = 1 if k % 2 == 0 else -1
         dx = np.sin(np.pi * (x - cx)) / np.pi
-        dy = np.sin(np.pi * (y - cy)) / np.pi
-        rad = np.exp(-(dx * dx + dy * dy) / (w * w))
-        vert = np.clip(z if sign > 0 else 1 - z, 0, 1) ** 0.5
-        plumes += sign * 0.35 * rad * vert * (1 - 0.3 * np.cos(6 * np.pi * z))
-    t = base + plumes + 0.02 * np.sin(4 * np.pi * x) * np.sin(2 * np.pi * y) * np.sin(np.pi * z)
+        dz = np.sin(np.pi * (z - cz)) / np.pi
+        rad = np.exp(-(dx * dx + dz * dz) / (w * w))
+        vert = np.clip(y if sign > 0 else 1 - y, 0, 1) ** 0.5
+        plumes += sign * 0.35 * rad * vert * (1 - 0.3 * np.cos(6 * np.pi * y))
+    t = base + plumes + 0.02 * np.sin(4 * np.pi * x) * np.sin(2 * np.pi * z) * np.sin(np.pi * y)
     return np.clip(t, 0.0, 1.0).astype(np.float32)
 
 
