@@ -12,7 +12,10 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop_metrics.py $<TARGET_FILE:wavamr>)
   find_program(WAVAMR_XVFB_RUN xvfb-run)
   if(WAVAMR_XVFB_RUN)
+    # xvfb-run -a starts its search for a free display at -n: start it at a
+    # number drawn from the shell's pid, so that concurrent runs on a shared
+    # machine do not race for the same display.
     add_test(NAME render_interop_vtk_camera
-             COMMAND ${WAVAMR_XVFB_RUN} -a /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop_vtk_camera.py $<TARGET_FILE:wavamr>)
+             COMMAND sh -c "exec ${WAVAMR_XVFB_RUN} -a -n $(( $$ % 5000 + 200 )) /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop_vtk_camera.py $<TARGET_FILE:wavamr>")
   endif()
 endif()

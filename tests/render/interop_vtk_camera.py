@@ -22,7 +22,17 @@ SPACING = (1.0, 0.5, 2.0)
 BOUNDS = [ORIGIN[a] + s for a in range(3) for s in (0.0, SPACING[a] * (DIMS[a] - 1))]
 
 
+_WINDOW = None
+
+
 def vtk_silhouette(w, h, projection, az, el, zoom):
+    """Silhouette of the cube as VTK renders it, and VTK's camera. One render
+    window serves every call (one X connection)."""
+    global _WINDOW
+    if _WINDOW is None:
+        _WINDOW = vtk.vtkRenderWindow()
+        _WINDOW.SetMultiSamples(0)
+    win = _WINDOW
     cube = vtk.vtkCubeSource()
     cube.SetBounds(*BOUNDS)
     mapper = vtk.vtkPolyDataMapper()
@@ -37,8 +47,7 @@ def vtk_silhouette(w, h, projection, az, el, zoom):
     ren = vtk.vtkRenderer()
     ren.AddActor(actor)
     ren.SetBackground(0, 0, 0)
-    win = vtk.vtkRenderWindow()
-    win.SetMultiSamples(0)
+    win.GetRenderers().RemoveAllItems()
     win.SetSize(w, h)
     win.AddRenderer(ren)
     cam = ren.GetActiveCamera()
@@ -56,6 +65,8 @@ def vtk_silhouette(w, h, projection, az, el, zoom):
     grab.ReadFrontBufferOff()
     grab.Update()
     img = grab.GetOutput()
+    iw, ih, _ = img.GetDimensions()
+    assert (iw, ih) == (w, h), (iw, ih, w, h)
     arr = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(h, w, -1)[::-1]  # VTK rows run bottom-up
     camera = {"position": cam.GetPosition(), "focal_point": cam.GetFocalPoint(), "view_up": cam.GetViewUp(),
               "view_angle": cam.GetViewAngle(), "parallel_scale": cam.GetParallelScale()}

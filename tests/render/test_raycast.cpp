@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 
 #include <cstring>
+#include <functional>
 
 #include "render_test_util.h"
 #include "wavamr/render/raycast.h"
@@ -228,29 +229,54 @@ TEST(RayCast, ExactWaveletModeRendersTheDecodedField) {
 }
 
 // The image error against the uniform rendering of the original volume falls
-// as eps falls (exact mode: only the thresholding differs).
+// as eps falls (exact mode: only the thresholding differs), on a smooth blob
+// field and on a convection-like field (thin boundary layers, plumes,
+// periodic in x and z).
 TEST(RayCast, ImageErrorFallsAsEpsFalls) {
-    const std::array<int, 3> n{49, 49, 49};
-    const Volume vol = test::sampleVolume(n, [](double x, double y, double z) { return test::blobs(x, y, z, 48); });
-    const VolumeSampler vs(vol);
-    const TransferFunction tf = presetTransferFunction("viridis:quadratic", 0, 1.2, 12.0 / 48);
-    const Camera cam = cameraForBounds(vs.bounds(), {Projection::Perspective, 25, 30, 1.2, 30, 64, 64});
-    RenderOptions fixed;
-    fixed.adaptive = false;
-    const RadianceImage truth = renderImage(vs, cam, tf, fixed);
-    for (bool adaptive : {false, true}) {
-        std::vector<double> err;
-        for (double eps : {1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4}) {
-            EncodeOptions eo;
-            eo.eps = eps;
-            const WaveletField field = encode(vol, eo);
-            const WaveletSampler ws(field);
-            RenderOptions ro;
-            ro.adaptive = adaptive;
-            err.push_back(radianceRmse(truth, renderImage(ws, cam, tf, ro)));
+    const std::array<int, 3> n{49, 49, 48};
+    auto convection = [](double x, double y, double z) {
+        const double px = 2 * M_PI * x / 49, pz = 2 * M_PI * z / 48, h = y / 48;
+        const double layers = 0.5 * (std::exp(-h / 0.06) - std::exp(-(1 - h) / 0.06));
+        const double plume = 0.35 * std::exp(-(std::pow(std::sin(px / 2 - 0.8), 2) + std::pow(std::sin(pz / 2 - 1.9), 2)) / 0.02);
+        return 0.5 + layers + plume * std::sqrt(h) + 0.03 * std::sin(px) * std::cos(pz);
+    };
+    struct FieldCase {
+        const char* name;
+        std::function<double(double, double, double)> f;
+        std::array<bool, 3> periodic;
+        const char* tf;
+    };
+    const FieldCase cases[] = {
+        {"blobs", [](double x, double y, double z) { return test::blobs(x, y, z, 48); }, {false, false, false}, "viridis:quadratic"},
+        {"convection", convection, {true, false, true}, "coolwarm:step"},
+    };
+    for (const FieldCase& fc : cases) {
+        const Volume vol = test::sampleVolume(n, fc.f);
+        const VolumeSampler vs(vol);
+        const auto [mn, mx] = std::minmax_element(vol.values.begin(), vol.values.end());
+        const TransferFunction tf = presetTransferFunction(fc.tf, *mn, *mx, 12.0 / 48);
+        const Camera cam = cameraForBounds(vs.bounds(), {Projection::Perspective, 25, 30, 1.2, 30, 64, 64});
+        RenderOptions fixed;
+        fixed.adaptive = false;
+        const RadianceImage truth = renderImage(vs, cam, tf, fixed);
+        for (bool adaptive : {false, true}) {
+            std::vector<double> err;
+            for (double eps : {1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4}) {
+                EncodeOptions eo;
+                eo.eps = eps;
+                eo.periodic = fc.periodic;
+                const WaveletField field = encode(vol, eo);
+                WaveletSamplerOptions wo;
+                wo.coarseSize = 13;
+                const WaveletSampler ws(field, wo);
+                RenderOptions ro;
+                ro.adaptive = adaptive;
+                err.push_back(radianceRmse(truth, renderImage(ws, cam, tf, ro)));
+            }
+            for (std::size_t i = 1; i < err.size(); ++i)
+                EXPECT_LT(err[i], err[i - 1]) << fc.name << " eps index " << i << " adaptive " << adaptive;
+            EXPECT_LT(err.back(), err.front() / 20) << fc.name << " adaptive " << adaptive;
         }
-        for (std::size_t i = 1; i < err.size(); ++i) EXPECT_LT(err[i], err[i - 1]) << "eps index " << i << " adaptive " << adaptive;
-        EXPECT_LT(err.back(), err.front() / 20) << "adaptive " << adaptive;
     }
 }
 
