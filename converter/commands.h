@@ -8,8 +8,10 @@
     X(Encode)              \
     X(Decode)              \
     X(Info)                \
-    X(Report)              \
-    X(Convert)
+    X(Convert)             \
+    X(Render)              \
+    X(Compare)             \
+    X(Report)
 
 namespace wavamr::cli {
 #define WAVAMR_DECLARE(Name) void add##Name##Command(CLI::App& app);

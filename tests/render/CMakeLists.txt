@@ -1,0 +1,21 @@
+wavamr_add_test(test_render wavamr::render wavamr::io)
+# The CLI tests need the executable. The shared wavamr_add_test passes its
+# environment as a list that gtest_discover_tests splits (only the first
+# variable arrives), so the path is also compiled in.
+target_compile_definitions(test_render PRIVATE WAVAMR_BINARY_PATH="$<TARGET_FILE:wavamr>")
+add_dependencies(test_render wavamr)
+
+# Interop checks against independent implementations in Debian's Python
+# (numpy/scipy for the image metrics, VTK for the camera).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME render_interop_metrics_numpy
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop_metrics.py $<TARGET_FILE:wavamr>)
+  find_program(WAVAMR_XVFB_RUN xvfb-run)
+  if(WAVAMR_XVFB_RUN)
+    # xvfb-run -a starts its search for a free display at -n: start it at a
+    # number drawn from the shell's pid, so that concurrent runs on a shared
+    # machine do not race for the same display.
+    add_test(NAME render_interop_vtk_camera
+             COMMAND sh -c "exec ${WAVAMR_XVFB_RUN} -a -n $(( $$ % 5000 + 200 )) /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop_vtk_camera.py $<TARGET_FILE:wavamr>")
+  endif()
+endif()
