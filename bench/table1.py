@@ -90,11 +90,14 @@ def markdown(result: dict) -> str:
         out.append("")
         cmp = result["at_paper_sigma_amr"].get(sample)
         if cmp:
-            out.append("At the paper's sigma_amr = %.1f %% (its F_vtk %d MB), ours interpolates to F_vtk = %s MB "
-                       "(.vtu, zlib) and %s MB (legacy .vtk)." % (
-                           cmp["sigma_amr_percent"], cmp["paper_F_vtk_MB"],
-                           "%.0f" % cmp["F_vtk_MB"] if cmp["F_vtk_MB"] else "n/a",
-                           "%.0f" % cmp["F_vtk_legacy_MB"] if cmp["F_vtk_legacy_MB"] else "n/a"))
+            how = "interpolates to" if cmp["interpolated"] else (
+                "scales (bytes per AMR node of its densest row, %.1f %%) to" % cmp["from_sigma_amr_percent"])
+            out.append("At the paper's sigma_amr = %.1f %% (its F_vtk %d MB, %.0f bytes per AMR node), ours %s "
+                       "F_vtk = %.0f MB as .vtu (zlib) and %.0f MB as legacy .vtk (%.1f and %.1f bytes per node; "
+                       "%.2f tetrahedra per node)." % (
+                           cmp["sigma_amr_percent"], cmp["paper_F_vtk_MB"], cmp["paper_bytes_per_node"], how,
+                           cmp["F_vtk_MB"], cmp["F_vtk_legacy_MB"], cmp["bytes_per_node"], cmp["legacy_bytes_per_node"],
+                           cmp["tetra_per_node"]))
             out.append("")
     return "\n".join(out)
 
@@ -133,11 +136,18 @@ def main() -> None:
                     row["F_vtk_legacy"] / 1e6, row["F_voxel"] / 1e6, row["seconds"], row["peak_rss_bytes"] / 1e6), flush=True)
             result["samples"][sample] = rows
             paper = {"convection": (27.3, 607), "hydrogen": (28.8, 706)}[sample]
+            nodes = paper[0] / 100 * a.n ** 3  # AMR nodes at the paper's sigma_amr
             fv = interpolate_at(rows, "sigma_amr", paper[0] / 100, "F_vtk")
             fl = interpolate_at(rows, "sigma_amr", paper[0] / 100, "F_vtk_legacy")
-            result["at_paper_sigma_amr"][sample] = {"sigma_amr_percent": paper[0], "paper_F_vtk_MB": paper[1],
-                                                    "F_vtk_MB": fv / 1e6 if fv else None,
-                                                    "F_vtk_legacy_MB": fl / 1e6 if fl else None}
+            dense = max(rows, key=lambda r: r["sigma_amr"])
+            cmp = {"sigma_amr_percent": paper[0], "paper_F_vtk_MB": paper[1], "paper_bytes_per_node": paper[1] * 1e6 / nodes,
+                   "interpolated": fv is not None, "from_sigma_amr_percent": 100 * dense["sigma_amr"],
+                   "bytes_per_node": dense["F_vtk"] / dense["amr_nodes"],
+                   "legacy_bytes_per_node": dense["F_vtk_legacy"] / dense["amr_nodes"],
+                   "tetra_per_node": dense["cells"] / dense["amr_nodes"]}
+            cmp["F_vtk_MB"] = (fv if fv else cmp["bytes_per_node"] * nodes) / 1e6
+            cmp["F_vtk_legacy_MB"] = (fl if fl else cmp["legacy_bytes_per_node"] * nodes) / 1e6
+            result["at_paper_sigma_amr"][sample] = cmp
     result["machine"]["load_after"] = open("/proc/loadavg").read().split()[:3]
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out + ".tmp", "w") as f:

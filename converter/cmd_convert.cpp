@@ -143,6 +143,17 @@ const OutputFormat& findFormat(const std::string& path) {
     throw InputError(fileMessage(path, "unknown output extension '" + ext + "' (expected " + known + ")"));
 }
 
+int nodesPerCellOf(CellType t) {
+    switch (t) {
+        case CellType::Line: return 2;
+        case CellType::Triangle: return 3;
+        case CellType::Pixel:
+        case CellType::Tetra: return 4;
+        case CellType::Voxel: return 8;
+    }
+    return 8;
+}
+
 /// Resident memory now (VmRSS), in bytes.
 long long currentRssBytes() {
     std::ifstream f("/proc/self/status");
@@ -192,7 +203,10 @@ void writeVtkFormat(ConvertJob& job) {
     // of the cell arrays).
     const std::int64_t meshBytes = predictMeshBytes(job.nodes.count(), cells, type);
     const std::int64_t held = currentRssBytes();
-    const std::int64_t legacyCopy = extensionOf(a.output) == ".vtk" ? (cells * 8 + cells + 1) * 8 : 0;
+    // The legacy writer exports the cells to VTK's legacy layout (npts, ids...
+    // in 64-bit) and byte-swaps it in part: about 1.5 such copies (measured).
+    const std::int64_t legacyCopy =
+        extensionOf(a.output) == ".vtk" ? cells * (nodesPerCellOf(type) + 1) * 8 * 3 / 2 : 0;
     const std::int64_t valueStage = nodeValuesWorkBytes(job.nodes, job.field.grid);
     const std::int64_t predicted = held + std::max(valueStage, meshBytes + legacyCopy);
     job.figures["predicted_mesh_bytes"] = meshBytes;

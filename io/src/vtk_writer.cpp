@@ -220,6 +220,10 @@ void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteO
         w->SetFileName(out.tempPath().c_str());
         w->SetInputData(grid);
         w->SetFileTypeToBinary();
+        // Legacy 4.2 (32-bit cell arrays) is read by every VTK-based tool and is
+        // half the size of 5.1 (64-bit offsets and connectivity); 5.1 only
+        // when the ids need 64 bits.
+        if (!mesh.wideIds()) w->SetFileVersion(vtkUnstructuredGridWriter::VTK_LEGACY_READER_VERSION_4_2);
         if (options.progress) w->AddObserver(vtkCommand::ProgressEvent, progress);
         ok = w->Write();
         error = w->GetErrorCode();

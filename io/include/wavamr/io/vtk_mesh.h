@@ -5,7 +5,12 @@
 /// default) or legacy `.vtk` (binary). The mesh's arrays are handed to VTK
 /// without copying (vtkAOSDataArrayTemplate::SetArray with save=1), so the
 /// mesh is held once; the XML writer streams it block by block. The legacy
-/// writer makes one temporary 64-bit copy of the cell arrays while it writes.
+/// writer cannot: it converts the cells to its own 64-bit layout and
+/// byte-swaps them, about 1.5 extra copies of (nodes per cell + 1) * 8 bytes
+/// per cell while it writes.
+///
+/// Legacy files are version 4.2 (32-bit cell arrays, read by every VTK-based
+/// tool) unless the ids need 64 bits (then 5.1).
 ///
 /// Arrays written: points (float32); point data: the field under its name
 /// (float64) and `level` (uint8, the node's level); cell data: `level` (uint8,
