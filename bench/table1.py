@@ -102,6 +102,20 @@ def markdown(result: dict) -> str:
     return "\n".join(out)
 
 
+def write_docs(path: str, md: str) -> None:
+    """Replaces the block between the table1 markers of @p path (appends one if none)."""
+    begin, end = "<!-- table1:begin -->", "<!-- table1:end -->"
+    text = open(path).read() if os.path.exists(path) else "# Measured results\n"
+    if begin not in text:
+        text = text.rstrip("\n") + "\n\n## Table 1: AMR completion and VTK export\n\n" + begin + "\n" + end + "\n"
+    head, rest = text.split(begin, 1)
+    tail = rest.split(end, 1)[1]
+    with open(path + ".tmp", "w") as f:
+        f.write(head + begin + "\n" + md + "\n" + end + tail)
+    os.replace(path + ".tmp", path)
+    print("updated " + path)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -110,7 +124,11 @@ def main() -> None:
     p.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "table1.json"))
     p.add_argument("--docs", default=os.path.join(ROOT, "docs", "results.md"))
     p.add_argument("--no-docs", action="store_true", help="do not rewrite docs/results.md")
+    p.add_argument("--from-json", action="store_true", help="only rewrite docs/results.md from the recorded --out JSON")
     a = p.parse_args()
+    if a.from_json:
+        write_docs(a.docs, markdown(json.load(open(a.out))))
+        return
     wavamr = os.path.join(a.build, "converter", "wavamr")
     result = {"machine": machine(), "command": " ".join(["bench/table1.py"] + sys.argv[1:]),
               "date": time.strftime("%Y-%m-%d", time.gmtime()), "n": a.n, "samples": {}, "at_paper_sigma_amr": {}}
@@ -156,16 +174,7 @@ def main() -> None:
     md = markdown(result)
     print(md)
     if not a.no_docs:
-        begin, end = "<!-- table1:begin -->", "<!-- table1:end -->"
-        text = open(a.docs).read() if os.path.exists(a.docs) else "# Results\n\n" + begin + "\n" + end + "\n"
-        if begin not in text:
-            text += "\n" + begin + "\n" + end + "\n"
-        head, rest = text.split(begin, 1)
-        tail = rest.split(end, 1)[1]
-        with open(a.docs + ".tmp", "w") as f:
-            f.write(head + begin + "\n" + md + "\n" + end + tail)
-        os.replace(a.docs + ".tmp", a.docs)
-        print("updated " + a.docs)
+        write_docs(a.docs, md)
 
 
 if __name__ == "__main__":
