@@ -1,5 +1,8 @@
-// wavamr convert INPUT -o OUT.vtu|OUT.vtk [--cells tetra|voxel] [--eps E]
-//                [--compression zlib|lz4|none] [--max-memory BYTES] [--check]
+// wavamr convert INPUT -o OUT.vtu|OUT.vtk|OUT.hdf5|OUT.vdb|OUT.htg [--format NAME]
+//                [--cells tetra|voxel] [--eps E] [--compression zlib|lz4|none]
+//                [--centering cell|node] [--box-efficiency F] [--max-box-size N]
+//                [--vdb levels|single] [--vdb-resolution N] [--vdb-threshold T]
+//                [--max-memory BYTES] [--check]
 // INPUT is a *.wlt.h5, or a uniform volume that is encoded first.
 //
 // Pipeline: read (or encode) -> re-threshold -> complete by bisection -> node
@@ -21,6 +24,9 @@
 #include "wavamr/amr/nodes.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
+#include "wavamr/io/chombo_export.h"
+#include "wavamr/io/htg.h"
+#include "wavamr/io/vdb_export.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/vtk_mesh.h"
 #include "wavamr/io/wavelet_file.h"
@@ -34,8 +40,9 @@ struct ConvertArgs {
     Common common;
     std::string input, output, cells = "tetra", compression = "zlib", maxMemory;
     std::string norm = "max", periodic = "none", dims, dtype, endian = "little";
-    double eps = 0.0;
-    int order = 4, levels = -1, compressionLevel = 1;
+    std::string format, centering = "cell", vdb = "levels";
+    double eps = 0.0, boxEfficiency = 0.7, vdbThreshold = -1;
+    int order = 4, levels = -1, compressionLevel = 1, maxBoxSize = 0, vdbResolution = 256;
     bool check = false;
 };
 
@@ -98,24 +105,53 @@ struct OutputFormat {
 };
 
 void writeVtkFormat(ConvertJob& job);
+void writeChomboFormat(ConvertJob& job);
+void writeVdbFormat(ConvertJob& job);
+void writeHtgFormat(ConvertJob& job);
+
+void validateChombo(const ConvertArgs& a) {
+    if (a.centering != "cell" && a.centering != "node") throw InputError("--centering: '" + a.centering + "' is not cell or node");
+    if (!(a.boxEfficiency > 0 && a.boxEfficiency <= 1)) throw InputError("--box-efficiency must be in (0, 1]");
+    if (a.maxBoxSize < 0) throw InputError("--max-box-size must be 0 (no limit) or positive");
+}
+
+void validateVdb(const ConvertArgs& a) {
+    if (a.vdb != "levels" && a.vdb != "single") throw InputError("--vdb: '" + a.vdb + "' is not levels or single");
+    if (a.vdbResolution < 2 || a.vdbResolution > 4096) throw InputError("--vdb-resolution must be in 2..4096");
+}
 
 const std::vector<OutputFormat>& outputFormats() {
     static const std::vector<OutputFormat> formats = {
         {".vtu", "vtu", [](const ConvertArgs& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat},
         {".vtk", "vtk", [](const ConvertArgs& a) { findCellKind(a.cells); }, writeVtkFormat},
+        {".hdf5", "chombo", validateChombo, writeChomboFormat},
+        {".vdb", "vdb", validateVdb, writeVdbFormat},
+        {".htg", "htg", [](const ConvertArgs&) {}, writeHtgFormat},
     };
     return formats;
 }
 
-const OutputFormat& findFormat(const std::string& path) {
+/// The format named by --format, else the one of the output's extension.
+const OutputFormat& findFormat(const std::string& path, const std::string& name) {
     const std::string ext = extensionOf(path);
-    std::string known;
+    std::string known, names;
     for (const OutputFormat& f : outputFormats()) {
-        if (ext == f.extension) return f;
+        if (name.empty() ? ext == f.extension : name == f.name) {
+            // The VTK mesh writers pick the layout by extension; the AMR exports do not care.
+            if (!name.empty() && ext != f.extension && (name == "vtu" || name == "vtk"))
+                throw InputError(fileMessage(path, "--format " + name + " needs a " + f.extension + " output"));
+            return f;
+        }
         known += std::string(known.empty() ? "" : ", ") + f.extension;
+        names += std::string(names.empty() ? "" : ", ") + f.name;
     }
-    throw InputError(fileMessage(path, "unknown output extension '" + ext + "' (expected " + known + ")"));
+    if (!name.empty()) throw InputError("--format: unknown format '" + name + "' (expected " + names + ")");
+    throw InputError(fileMessage(path, "unknown output extension '" + ext + "' (expected " + known + ", or --format NAME)"));
 }
+
+/// Refuses an export predicted to need more than --max-memory: what is held
+/// now, the decoded padded grid and about @p outBytes for the output.
+void checkExportMemory(ConvertJob& job, const char* format, std::int64_t outBytes);
 
 std::string megabytes(long long b) {
     char buf[64];
@@ -199,13 +235,101 @@ void writeVtkFormat(ConvertJob& job) {
     }
 }
 
+void checkExportMemory(ConvertJob& job, const char* format, std::int64_t outBytes) {
+    const std::int64_t held = std::int64_t(job.field.detailCount()) * 16 + job.field.coarseCount() * 8 + job.tree.leafCount() * 8 + job.nodes.bytes();
+    // The level split holds ~9 bytes per tree cell; the decoded grid 8 per padded point.
+    const std::int64_t predicted = held + job.tree.leafCount() * 2 * 9 + 8 * job.field.grid.paddedCount() + outBytes;
+    job.figures["predicted_peak_bytes"] = predicted;
+    if (predicted > job.maxMemory)
+        throw InputError(fileMessage(job.args.output, std::string("the ") + format + " export needs about " + megabytes(predicted) +
+                                                          ", more than the " + megabytes(job.maxMemory) +
+                                                          " allowed by --max-memory; raise --eps or allow more memory"));
+}
+
+ProgressCallback stageProgress(ConvertJob& job, double lo, double hi) {
+    return [&job, lo, hi](double p) { job.progress(lo, hi, p); return false; };
+}
+
+void writeChomboFormat(ConvertJob& job) {
+    const ConvertArgs& a = job.args;
+    // Every tree cell of the finest levels may be boxed twice over: 16 bytes per leaf and a margin.
+    checkExportMemory(job, "Chombo", job.tree.leafCount() * 8 * 4);
+    ChomboExportOptions o;
+    o.boxes.efficiency = a.boxEfficiency;
+    o.boxes.maxSize = a.maxBoxSize;
+    o.nodeCentred = a.centering == "node";
+    o.progress = stageProgress(job, 30, 100);
+    Stopwatch tw;
+    const ChomboExportFigures f = exportChombo(job.field, job.tree, a.output, o);
+    job.figures["seconds_write"] = tw.seconds();
+    nlohmann::json levels = nlohmann::json::array();
+    for (const ChomboLevelFigures& l : f.levels)
+        levels.push_back({{"tree_level", l.treeLevel}, {"dx", l.dx}, {"boxes", l.boxes.size()}, {"tree_cells", l.treeCells},
+                          {"box_cells", l.boxCells}, {"efficiency", l.efficiency}});
+    job.figures["chombo_levels"] = levels;
+    job.figures["centering"] = a.centering;
+    job.figures["box_efficiency"] = a.boxEfficiency;
+    job.figures["embedded"] = f.embedded;
+    job.figures["values"] = f.values;
+}
+
+void writeVdbFormat(ConvertJob& job) {
+    const ConvertArgs& a = job.args;
+    const bool single = a.vdb == "single";
+    checkExportMemory(job, "OpenVDB", single ? std::int64_t(a.vdbResolution) * a.vdbResolution * a.vdbResolution * 24
+                                             : job.tree.leafCount() * 8 * 24);
+    VdbExportOptions o;
+    o.mode = single ? VdbMode::Single : VdbMode::Levels;
+    o.resolution = a.vdbResolution;
+    o.activeThreshold = a.vdbThreshold;
+    o.progress = stageProgress(job, 30, 90);
+    Stopwatch tw;
+    const VdbExportFigures f = exportVdb(job.field, job.tree, a.output, o);
+    job.figures["seconds_write"] = tw.seconds();
+    nlohmann::json grids = nlohmann::json::array();
+    std::int64_t active = 0;
+    for (const VdbGridFigures& g : f.grids) {
+        grids.push_back({{"name", g.name}, {"tree_level", g.treeLevel}, {"voxel_size", g.voxelSize}, {"active_voxels", g.activeVoxels}});
+        active += g.activeVoxels;
+    }
+    job.figures["vdb_mode"] = a.vdb;
+    job.figures["vdb_grids"] = grids;
+    job.figures["active_voxels"] = active;
+    if (single) {
+        job.figures["vdb_threshold"] = f.activeThreshold;
+        job.figures["vdb_lattice"] = f.lattice;
+    }
+}
+
+void writeHtgFormat(ConvertJob& job) {
+    checkExportMemory(job, "HyperTreeGrid", job.tree.leafCount() * 2 * 40);
+    HtgExportOptions o;
+    o.progress = stageProgress(job, 30, 100);
+    Stopwatch tw;
+    const HtgExportFigures f = exportHtg(job.field, job.tree, job.args.output, o);
+    job.figures["seconds_write"] = tw.seconds();
+    job.figures["htg_trees"] = f.trees;
+    job.figures["htg_root_cells"] = f.rootCells;
+    job.figures["htg_leaves"] = f.leaves;
+    job.figures["htg_vertices"] = f.vertices;
+    job.figures["htg_depth"] = f.depth;
+}
+
 }  // namespace
 
 void addConvertCommand(CLI::App& app) {
     auto a = std::make_shared<ConvertArgs>();
-    CLI::App* cmd = app.add_subcommand("convert", "Complete a wavelet field to AMR and write it for ParaView/VisIt (.vtu, .vtk)");
+    CLI::App* cmd = app.add_subcommand("convert", "Complete a wavelet field to AMR and write it for ParaView/VisIt/yt/OpenVDB tools (.vtu, .vtk, .hdf5, .vdb, .htg)");
     cmd->add_option("input", a->input, "Wavelet file (*.wlt.h5), or a volume (.npy, .raw, .vti, .nrrd, FILE.h5:/dataset) to encode first")->required();
-    cmd->add_option("-o,--output", a->output, "Output: .vtu (XML, appended binary) or .vtk (legacy binary)")->required();
+    cmd->add_option("-o,--output", a->output, "Output: .vtu (XML, appended binary), .vtk (legacy binary), .hdf5 (Chombo AMR), "
+                                               ".vdb (OpenVDB) or .htg (VTK HyperTreeGrid)")->required();
+    cmd->add_option("--format", a->format, "Output format whatever the extension: vtu, vtk, chombo, vdb, htg (default: from the extension)");
+    cmd->add_option("--centering", a->centering, "Chombo: cell (values at cell centres) or node (data_centering 7) (default cell)");
+    cmd->add_option("--box-efficiency", a->boxEfficiency, "Chombo: box clustering efficiency, tagged/box cells (default 0.7)");
+    cmd->add_option("--max-box-size", a->maxBoxSize, "Chombo: largest box side in cells, 0 for no limit (default 0)");
+    cmd->add_option("--vdb", a->vdb, "OpenVDB: levels (one grid per AMR level) or single (one resampled grid) (default levels)");
+    cmd->add_option("--vdb-resolution", a->vdbResolution, "OpenVDB single: voxels along the longest axis (default 256)");
+    cmd->add_option("--vdb-threshold", a->vdbThreshold, "OpenVDB single: active where |u| > T*||u|| (default: the field's eps)");
     cmd->add_option("--cells", a->cells, "Cells per AMR leaf: tetra (six VTK_TETRA, the paper's split) or voxel (one VTK_VOXEL) (default tetra)");
     cmd->add_option("--eps", a->eps, "Threshold: a wavelet file is re-thresholded when this is larger than its own; "
                                      "a volume is encoded with it (default: the file's own; 1e-2 for a volume)");
@@ -225,7 +349,7 @@ void addConvertCommand(CLI::App& app) {
         ThreadScope threads(a->common.threads);
         Stopwatch total;
         // Everything that can be refused is refused before any work.
-        const OutputFormat& format = findFormat(a->output);
+        const OutputFormat& format = findFormat(a->output, a->format);
         format.validate(*a);
         checkOutputPath(a->output);
         if (a->eps < 0 || !std::isfinite(a->eps)) throw InputError("--eps must be a positive number");
