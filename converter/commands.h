@@ -4,10 +4,12 @@
 #include <CLI/CLI.hpp>
 
 #define WAVAMR_COMMANDS(X) \
+    X(Sample)              \
     X(Encode)              \
     X(Decode)              \
     X(Info)                \
-    X(Convert)
+    X(Convert)             \
+    X(Report)
 
 namespace wavamr::cli {
 #define WAVAMR_DECLARE(Name) void add##Name##Command(CLI::App& app);
