@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
+#include "test_env.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/wavelet/threshold.h"
@@ -18,7 +19,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string sourceDir() { return std::getenv("WAVAMR_SOURCE_DIR") ? std::getenv("WAVAMR_SOURCE_DIR") : "."; }
+std::string sourceDir() { return wavamr::test::sourceDir(); }
 
 struct ExportCli : ::testing::Test {
     fs::path dir;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "test_env.h"
 #include "wavamr/amr/complete.h"
 #include "wavamr/wavelet/threshold.h"
 
@@ -87,7 +88,7 @@ inline fs::path tempDir(const std::string& tag) {
     return d;
 }
 
-inline std::string sourceDir() { return std::getenv("WAVAMR_SOURCE_DIR") ? std::getenv("WAVAMR_SOURCE_DIR") : "."; }
+inline std::string sourceDir() { return wavamr::test::sourceDir(); }
 
 /// Runs tests/interop/SCRIPT FILE EXPECT.json with the Debian interpreter; 0 on success.
 inline int runCheck(const std::string& script, const std::string& file, const nlohmann::json& expect, const fs::path& dir,
