@@ -52,9 +52,11 @@ TEST(HtgExport, VtkReadsTheOctreeWithTheTreesLeavesAndValues) {
         std::array<double, 3> spacing;
         int order;
     };
-    // Padded 3-D; 2-D with non-square cells; anisotropic levels (root level > 0) with non-cubic cells.
+    // Padded 3-D; 2-D with non-square cells; anisotropic levels (root level > 0) with non-cubic
+    // cells; 2-D over y and z (the HTG is oriented); 1-D.
     for (const Geo& geo : {Geo{{40, 33, 38}, {0.05, 0.05, 0.05}, 4}, Geo{{50, 41, 1}, {0.1, 0.3, 1.0}, 4},
-                           Geo{{65, 33, 17}, {1.0, 2.0, 0.5}, 2}}) {
+                           Geo{{65, 33, 17}, {1.0, 2.0, 0.5}, 2}, Geo{{1, 45, 37}, {1.0, 0.2, 0.2}, 4},  // 2-D in the y-z plane
+                           Geo{{200, 1, 1}, {0.01, 1.0, 1.0}, 4}}) {                                        // 1-D
         const Case c = makeCase(geo.dims, 1e-3, geo.spacing, {-1, 0.5, 2}, {false, false, false}, geo.order);
         const GridHierarchy& g = c.field.grid;
         SCOPED_TRACE(g.describe());

@@ -52,44 +52,48 @@ std::map<int, std::set<Voxel>> levelCorners(const AmrTree& tree) {
 TEST(VdbExport, LevelGridsHoldTheLeafCornersWithExactValues) {
     const fs::path dir = tempDir("vdb_export");
     const double eps = 1e-3, h = 0.05;
-    const Case c = makeCase({40, 33, 38}, eps, {h, h, h}, {-1, 0.5, 2});
-    const GridHierarchy& g = c.field.grid;
-    const int R = isotropicLevel(g), J = g.maxLevel();
-    const std::string path = (dir / "levels.vdb").string();
-    const VdbExportFigures fig = exportVdb(c.field, c.tree, path);
-    ASSERT_EQ(int(fig.grids.size()), J - R + 1);
-    const auto corners = levelCorners(c.tree);
-    const FieldEvaluator ev(c.field);
-    std::mt19937 rng(5);
-    nlohmann::json exact = {{"tolerance", 1e-6 * c.field.normValue}, {"grids", nlohmann::json::object()}};
-    nlohmann::json bound = {{"tolerance", 5 * eps * c.field.normValue + 1e-6}, {"grids", nlohmann::json::object()}};
-    std::int64_t active = 0;
-    for (int j = R; j <= J; ++j) {
-        const int n = J - j;  // MultiResGrid numbering: 0 is the finest
-        const std::string name = "density_level_" + std::to_string(n);
-        const VdbGridFigures& gf = fig.grids[std::size_t(j - R)];
-        EXPECT_EQ(gf.name, name);
-        EXPECT_EQ(gf.treeLevel, j);
-        const std::set<Voxel>& want = corners.at(j);
-        EXPECT_EQ(gf.activeVoxels, std::int64_t(want.size()));
-        active += gf.activeVoxels;
-        const std::vector<Voxel> all(want.begin(), want.end());
-        nlohmann::json se = nlohmann::json::array(), sb = nlohmann::json::array();
-        const int S = 1 << n;
-        for (int s = 0; s < 60 && !all.empty(); ++s) {
-            const Voxel v = all[std::uniform_int_distribution<std::size_t>(0, all.size() - 1)(rng)];
-            const int p[3] = {v[0] * S, v[1] * S, v[2] * S};
-            if (p[0] > g.axis(0).size - 1 || p[1] > g.axis(1).size - 1 || p[2] > g.axis(2).size - 1) continue;
-            se.push_back({v[0], v[1], v[2], ev.at(p[0], p[1], p[2])});
-            sb.push_back({v[0], v[1], v[2], c.volume.at(p[0], p[1], p[2])});
-        }
-        const nlohmann::json meta = {{"MultiResGrid_Level", n}, {"MultiResGrid_Levels", J - R + 1}, {"wavamr_tree_level", j}};
-        exact["grids"][name] = {{"voxel_size", h * S}, {"origin", c.field.origin}, {"active", want.size()}, {"samples", se}, {"meta", meta}};
-        bound["grids"][name] = {{"voxel_size", h * S}, {"origin", c.field.origin}, {"active", want.size()}, {"samples", sb}};
+    // Padded 3-D, and 2-D in the x-z plane (voxels of the unit axis stay at index 0).
+    for (const std::array<int, 3> dims : {std::array<int, 3>{40, 33, 38}, std::array<int, 3>{50, 1, 41}}) {
+        const Case c = makeCase(dims, eps, {h, h, h}, {-1, 0.5, 2});
+        const GridHierarchy& g = c.field.grid;
+        SCOPED_TRACE(g.describe());
+        const int R = isotropicLevel(g), J = g.maxLevel();
+        const std::string path = (dir / "levels.vdb").string();
+        const VdbExportFigures fig = exportVdb(c.field, c.tree, path);
+        ASSERT_EQ(int(fig.grids.size()), J - R + 1);
+        const auto corners = levelCorners(c.tree);
+        const FieldEvaluator ev(c.field);
+        std::mt19937 rng(5);
+        nlohmann::json exact = {{"tolerance", 1e-6 * c.field.normValue}, {"grids", nlohmann::json::object()}};
+        nlohmann::json bound = {{"tolerance", 5 * eps * c.field.normValue + 1e-6}, {"grids", nlohmann::json::object()}};
+        std::int64_t active = 0;
+        for (int j = R; j <= J; ++j) {
+            const int n = J - j;  // MultiResGrid numbering: 0 is the finest
+            const std::string name = "density_level_" + std::to_string(n);
+            const VdbGridFigures& gf = fig.grids[std::size_t(j - R)];
+            EXPECT_EQ(gf.name, name);
+            EXPECT_EQ(gf.treeLevel, j);
+            const std::set<Voxel>& want = corners.at(j);
+            EXPECT_EQ(gf.activeVoxels, std::int64_t(want.size()));
+            active += gf.activeVoxels;
+            const std::vector<Voxel> all(want.begin(), want.end());
+            nlohmann::json se = nlohmann::json::array(), sb = nlohmann::json::array();
+            const int S = 1 << n;
+            for (int s = 0; s < 60 && !all.empty(); ++s) {
+                const Voxel v = all[std::uniform_int_distribution<std::size_t>(0, all.size() - 1)(rng)];
+                const int p[3] = {v[0] * S, v[1] * S, v[2] * S};
+                if (p[0] > g.axis(0).size - 1 || p[1] > g.axis(1).size - 1 || p[2] > g.axis(2).size - 1) continue;
+                se.push_back({v[0], v[1], v[2], ev.at(p[0], p[1], p[2])});
+                sb.push_back({v[0], v[1], v[2], c.volume.at(p[0], p[1], p[2])});
+            }
+            const nlohmann::json meta = {{"MultiResGrid_Level", n}, {"MultiResGrid_Levels", J - R + 1}, {"wavamr_tree_level", j}};
+            exact["grids"][name] = {{"voxel_size", h * S}, {"origin", c.field.origin}, {"active", want.size()}, {"samples", se}, {"meta", meta}};
+            bound["grids"][name] = {{"voxel_size", h * S}, {"origin", c.field.origin}, {"active", want.size()}, {"samples", sb}};
     }
     EXPECT_GT(active, 0);
     EXPECT_EQ(runCheck("vdb_check.py", path, exact, dir), 0) << "exact values";
     EXPECT_EQ(runCheck("vdb_check.py", path, bound, dir), 0) << "eps bound";
+    }
     fs::remove_all(dir);
 }
 
