@@ -85,15 +85,18 @@ TEST(ChomboExport, YtReadsLevelsGridsParentsAndCellCentreValues) {
         double h;
         std::array<double, 3> origin;
         std::string axes;
+        std::array<bool, 3> periodic{false, false, false};
     };
     // 3-D padded along x and z (40, 38 -> 41 points); 2-D in the x-z plane.
-    for (const Geo& geo : {Geo{{40, 33, 38}, 0.05, {-1, 0.5, 2}, "xyz"}, Geo{{50, 1, 41}, 0.02, {0, 3, 0}, "xz"}}) {
+    // And a periodic x axis (every cell of it is in the domain; values wrap).
+    for (const Geo& geo : {Geo{{40, 33, 38}, 0.05, {-1, 0.5, 2}, "xyz"}, Geo{{50, 1, 41}, 0.02, {0, 3, 0}, "xz"},
+                           Geo{{48, 33, 33}, 0.1, {0, 0, 0}, "xyz", {true, false, false}}}) {
         const double eps = 1e-3;
-        const Case c = makeCase(geo.dims, eps, {geo.h, geo.h, geo.h}, geo.origin);
+        const Case c = makeCase(geo.dims, eps, {geo.h, geo.h, geo.h}, geo.origin, geo.periodic);
         const GridHierarchy& g = c.field.grid;
         const int D = g.dimension();
         SCOPED_TRACE(g.describe());
-        const std::string path = (dir / ("f" + geo.axes + ".hdf5")).string();
+        const std::string path = (dir / ("f" + geo.axes + (geo.periodic[0] ? "p" : "") + ".hdf5")).string();
         const ChomboExportFigures fig = exportChombo(c.field, c.tree, path);
         ASSERT_GE(fig.levels.size(), 3u);
         EXPECT_GT(fig.bytes, 0);
@@ -111,7 +114,7 @@ TEST(ChomboExport, YtReadsLevelsGridsParentsAndCellCentreValues) {
         bool past = false;
         for (int q = 0; q < D; ++q) {
             const int a = fig.axes[std::size_t(q)];
-            past |= fig.domainCells[std::size_t(q)] * g.stride(a, R) > g.axis(a).size - 1;
+            past |= !g.axis(a).periodic && fig.domainCells[std::size_t(q)] * g.stride(a, R) > g.axis(a).size - 1;
         }
         EXPECT_EQ(fig.embedded, past);
 
