@@ -8,8 +8,8 @@
     X(Encode)              \
     X(Decode)              \
     X(Info)                \
-    X(Convert)             \
-    X(Report)
+    X(Report)              \
+    X(Convert)
 
 namespace wavamr::cli {
 #define WAVAMR_DECLARE(Name) void add##Name##Command(CLI::App& app);
