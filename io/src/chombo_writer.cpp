@@ -52,7 +52,9 @@ void writeCompoundAttr(hid_t obj, const char* name, const h5::Handle& type, cons
 }
 
 h5::Handle makeGroup(hid_t loc, const std::string& name) {
-    h5::Handle g(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), h5::Handle::GroupK);
+    h5::Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), h5::Handle::PlistK);
+    H5Pset_obj_track_times(gcpl.id(), 0);  // no modification times: byte-identical files
+    h5::Handle g(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT), h5::Handle::GroupK);
     if (!g.valid()) throw RuntimeError("cannot create HDF5 group " + name);
     return g;
 }
@@ -150,7 +152,9 @@ void writeChombo(const std::string& path, const ChomboFile& f, bool checkNesting
             {
                 const hsize_t n = L.boxes.size();
                 h5::Handle space(H5Screate_simple(1, &n, nullptr), h5::Handle::DataspaceK);
-                h5::Handle ds(H5Dcreate2(g.id(), "boxes", boxType.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), h5::Handle::DatasetK);
+                h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), h5::Handle::PlistK);
+                H5Pset_obj_track_times(dcpl.id(), 0);
+                h5::Handle ds(H5Dcreate2(g.id(), "boxes", boxType.id(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT), h5::Handle::DatasetK);
                 if (!ds.valid() || (n && H5Dwrite(ds.id(), boxType.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, boxes.data()) < 0))
                     throw RuntimeError(fileMessage(path, "cannot write boxes"));
             }

@@ -179,6 +179,7 @@ void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const
     if (total != data.size()) throw RuntimeError(std::string("dataset ") + name + ": shape does not match the data");
     Handle space(H5Screate_simple(int(shape.size()), shape.data(), nullptr), Handle::DataspaceK);
     Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::PlistK);
+    H5Pset_obj_track_times(plist.id(), 0);  // no modification time in the header: same input, same bytes
     if (shape.size() == 1 && total >= 4096) {
         const hsize_t chunk = std::min<hsize_t>(total, 1 << 16);
         H5Pset_chunk(plist.id(), 1, &chunk);

@@ -3,7 +3,9 @@
 // within the threshold's error bound.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <random>
+#include <thread>
 #include <tbb/global_control.h>
 
 #include "export_test_util.h"
@@ -195,12 +197,14 @@ TEST(ChomboExport, EfficiencyOptionTradesBoxesForCoveredCells) {
     EXPECT_LT(na, nb);
 }
 
-TEST(ChomboExport, SameBytesWhateverTheThreadCount) {
+TEST(ChomboExport, SameBytesWhateverTheThreadCountAndTheClock) {
     const fs::path dir = tempDir("chombo_threads");
     const Case c = makeCase({40, 33, 30}, 1e-3, {1, 1, 1});
     for (int threads : {1, 2}) {
         tbb::global_control ctl(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
         exportChombo(c.field, c.tree, (dir / ("t" + std::to_string(threads) + ".hdf5")).string());
+        // A second apart: HDF5 would stamp object headers with their modification time.
+        if (threads == 1) std::this_thread::sleep_for(std::chrono::milliseconds(1100));
     }
     const std::string one = readBytes((dir / "t1.hdf5").string()), two = readBytes((dir / "t2.hdf5").string());
     EXPECT_GT(one.size(), 0u);
