@@ -42,7 +42,8 @@ def make_all(report, out):
     front.sort()
     if front:
         ax.plot([p[0] for p in front], [p[1] for p in front], "k--", lw=0.8, label="Pareto front")
-    ax.set_xscale("log")
+    if allp and max(p[0] for p in allp) > 20 * min(p[0] for p in allp):
+        ax.set_xscale("log")
     ax.set_xlabel("render time (s)")
     ax.set_ylabel("PSNR against the uniform ground truth (dB)")
     ax.set_title("Speed against accuracy (labels: eps)")

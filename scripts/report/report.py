@@ -86,7 +86,10 @@ class Runner:
                 reason = "out of memory (limit %.1f GB)" % (limit / 1e9)
             else:
                 last = [l for l in p.stderr.strip().splitlines() if l.strip()]
-                reason = (last[-1] if last else "exit %d" % p.returncode)[:200]
+                reason = (last[-1] if last else "exit %d" % p.returncode)
+                if reason.startswith("wavamr: "):
+                    reason = reason[len("wavamr: "):]
+                reason = reason[:200]
             return False, None, reason, dt
         if not json_out:
             return True, {"stdout": p.stdout}, "", dt
@@ -145,7 +148,8 @@ def main(argv):
             sys.stderr.write("report: " + msg + "\n")
 
     # Ground truth: the input volume rendered by the uniform path.
-    info_ok, info, why, _ = R.run([W, "info", a.input, "--json"] + raw)
+    # Reading the input is not a measured run: it gets its own generous limit.
+    info_ok, info, why, _ = R.run([W, "info", a.input, "--json"] + raw, timeout=max(120.0, a.budget))
     if not info_ok:
         sys.stderr.write("wavamr report: %s: %s\n" % (a.input, why))
         return 2
@@ -211,7 +215,7 @@ def main(argv):
                 diff = os.path.join(out, "img", "%s_%s_diff.png" % (r, tag))
                 okc, cmp, whyc, _ = R.run([W, "compare", ref_png, img, "--diff", diff, "--json"])
                 if okc:
-                    entry.update({"psnr": cmp.get("psnr"), "ssim": cmp.get("ssim"), "rmse": cmp.get("rmse")})
+                    entry.update({"psnr": cmp.get("psnr_db", cmp.get("psnr")), "ssim": cmp.get("ssim"), "rmse": cmp.get("rmse")})
                 else:
                     entry["compare_failed"] = whyc
             row["render"][r] = entry
@@ -284,7 +288,7 @@ def target_psnr(R, W, a, raw, out, ref_png, size):
         ok, c, why, _ = R.run([W, "compare", ref_png, img, "--json"])
         if not ok:
             return {"failed": why}
-        psnr = c.get("psnr")
+        psnr = c.get("psnr_db", c.get("psnr"))
         psnr = float("inf") if psnr is None else psnr
         tried.append({"eps": eps, "psnr": psnr, "sigma": e["sigma"], "bytes": e["bytes"], "render_seconds": r.get("seconds")})
         if psnr >= a.target_psnr:
@@ -316,32 +320,42 @@ def write_outputs(report, out):
         f.write(page(report, cols, out))
 
 
+def failures(report):
+    """(eps, what, reason) of every failed run, for the notes under the table."""
+    out = []
+    for row in report["rows"]:
+        if "failed" in row:
+            out.append((row["eps"], "all", row["failed"]))
+            continue
+        for group in ("formats", "render"):
+            for name, v in row.get(group, {}).items():
+                if isinstance(v, dict) and "failed" in v:
+                    out.append((row["eps"], name, v["failed"]))
+        if isinstance(row.get("zfp"), dict) and "failed" in row["zfp"]:
+            out.append((row["eps"], "zfp", row["zfp"]["failed"]))
+    return out
+
+
 def table_columns(report):
+    def walk(row, keys, scale=None):
+        v = row
+        for k in keys:
+            if not isinstance(v, dict):
+                return "-"
+            if "failed" in v:
+                return "failed"
+            v = v.get(k)
+            if v is None:
+                return "-"
+        if scale:
+            return "%.3g" % (v / scale)
+        return fmt(v)
+
     def g(*keys):
-        def get(row):
-            v = row
-            for k in keys:
-                if not isinstance(v, dict):
-                    return "-"
-                if "failed" in v and k not in v:
-                    return "failed: " + v["failed"]
-                v = v.get(k)
-                if v is None:
-                    return "-"
-            return fmt(v)
-        return get
+        return lambda row: walk(row, keys)
 
     def mb(*keys):
-        def get(row):
-            v = row
-            for k in keys:
-                if not isinstance(v, dict):
-                    return "-"
-                if "failed" in v:
-                    return "failed: " + v["failed"]
-                v = v.get(k)
-            return "-" if v is None else "%.3g" % (v / 1e6)
-        return get
+        return lambda row: walk(row, keys, 1e6)
 
     def pct(key):
         return lambda row: "-" if row.get(key) is None else "%.3g" % (100 * row[key])
@@ -371,6 +385,11 @@ def markdown(report, cols):
             lines.append("| %g | failed: %s |" % (row["eps"], row["failed"]))
             continue
         lines.append("| " + " | ".join(str(c[1](row)) for c in cols) + " |")
+    fails = failures(report)
+    if fails:
+        lines += ["", "Failed runs (recorded, the report went on):", ""]
+        for eps, what, why in fails:
+            lines.append("- eps %g, %s: %s" % (eps, what, why))
     if report.get("target"):
         t = report["target"]
         lines += ["", "## Target PSNR", "", "```", json.dumps(t, indent=1, default=str), "```"]
@@ -397,12 +416,18 @@ def page(report, cols, out):
              "<style>body{font-family:sans-serif;margin:2em;max-width:1400px}table{border-collapse:collapse;font-size:12px}"
              "td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}figure{display:inline-block;margin:6px;vertical-align:top}"
              "img{max-width:330px;border:1px solid #ddd}figcaption{font-size:12px;text-align:center}"
-             ".failed{color:#b00}</style></head><body>",
+             ".failed{color:#b00}.scroll{overflow-x:auto}</style>",
+             # Marks the page: the title says whether every image resolved (the
+             # headless-browser test reads it).
+             "<script>window.addEventListener('load',function(){var bad=[];"
+             "document.querySelectorAll('img').forEach(function(i){if(!i.complete||i.naturalWidth===0)bad.push(i.getAttribute('src'));});"
+             "document.title=bad.length?'wavamr report: broken '+bad.join(' '):'wavamr report: '+document.images.length+' images ok';});</script>",
+             "</head><body>",
              "<h1>wavamr report</h1>",
              "<p>Input <code>%s</code> on %s (%s cores).</p>" % (html.escape(report["input"]), html.escape(str(report["machine"]["cpu"])), report["machine"]["cores"])]
     for n in report["notes"]:
         parts.append("<p>%s</p>" % html.escape(n))
-    parts.append("<h2>Table</h2><table><tr>" + "".join("<th>%s</th>" % html.escape(c[0]) for c in cols) + "</tr>")
+    parts.append("<h2>Table</h2><div class='scroll'><table><tr>" + "".join("<th>%s</th>" % html.escape(c[0]) for c in cols) + "</tr>")
     for row in report["rows"]:
         if "failed" in row:
             parts.append("<tr><td>%g</td><td class='failed' colspan='%d'>failed: %s</td></tr>" % (row["eps"], len(cols) - 1, html.escape(row["failed"])))
@@ -413,7 +438,14 @@ def page(report, cols, out):
             cls = " class='failed'" if v.startswith("failed") else ""
             cells.append("<td%s>%s</td>" % (cls, html.escape(v)))
         parts.append("<tr>" + "".join(cells) + "</tr>")
-    parts.append("</table><h2>Charts</h2>")
+    parts.append("</table></div>")
+    fails = failures(report)
+    if fails:
+        parts.append("<p>Failed runs (recorded, the report went on):</p><ul>")
+        for eps, what, why in fails:
+            parts.append("<li class='failed'>eps %g, %s: %s</li>" % (eps, html.escape(what), html.escape(why)))
+        parts.append("</ul>")
+    parts.append("<h2>Charts</h2>")
     for name, caption in [("pareto", "render time against image error (Pareto front)"), ("sizes", "file size against eps per format"),
                           ("sigma", "sigma and sigma_amr against eps"), ("render_time", "render time against sigma (paper's Figure 5)"),
                           ("convert_time", "conversion time and memory per format")]:
