@@ -26,7 +26,8 @@ struct ReportArgs {
     Common common;
     std::string input, output, eps = "1e-3,1e-2,5e-2", formats = "tetra,voxel,conforming,chombo,vdb,htg", renderers = "wavelet,amr",
                                periodic = "none", size = "400x400", dims, dtype;
-    double budget = 300, memoryLimit = 0, targetPsnr = 0;
+    std::string tf;
+    double budget = 300, memoryLimit = 0, targetPsnr = 0, azimuth = 0, elevation = 0;
     int order = 4;
     bool stability = false;
 };
@@ -53,6 +54,9 @@ void addReportCommand(CLI::App& app) {
     cmd->add_option("--order", a->order, "Wavelet order (default 4)");
     cmd->add_option("--periodic", a->periodic, "Periodic axes (default none)");
     cmd->add_option("--size", a->size, "Image size WxH (default 400x400)");
+    cmd->add_option("--tf", a->tf, "Transfer function of every rendering: a preset or a .json file (see render --help)");
+    cmd->add_option("--azimuth", a->azimuth, "Camera azimuth in degrees (see render --help)");
+    cmd->add_option("--elevation", a->elevation, "Camera elevation in degrees (see render --help)");
     cmd->add_option("--target-psnr", a->targetPsnr, "Also find the largest eps whose wavelet rendering keeps this PSNR (dB)");
     cmd->add_flag("--stability", a->stability, "Add the stability sections (boundaries, eps sweep, jumps, integers, tiny grids, VTK limits)");
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
@@ -74,6 +78,8 @@ void addReportCommand(CLI::App& app) {
                                          "--order", std::to_string(a->order), "--periodic", a->periodic, "--size", a->size,
                                          "--target-psnr", std::to_string(a->targetPsnr)};
         if (a->stability) args.push_back("--stability");
+        if (!a->tf.empty()) args.insert(args.end(), {"--tf", a->tf});
+        args.insert(args.end(), {"--azimuth", std::to_string(a->azimuth), "--elevation", std::to_string(a->elevation)});
         if (a->common.progress) args.push_back("--progress");
         if (!a->dims.empty()) {
             args.insert(args.end(), {"--dims", a->dims, "--dtype", a->dtype});

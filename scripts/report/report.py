@@ -37,6 +37,9 @@ def parse_args(argv):
     p.add_argument("--order", type=int, default=4)
     p.add_argument("--periodic", default="none")
     p.add_argument("--size", default="400x400")
+    p.add_argument("--tf", default="", help="transfer function for every rendering (preset or .json)")
+    p.add_argument("--azimuth", type=float, default=0.0)
+    p.add_argument("--elevation", type=float, default=0.0)
     p.add_argument("--target-psnr", type=float, default=0.0)
     p.add_argument("--stability", action="store_true", help="add the stability sections (synthetic inputs)")
     p.add_argument("--dims", default="")
@@ -155,8 +158,9 @@ def main(argv):
         return 2
     report["input_info"] = info
     size = a.size
+    view = ["--azimuth", repr(a.azimuth), "--elevation", repr(a.elevation)] + (["--tf", a.tf] if a.tf else [])
     ref_png = os.path.join(out, "img", "uniform.png")
-    ok, ref, why, _ = R.run([W, "render", a.input, "-o", ref_png, "--method", "uniform", "--size", size, "--json"] + raw)
+    ok, ref, why, _ = R.run([W, "render", a.input, "-o", ref_png, "--method", "uniform", "--size", size, "--json"] + view + raw)
     report["reference"] = ref if ok else {"failed": why}
     if not ok:
         report["notes"].append("the uniform reference rendering failed: " + why)
@@ -194,7 +198,7 @@ def main(argv):
             img = os.path.join(out, "img", "%s_%s.png" % (r, tag))
             src, cmd = wlt, None
             if r in ("wavelet", "amr"):
-                cmd = [W, "render", wlt, "-o", img, "--method", r, "--size", size, "--json"]
+                cmd = [W, "render", wlt, "-o", img, "--method", r, "--size", size, "--json"] + view
             elif r in ("vtk-pt", "vtk-rc", "vtk-zs"):
                 mesh = os.path.join(out, "files", "%s_tetra.vtu" % tag)
                 if not os.path.exists(mesh):
@@ -202,7 +206,7 @@ def main(argv):
                     continue
                 mapper = {"vtk-pt": "projected", "vtk-rc": "raycast", "vtk-zs": "zsweep"}[r]
                 cmd = ["xvfb-run", "-a", "/usr/bin/python3", os.path.join(HERE, "vtk_render.py"), mesh, img,
-                       "--mapper", mapper, "--size", size, "--reference", a.input]
+                       "--mapper", mapper, "--size", size, "--reference", a.input] + view
             if cmd is None:
                 row["render"][r] = {"failed": "unknown renderer"}
                 continue
@@ -225,7 +229,7 @@ def main(argv):
         report["rows"].append(row)
 
     if a.target_psnr > 0:
-        report["target"] = target_psnr(R, W, a, raw, out, ref_png, size)
+        report["target"] = target_psnr(R, W, a, raw, out, ref_png, size, view)
     if a.stability:
         import stability
         report["stability"] = stability.run(R, W, out)
@@ -269,7 +273,7 @@ def zfp_peer(R, W, input_path, raw, out, tag, tolerance, info):
     return res
 
 
-def target_psnr(R, W, a, raw, out, ref_png, size):
+def target_psnr(R, W, a, raw, out, ref_png, size, view):
     """Largest eps whose wavelet rendering keeps PSNR >= target (bisection in log eps)."""
     lo, hi = 1e-6, 0.5
     best = None
@@ -282,7 +286,7 @@ def target_psnr(R, W, a, raw, out, ref_png, size):
                                "--periodic", a.periodic, "--json"] + raw)
         if not ok:
             return {"failed": why}
-        ok, r, why, _ = R.run([W, "render", wlt, "-o", img, "--method", "wavelet", "--size", size, "--json"])
+        ok, r, why, _ = R.run([W, "render", wlt, "-o", img, "--method", "wavelet", "--size", size, "--json"] + view)
         if not ok:
             return {"failed": why}
         ok, c, why, _ = R.run([W, "compare", ref_png, img, "--json"])
