@@ -14,6 +14,10 @@
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wavelet_file.h"
+#include "wavamr/amr/complete.h"
+#include "wavamr/amr/evaluate.h"
+#include "wavamr/amr/nodes.h"
+#include "wavamr/render/amr_sampler.h"
 #include "wavamr/render/camera.h"
 #include "wavamr/render/png.h"
 #include "wavamr/render/raycast.h"
@@ -31,7 +35,7 @@ struct RenderArgs {
     double azimuth = 0, elevation = 0, zoom = 1, viewAngle = 30, density = 10, step = 0.5, minTransmittance = 1e-3;
     double scalingCutoff = 0, waveletCutoff = 0, screenSpacePixels = 1;
     int coarse = 64, coarseLevel = -1;
-    bool alpha = false, screenSpace = false, fixedStep = false;
+    bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false;
 };
 
 constexpr int kMaxSize = 16384;
@@ -98,6 +102,7 @@ void addRenderCommand(CLI::App& app) {
     cmd->add_option("--wavelet-cutoff", a->waveletCutoff, "wavelet: support cutoff of the wavelets; 0 exact (default 0; the paper used 2)");
     cmd->add_flag("--screen-space", a->screenSpace, "wavelet: skip wavelets whose support projects below --screen-space-pixels pixels");
     cmd->add_option("--screen-space-pixels", a->screenSpacePixels, "wavelet: pixel threshold of --screen-space (default 1)");
+    cmd->add_flag("--plain-trilinear", a->plainTrilinear, "amr: trilinear from each leaf's own corners only (seams on faces shared with finer leaves), to measure what the hanging-node terms change");
     cmd->add_option("--step", a->step, "Step length as a fraction of the local level's spacing (default 0.5)");
     cmd->add_flag("--fixed-step", a->fixedStep, "Same step everywhere (--step times the finest spacing) instead of adaptive steps");
     cmd->add_option("--min-transmittance", a->minTransmittance, "Early ray termination below this transmittance; 0 never (default 1e-3)");
@@ -132,8 +137,8 @@ void addRenderCommand(CLI::App& app) {
         std::string method = a->method.empty() ? (isField ? "wavelet" : "uniform") : a->method;
         if (method != "wavelet" && method != "uniform" && method != "amr")
             throw InputError("--method: unknown method '" + method + "' (expected wavelet, uniform or amr)");
-        if (method == "amr")
-            throw InputError("--method amr: the AMR ray caster is not part of this build yet (use wavelet or uniform)");
+        if (method == "amr" && !isField)
+            throw InputError(fileMessage(a->input, "--method amr needs a wavelet field (*.wlt.h5) to complete into an AMR tree; this input is a uniform volume (use --method uniform, or encode it first)"));
         if (method == "wavelet" && !isField)
             throw InputError(fileMessage(a->input, "--method wavelet needs a wavelet field (*.wlt.h5); this input is a uniform volume (use --method uniform, or encode it first)"));
 
@@ -154,6 +159,7 @@ void addRenderCommand(CLI::App& app) {
         Stopwatch setupTime;
         std::unique_ptr<FieldSampler> sampler;
         std::unique_ptr<WaveletSampler> wavelet;
+        std::unique_ptr<AmrSampler> amr;
         nlohmann::json j;
         double lo, hi;
         if (method == "wavelet") {
@@ -176,6 +182,23 @@ void addRenderCommand(CLI::App& app) {
             j["scaling_cutoff"] = a->scalingCutoff;
             j["wavelet_cutoff"] = a->waveletCutoff;
             j["screen_space_pixels"] = a->screenSpace ? a->screenSpacePixels : 0.0;
+        } else if (method == "amr") {
+            // As convert: complete by bisection, node set, exact node values.
+            const AmrTree tree = completeByBisection(field);
+            const AmrNodes nodes = amrNodes(tree);
+            const std::vector<double> values = nodeValues(nodes, field);
+            AmrSamplerOptions ao;
+            ao.conforming = !a->plainTrilinear;
+            amr = std::make_unique<AmrSampler>(tree, nodes, values, field, ao);
+            lo = field.inputMin;
+            hi = field.inputMax;
+            j["leaves"] = amr->leafCount();
+            j["hanging_leaves"] = amr->hangingLeafCount();
+            j["amr_nodes"] = nodes.count();
+            j["leaf_corners"] = amr->nodeCount();
+            j["cropped_corners"] = amr->extraNodeCount();
+            j["structure_bytes"] = amr->bytes();
+            j["conforming"] = !a->plainTrilinear;
         } else {
             if (isField) {
                 std::array<int, 3> shape{};
@@ -193,7 +216,9 @@ void addRenderCommand(CLI::App& app) {
             }
             sampler = std::make_unique<VolumeSampler>(volume);
         }
-        const FieldSampler& s = wavelet ? static_cast<const FieldSampler&>(*wavelet) : *sampler;
+        const FieldSampler& s = wavelet ? static_cast<const FieldSampler&>(*wavelet)
+                                : amr   ? static_cast<const FieldSampler&>(*amr)
+                                        : *sampler;
         const double tSetup = setupTime.seconds();
         if (!a->range.empty()) parseRange(a->range, lo, hi);
         if (!(hi > lo)) {  // constant data: a range around it
@@ -238,6 +263,10 @@ void addRenderCommand(CLI::App& app) {
             j["wavelets_per_sample"] = st.samples ? double(st.termsSummed) / double(st.samples) : 0.0;
             j["wavelets_skipped"] = st.termsSkipped;
             j["wavelet_nodes_visited"] = st.termsVisited;
+        }
+        if (amr) {
+            j["hanging_terms"] = st.termsSummed;  // hats of hanging nodes added
+            j["leaf_lookups"] = st.termsVisited;  // octree descents
         }
         j["threads"] = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
         j["bytes"] = fileBytes(a->output);

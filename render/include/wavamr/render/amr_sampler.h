@@ -1,0 +1,131 @@
+#pragma once
+/// @file amr_sampler.h
+/// Ray casting on the AMR tree (`render --method amr`): leaf-to-leaf
+/// traversal, trilinear in each leaf from its 8 corner values, continuous
+/// across faces with hanging nodes.
+///
+/// The interpolant. Every AMR node n (a corner of some leaf) carries a
+/// hierarchical surplus s_n = u(n) - (mean of its parents), its parents being
+/// the 2^k neighbours at +-stride(a, l) along the k axes on which n is odd at
+/// its level l (the corners of the smallest edge/face/cell of level l-1 that
+/// holds n; they are always nodes). The sampled field is
+///     f(x) = sum_n s_n hat_n(x),
+/// hat_n the tensor product of 1-D hats of half-width stride(a, l) centred on
+/// n. It is a sum of continuous functions, hence continuous everywhere (no
+/// seams), and interpolates u at every node. Inside a leaf of level j it is
+///     f(x) = trilinear(8 corner values)(x) + sum_{h hanging on the leaf's boundary} s_h hat_h(x),
+/// the hanging nodes being the nodes of levels > j on the leaf's faces and
+/// edges (the corners of finer neighbours). A leaf with none is exactly the
+/// trilinear interpolant of its corners; a coarse leaf next to fine ones takes
+/// the fine side's values on the shared face (the fine side's bilinear face
+/// interpolant), blending back to its own trilinear within one fine spacing of
+/// each hanging node.
+///
+/// Cropping: bounded axes padded past the input (GridHierarchy::padded()) are
+/// rendered from the uncropped tree, so that the construction above holds as
+/// is; corners past the input's last index take the field's value there (the
+/// inverse transform on the padded grid, FieldEvaluator), the others their
+/// nodeValues() value. Rays are clipped to the input's box, the same box as
+/// the other samplers'.
+///
+/// Steps: per leaf, the leaf's smallest world spacing (its level's), so that
+/// coarse regions take few samples.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "wavamr/amr/nodes.h"
+#include "wavamr/amr/tree.h"
+#include "wavamr/parallel.h"
+#include "wavamr/render/sampler.h"
+#include "wavamr/wavelet/field.h"
+
+namespace wavamr {
+
+/// Options of AmrSampler.
+struct AmrSamplerOptions {
+    /// Add the hanging nodes' terms (continuous interpolant). false: plain
+    /// trilinear per leaf from its own corners, with seams on faces shared
+    /// with finer leaves (kept to measure what the seams cost). Default true.
+    bool conforming = true;
+    ProgressCallback progress;  ///< optional, while building. Default none.
+};
+
+/// The AMR tree as a FieldSampler (see the file comment).
+class AmrSampler : public FieldSampler {
+public:
+    /// @param tree [in] a tree over @p field's grid (completeByBisection(field)).
+    /// @param nodes [in] amrNodes(tree).
+    /// @param values [in] nodeValues(nodes, field), one per node.
+    /// @param field [in] the field: geometry, and the values of corners cut off by cropping.
+    /// @param options [in] see AmrSamplerOptions.
+    /// @pre the grid is 3-D (at least 2 points per axis). @throws InputError otherwise.
+    /// Holds no reference to its arguments.
+    AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::vector<double>& values, const WaveletField& field,
+               const AmrSamplerOptions& options = {});
+
+    Box bounds() const override { return bounds_; }
+    double finestStep() const override { return levelStep_.back(); }
+    Span span(const RayContext& ray, double t) const override;
+    void sample(const RayContext& ray, double t0, double dt, int n, double* values,
+                SampleCounters& counters) const override;
+
+    /// Value at world point @p p (clamped to the box).
+    double value(Vec3 p) const;
+    /// Value at fine-grid coordinates @p u (index units, clamped to the padded domain).
+    double valueAtFine(const std::array<double, 3>& u) const;
+
+    std::int64_t leafCount() const { return std::int64_t(leaves_.size()); }
+    /// Leaves with hanging nodes on their boundary (the ones that add terms).
+    std::int64_t hangingLeafCount() const { return hangingLeaves_; }
+    /// Distinct corner points of the (uncropped) leaves.
+    std::int64_t nodeCount() const { return std::int64_t(nodeValue_.size()); }
+    /// Corners not among the AMR nodes (cut off by cropping), evaluated from the field.
+    std::int64_t extraNodeCount() const { return extraNodes_; }
+    /// Bytes of the sampler's arrays.
+    std::int64_t bytes() const;
+
+private:
+    struct Leaf {
+        double v[8];              ///< corner values, corner c = dx + 2 dy + 4 dz
+        std::int32_t lo[3];       ///< lower corner, fine index
+        std::uint8_t level;
+        std::uint8_t hanging;     ///< 1 if hanging nodes lie on the boundary (and conforming)
+    };
+    /// Bitmap with per-word ranks (rank stored as 32-bit counts).
+    struct RankedBits {
+        std::vector<std::uint64_t> bits;
+        std::vector<std::uint32_t> rank;
+        bool test(std::uint64_t k) const { return (bits[k >> 6] >> (k & 63)) & 1; }
+        std::int64_t rankOf(std::uint64_t k) const {
+            const std::uint64_t w = k >> 6, b = k & 63;
+            return std::int64_t(rank[w]) + __builtin_popcountll(bits[w] & ((std::uint64_t(1) << b) - 1));
+        }
+        void finish();
+    };
+
+    std::int64_t locate(const double u[3], SampleCounters* counters) const;
+    double evaluate(const Leaf& leaf, const double u[3], SampleCounters* counters) const;
+    std::int64_t nodeIndex(std::int64_t x, std::int64_t y, std::int64_t z) const;  ///< -1 if not a node
+
+    GridHierarchy grid_;
+    int J_ = 0;
+    Box bounds_;
+    std::array<double, 3> origin_{}, inverseSpacing_{}, spacing_{};
+    std::array<int, 3> extent_{};     ///< fine length of the padded domain per axis
+    std::array<bool, 3> periodic_{};
+    std::vector<std::array<int, 3>> stride_;      ///< per level
+    std::vector<std::array<int, 3>> cells_;       ///< level-j cells per axis
+    std::vector<std::array<bool, 3>> refines_;    ///< per level
+    std::vector<double> levelStep_;               ///< world step per level
+    std::vector<std::vector<std::uint64_t>> split_;  ///< per level < J: cell has finer leaves
+    std::vector<RankedBits> leafBits_;            ///< per level: cell is a leaf
+    std::vector<std::int64_t> levelOffset_;
+    std::vector<Leaf> leaves_;
+    RankedBits nodeBits_;                         ///< over the padded fine grid (periodic wrapped)
+    std::vector<double> nodeValue_, surplus_;
+    std::int64_t hangingLeaves_ = 0, extraNodes_ = 0;
+};
+
+}  // namespace wavamr

@@ -1,0 +1,445 @@
+#include "wavamr/render/amr_sampler.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "wavamr/error.h"
+#include "wavamr/wavelet/evaluate.h"
+
+namespace wavamr {
+
+namespace {
+/// Sets bit k of a shared bitmap from many threads.
+inline void setBit(std::vector<std::atomic<std::uint64_t>>& bits, std::uint64_t k) {
+    bits[k >> 6].fetch_or(std::uint64_t(1) << (k & 63), std::memory_order_relaxed);
+}
+std::vector<std::uint64_t> load(const std::vector<std::atomic<std::uint64_t>>& bits) {
+    std::vector<std::uint64_t> out(bits.size());
+    for (std::size_t w = 0; w < bits.size(); ++w) out[w] = bits[w].load(std::memory_order_relaxed);
+    return out;
+}
+constexpr double kNudge = 1e-6;  ///< fine cells: how far past a face span() looks for the next leaf
+}  // namespace
+
+void AmrSampler::RankedBits::finish() {
+    rank.resize(bits.size());
+    std::uint64_t acc = 0;
+    for (std::size_t w = 0; w < bits.size(); ++w) {
+        rank[w] = std::uint32_t(acc);
+        acc += std::uint64_t(__builtin_popcountll(bits[w]));
+    }
+    if (acc > 0xffffffffull) throw RuntimeError("AMR sampler: more than 2^32 leaves or nodes");
+}
+
+AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::vector<double>& values,
+                       const WaveletField& field, const AmrSamplerOptions& opt)
+    : grid_(tree.grid), J_(tree.grid.maxLevel()) {
+    const GridHierarchy& g = grid_;
+    for (int a = 0; a < 3; ++a)
+        if (g.axis(a).size < 2)
+            throw InputError("the AMR ray caster needs a 3-D field with at least 2 points per axis (got " +
+                             std::to_string(g.axis(a).size) + " along axis " + std::to_string(a) + ")");
+    if (std::int64_t(values.size()) != nodes.count())
+        throw InputError("AMR sampler: " + std::to_string(values.size()) + " node values for " +
+                         std::to_string(nodes.count()) + " nodes");
+    auto progress = [&](double pct) {
+        if (opt.progress) opt.progress(pct);
+    };
+    for (int a = 0; a < 3; ++a) {
+        const AxisLayout& ax = g.axis(a);
+        periodic_[std::size_t(a)] = ax.periodic;
+        extent_[std::size_t(a)] = ax.periodic ? ax.paddedSize : ax.paddedSize - 1;
+        origin_[std::size_t(a)] = field.origin[std::size_t(a)];
+        spacing_[std::size_t(a)] = field.spacing[std::size_t(a)];
+        inverseSpacing_[std::size_t(a)] = 1.0 / field.spacing[std::size_t(a)];
+        bounds_.lo[a] = field.origin[std::size_t(a)];
+        bounds_.hi[a] = field.origin[std::size_t(a)] + field.spacing[std::size_t(a)] * (ax.size - 1);
+    }
+    stride_.resize(std::size_t(J_ + 1));
+    cells_.resize(std::size_t(J_ + 1));
+    refines_.resize(std::size_t(J_ + 1));
+    levelStep_.resize(std::size_t(J_ + 1));
+    for (int j = 0; j <= J_; ++j) {
+        double step = INFINITY;
+        for (int a = 0; a < 3; ++a) {
+            stride_[std::size_t(j)][std::size_t(a)] = g.stride(a, j);
+            cells_[std::size_t(j)][std::size_t(a)] = extent_[std::size_t(a)] / g.stride(a, j);
+            refines_[std::size_t(j)][std::size_t(a)] = g.refines(a, j);
+            step = std::min(step, g.stride(a, j) * spacing_[std::size_t(a)]);
+        }
+        levelStep_[std::size_t(j)] = step;
+    }
+    auto cellLinear = [&](int j, std::int64_t cx, std::int64_t cy, std::int64_t cz) {
+        const auto& n = cells_[std::size_t(j)];
+        return std::uint64_t(cx + n[0] * (cy + std::int64_t(n[1]) * cz));
+    };
+    auto levelCells = [&](int j) {
+        const auto& n = cells_[std::size_t(j)];
+        return std::uint64_t(n[0]) * std::uint64_t(n[1]) * std::uint64_t(n[2]);
+    };
+
+    // Leaves, and per level the cells that are leaves / have finer leaves.
+    levelOffset_ = tree.levelOffset;
+    const std::int64_t nleaves = tree.leafCount();
+    leaves_.resize(std::size_t(nleaves));
+    std::vector<std::vector<std::atomic<std::uint64_t>>> split(std::size_t(J_ + 1)), leafBits(std::size_t(J_ + 1));
+    for (int j = 0; j <= J_; ++j) {
+        const std::size_t words = std::size_t((levelCells(j) + 63) / 64);
+        leafBits[std::size_t(j)] = std::vector<std::atomic<std::uint64_t>>(words);
+        if (j < J_) split[std::size_t(j)] = std::vector<std::atomic<std::uint64_t>>(words);
+    }
+    for (int j = 0; j <= J_; ++j) {
+        parallelForRange(levelOffset_[std::size_t(j)], levelOffset_[std::size_t(j + 1)], [&](std::int64_t b, std::int64_t e) {
+            for (std::int64_t t = b; t < e; ++t) {
+                int x, y, z;
+                g.unlinear(std::int64_t(tree.corner[std::size_t(t)]), x, y, z);
+                Leaf& L = leaves_[std::size_t(t)];
+                L.lo[0] = x;
+                L.lo[1] = y;
+                L.lo[2] = z;
+                L.level = std::uint8_t(j);
+                L.hanging = 0;
+                const auto& s = stride_[std::size_t(j)];
+                setBit(leafBits[std::size_t(j)], cellLinear(j, x / s[0], y / s[1], z / s[2]));
+                for (int k = 0; k < j; ++k) {
+                    const auto& sk = stride_[std::size_t(k)];
+                    setBit(split[std::size_t(k)], cellLinear(k, x / sk[0], y / sk[1], z / sk[2]));
+                }
+            }
+        }, 4096);
+    }
+    split_.resize(std::size_t(J_ + 1));
+    leafBits_.resize(std::size_t(J_ + 1));
+    for (int j = 0; j <= J_; ++j) {
+        if (j < J_) split_[std::size_t(j)] = load(split[std::size_t(j)]);
+        leafBits_[std::size_t(j)].bits = load(leafBits[std::size_t(j)]);
+        leafBits_[std::size_t(j)].finish();
+    }
+    split.clear();
+    leafBits.clear();
+    progress(15);
+
+    // The node registry: every corner of every (uncropped) leaf, periodic
+    // coordinates wrapped, keyed by the padded fine index.
+    {
+        std::vector<std::atomic<std::uint64_t>> bits(std::size_t((g.paddedCount() + 63) / 64));
+        parallelForRange(0, nleaves, [&](std::int64_t b, std::int64_t e) {
+            for (std::int64_t t = b; t < e; ++t) {
+                const Leaf& L = leaves_[std::size_t(t)];
+                const auto& s = stride_[L.level];
+                for (int c = 0; c < 8; ++c) {
+                    int p[3];
+                    for (int a = 0; a < 3; ++a) {
+                        p[a] = L.lo[a] + (((c >> a) & 1) ? s[std::size_t(a)] : 0);
+                        if (periodic_[std::size_t(a)] && p[a] == extent_[std::size_t(a)]) p[a] = 0;
+                    }
+                    setBit(bits, std::uint64_t(g.linear(p[0], p[1], p[2])));
+                }
+            }
+        }, 4096);
+        nodeBits_.bits = load(bits);
+        nodeBits_.finish();
+    }
+    std::vector<std::uint64_t> keys;
+    {
+        const std::size_t words = nodeBits_.bits.size();
+        const std::size_t count = words ? std::size_t(nodeBits_.rank.back()) + std::size_t(__builtin_popcountll(nodeBits_.bits.back())) : 0;
+        keys.resize(count);
+        parallelForRange(0, std::int64_t(words), [&](std::int64_t b, std::int64_t e) {
+            for (std::int64_t w = b; w < e; ++w) {
+                std::uint64_t m = nodeBits_.bits[std::size_t(w)];
+                std::size_t at = nodeBits_.rank[std::size_t(w)];
+                while (m) {
+                    keys[at++] = std::uint64_t(w) * 64 + std::uint64_t(__builtin_ctzll(m));
+                    m &= m - 1;
+                }
+            }
+        }, 1 << 12);
+    }
+    progress(25);
+
+    // Values: the AMR node's where the point is one (a periodic 0 plane may be
+    // a node only as its duplicate at paddedSize), else the field's.
+    const std::int64_t nnodes = std::int64_t(keys.size());
+    nodeValue_.assign(std::size_t(nnodes), 0.0);
+    std::vector<std::uint8_t> missing(std::size_t(nnodes), 0);
+    const std::array<int, 3> ndims = nodes.dims();
+    parallelFor(0, nnodes, [&](std::int64_t n) {
+        int p[3];
+        g.unlinear(std::int64_t(keys[std::size_t(n)]), p[0], p[1], p[2]);
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) inside &= p[a] < ndims[std::size_t(a)];
+        if (inside) {
+            int alt[3], wrapAxes[3], nw = 0;
+            for (int a = 0; a < 3; ++a)
+                if (periodic_[std::size_t(a)] && p[a] == 0) wrapAxes[nw++] = a;
+            for (int m = 0; m < (1 << nw); ++m) {
+                for (int a = 0; a < 3; ++a) alt[a] = p[a];
+                for (int q = 0; q < nw; ++q)
+                    if ((m >> q) & 1) alt[wrapAxes[q]] = extent_[std::size_t(wrapAxes[q])];
+                const std::int64_t i = nodes.find(nodes.key(alt[0], alt[1], alt[2]));
+                if (i >= 0) {
+                    nodeValue_[std::size_t(n)] = values[std::size_t(i)];
+                    return;
+                }
+            }
+        }
+        missing[std::size_t(n)] = 1;
+    }, 1 << 12);
+    std::vector<std::int64_t> extra;
+    for (std::int64_t n = 0; n < nnodes; ++n)
+        if (missing[std::size_t(n)]) extra.push_back(n);
+    extraNodes_ = std::int64_t(extra.size());
+    if (!extra.empty()) {
+        EvaluateOptions eo;
+        eo.coarseLevel = std::max(J_ - 1, 0);
+        const FieldEvaluator evaluator(field, eo);
+        parallelFor(0, std::int64_t(extra.size()), [&](std::int64_t i) {
+            const std::int64_t n = extra[std::size_t(i)];
+            int p[3];
+            g.unlinear(std::int64_t(keys[std::size_t(n)]), p[0], p[1], p[2]);
+            nodeValue_[std::size_t(n)] = evaluator.at(p[0], p[1], p[2]);
+        }, 64);
+    }
+    progress(60);
+
+    // Hierarchical surpluses: value less the mean of the parents.
+    surplus_.assign(std::size_t(nnodes), 0.0);
+    std::atomic<bool> orphan{false};
+    parallelFor(0, nnodes, [&](std::int64_t n) {
+        int p[3];
+        g.unlinear(std::int64_t(keys[std::size_t(n)]), p[0], p[1], p[2]);
+        const int l = g.pointLevel(p[0], p[1], p[2]);
+        if (l == 0) {
+            surplus_[std::size_t(n)] = nodeValue_[std::size_t(n)];
+            return;
+        }
+        const int fam = g.family(p[0], p[1], p[2]);
+        int odd[3], k = 0;
+        for (int a = 0; a < 3; ++a)
+            if ((fam >> a) & 1) odd[k++] = a;
+        double sum = 0;
+        for (int m = 0; m < (1 << k); ++m) {
+            std::int64_t q[3] = {p[0], p[1], p[2]};
+            for (int i = 0; i < k; ++i) {
+                const int a = odd[i];
+                q[a] += ((m >> i) & 1) ? stride_[std::size_t(l)][std::size_t(a)] : -stride_[std::size_t(l)][std::size_t(a)];
+            }
+            const std::int64_t r = nodeIndex(q[0], q[1], q[2]);
+            if (r < 0) {
+                orphan = true;
+                return;
+            }
+            sum += nodeValue_[std::size_t(r)];
+        }
+        surplus_[std::size_t(n)] = nodeValue_[std::size_t(n)] - sum / double(1 << k);
+    }, 1 << 12);
+    if (orphan) throw RuntimeError("AMR sampler: a node's parent is not a leaf corner (the tree does not tile the grid)");
+    progress(80);
+
+    // Leaf corner values; hanging nodes exist on a leaf's boundary exactly
+    // when a same-level neighbour across a face or an edge has finer leaves.
+    std::atomic<std::int64_t> hanging{0};
+    parallelForRange(0, nleaves, [&](std::int64_t b, std::int64_t e) {
+        std::int64_t h = 0;
+        for (std::int64_t t = b; t < e; ++t) {
+            Leaf& L = leaves_[std::size_t(t)];
+            const int j = L.level;
+            const auto& s = stride_[std::size_t(j)];
+            for (int c = 0; c < 8; ++c)
+                L.v[c] = nodeValue_[std::size_t(nodeIndex(L.lo[0] + ((c & 1) ? s[0] : 0), L.lo[1] + ((c & 2) ? s[1] : 0),
+                                                          L.lo[2] + ((c & 4) ? s[2] : 0)))];
+            if (!opt.conforming || j == J_) continue;
+            const auto& n = cells_[std::size_t(j)];
+            const std::int64_t cell[3] = {L.lo[0] / s[0], L.lo[1] / s[1], L.lo[2] / s[2]};
+            bool found = false;
+            for (int dz = -1; dz <= 1 && !found; ++dz)
+                for (int dy = -1; dy <= 1 && !found; ++dy)
+                    for (int dx = -1; dx <= 1 && !found; ++dx) {
+                        const int d[3] = {dx, dy, dz};
+                        const int nz = (dx != 0) + (dy != 0) + (dz != 0);
+                        if (nz == 0 || nz == 3) continue;  // itself, or a corner neighbour (shares no hanging node)
+                        std::int64_t q[3];
+                        bool ok = true;
+                        for (int a = 0; a < 3; ++a) {
+                            q[a] = cell[a] + d[a];
+                            if (q[a] < 0 || q[a] >= n[std::size_t(a)]) {
+                                if (!periodic_[std::size_t(a)]) ok = false;
+                                q[a] = (q[a] + n[std::size_t(a)]) % n[std::size_t(a)];
+                            }
+                        }
+                        if (!ok) continue;
+                        const std::uint64_t k = cellLinear(j, q[0], q[1], q[2]);
+                        if ((split_[std::size_t(j)][k >> 6] >> (k & 63)) & 1) found = true;
+                    }
+            if (found) {
+                L.hanging = 1;
+                ++h;
+            }
+        }
+        hanging += h;
+    }, 2048);
+    hangingLeaves_ = hanging;
+    progress(100);
+}
+
+std::int64_t AmrSampler::nodeIndex(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    std::int64_t p[3] = {x, y, z};
+    for (int a = 0; a < 3; ++a) {
+        const std::int64_t e = extent_[std::size_t(a)];
+        if (periodic_[std::size_t(a)]) p[a] = ((p[a] % e) + e) % e;
+        else if (p[a] < 0 || p[a] > e) return -1;
+    }
+    const std::uint64_t k = std::uint64_t(grid_.linear(int(p[0]), int(p[1]), int(p[2])));
+    if (!nodeBits_.test(k)) return -1;
+    return nodeBits_.rankOf(k);
+}
+
+std::int64_t AmrSampler::locate(const double u[3], SampleCounters* counters) const {
+    if (counters) ++counters->termsVisited;
+    for (int j = 0;; ++j) {
+        const auto& s = stride_[std::size_t(j)];
+        const auto& n = cells_[std::size_t(j)];
+        std::int64_t c[3];
+        for (int a = 0; a < 3; ++a) {
+            std::int64_t ci = std::int64_t(std::floor(u[a] / s[std::size_t(a)]));
+            c[a] = std::clamp<std::int64_t>(ci, 0, n[std::size_t(a)] - 1);
+        }
+        const std::uint64_t k = std::uint64_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]));
+        if (j == J_ || !((split_[std::size_t(j)][k >> 6] >> (k & 63)) & 1))
+            return levelOffset_[std::size_t(j)] + leafBits_[std::size_t(j)].rankOf(k);
+    }
+}
+
+double AmrSampler::evaluate(const Leaf& L, const double u[3], SampleCounters* counters) const {
+    const int j = L.level;
+    const auto& s = stride_[std::size_t(j)];
+    double t[3];
+    for (int a = 0; a < 3; ++a) t[a] = std::clamp((u[a] - L.lo[a]) / s[std::size_t(a)], 0.0, 1.0);
+    const double* v = L.v;
+    const double c00 = v[0] + t[0] * (v[1] - v[0]);
+    const double c10 = v[2] + t[0] * (v[3] - v[2]);
+    const double c01 = v[4] + t[0] * (v[5] - v[4]);
+    const double c11 = v[6] + t[0] * (v[7] - v[6]);
+    const double c0 = c00 + t[1] * (c10 - c00);
+    const double c1 = c01 + t[1] * (c11 - c01);
+    double f = c0 + t[2] * (c1 - c0);
+    if (!L.hanging) return f;
+
+    // Hats of the hanging nodes: level by level, the level-j' grid points
+    // around u that lie on the leaf's boundary and are nodes of level j'.
+    std::int64_t terms = 0;
+    double uc[3];
+    for (int a = 0; a < 3; ++a) uc[a] = L.lo[a] + t[a] * s[std::size_t(a)];
+    for (int jj = j + 1; jj <= J_; ++jj) {
+        const auto& sj = stride_[std::size_t(jj)];
+        const auto& ref = refines_[std::size_t(jj)];
+        std::int64_t p0[3];
+        double w1[3];
+        bool lo0[3], hi1[3], near = false;
+        for (int a = 0; a < 3; ++a) {
+            const int sa = sj[std::size_t(a)], hi = L.lo[a] + s[std::size_t(a)];
+            std::int64_t q = L.lo[a] + std::int64_t(std::floor((uc[a] - L.lo[a]) / sa)) * sa;
+            q = std::clamp<std::int64_t>(q, L.lo[a], hi - sa);
+            p0[a] = q;
+            w1[a] = (uc[a] - double(q)) / sa;
+            lo0[a] = q == L.lo[a];
+            hi1[a] = q + sa == hi;
+            near |= lo0[a] || hi1[a];
+        }
+        if (!near) break;  // farther than one level-j' spacing from every face: so for finer levels too
+        for (int c = 0; c < 8; ++c) {
+            bool boundary = false, odd = false;
+            double w = 1;
+            std::int64_t p[3];
+            for (int a = 0; a < 3; ++a) {
+                const bool up = (c >> a) & 1;
+                p[a] = p0[a] + (up ? sj[std::size_t(a)] : 0);
+                w *= up ? w1[a] : 1.0 - w1[a];
+                boundary |= up ? hi1[a] : lo0[a];
+                odd |= ref[std::size_t(a)] && ((p[a] / sj[std::size_t(a)]) & 1);
+            }
+            if (!boundary || !odd || w == 0.0) continue;
+            const std::int64_t r = nodeIndex(p[0], p[1], p[2]);
+            if (r < 0) continue;
+            f += w * surplus_[std::size_t(r)];
+            ++terms;
+        }
+    }
+    if (counters) counters->termsSummed += terms;
+    return f;
+}
+
+double AmrSampler::valueAtFine(const std::array<double, 3>& uin) const {
+    double u[3];
+    for (int a = 0; a < 3; ++a) u[a] = std::clamp(uin[std::size_t(a)], 0.0, double(extent_[std::size_t(a)]));
+    return evaluate(leaves_[std::size_t(locate(u, nullptr))], u, nullptr);
+}
+
+double AmrSampler::value(Vec3 p) const {
+    std::array<double, 3> u;
+    for (int a = 0; a < 3; ++a)
+        u[std::size_t(a)] = (std::clamp(p[a], bounds_.lo[a], bounds_.hi[a]) - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)];
+    return valueAtFine(u);
+}
+
+Span AmrSampler::span(const RayContext& ctx, double t) const {
+    const Vec3 p = ctx.ray.at(t);
+    double u[3];
+    for (int a = 0; a < 3; ++a) {
+        const double d = ctx.ray.direction[a];
+        u[a] = (p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)] + (d > 0 ? kNudge : d < 0 ? -kNudge : 0.0);
+        u[a] = std::clamp(u[a], 0.0, double(extent_[std::size_t(a)]));
+    }
+    const Leaf& L = leaves_[std::size_t(locate(u, nullptr))];
+    const auto& s = stride_[L.level];
+    double exit = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        const double d = ctx.ray.direction[a];
+        if (d == 0) continue;
+        const double face = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * (L.lo[a] + (d > 0 ? s[std::size_t(a)] : 0));
+        exit = std::min(exit, (face - ctx.ray.origin[a]) / d);
+    }
+    const double minAdvance = kNudge * levelStep_.back();
+    if (!(exit > t + minAdvance)) exit = t + minAdvance;
+    return {exit, levelStep_[L.level]};
+}
+
+void AmrSampler::sample(const RayContext& ctx, double t0, double dt, int n, double* values,
+                        SampleCounters& counters) const {
+    const Leaf* L = nullptr;
+    double lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
+    for (int i = 0; i < n; ++i) {
+        const Vec3 p = ctx.ray.at(t0 + i * dt);
+        double u[3];
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) {
+            u[a] = std::clamp((p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)], 0.0,
+                              double(extent_[std::size_t(a)]));
+            inside &= u[a] >= lo[a] && u[a] <= hi[a];
+        }
+        if (!inside) {
+            L = &leaves_[std::size_t(locate(u, &counters))];
+            const auto& s = stride_[L->level];
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = L->lo[a];
+                hi[a] = L->lo[a] + s[std::size_t(a)];
+            }
+        }
+        values[i] = evaluate(*L, u, &counters);
+    }
+    counters.samples += n;
+}
+
+std::int64_t AmrSampler::bytes() const {
+    std::int64_t b = std::int64_t(leaves_.size() * sizeof(Leaf)) + std::int64_t((nodeValue_.size() + surplus_.size()) * 8) +
+                     std::int64_t(nodeBits_.bits.size() * 8 + nodeBits_.rank.size() * 4);
+    for (const auto& v : split_) b += std::int64_t(v.size() * 8);
+    for (const auto& r : leafBits_) b += std::int64_t(r.bits.size() * 8 + r.rank.size() * 4);
+    return b;
+}
+
+}  // namespace wavamr
