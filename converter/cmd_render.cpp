@@ -254,6 +254,7 @@ void addRenderCommand(CLI::App& app) {
                        {"view_up", vec(camera.viewUp)}, {"view_angle", camera.viewAngle},
                        {"parallel_scale", camera.parallelScale}};
         j["tf_range"] = {tf.lo, tf.hi};
+        j["tf"] = nlohmann::json::parse(transferFunctionJson(tf));  // the curves, for other renderers (scripts/report/vtk_render.py)
         j["rays"] = st.rays;
         j["samples"] = st.samples;
         j["samples_per_ray"] = st.rays ? double(st.samples) / double(st.rays) : 0.0;
