@@ -17,5 +17,8 @@ if(EXISTS /usr/bin/python3)
     # machine do not race for the same display.
     add_test(NAME render_interop_vtk_camera
              COMMAND sh -c "exec ${WAVAMR_XVFB_RUN} -a -n $(( $$ % 5000 + 200 )) /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop_vtk_camera.py $<TARGET_FILE:wavamr>")
+    # VTK's unstructured-grid mappers with wavamr's camera and transfer function.
+    add_test(NAME render_interop_vtk_mappers
+             COMMAND sh -c "exec ${WAVAMR_XVFB_RUN} -a -n $(( $$ % 5000 + 200 )) /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interop_vtk_mappers.py $<TARGET_FILE:wavamr>")
   endif()
 endif()
