@@ -253,6 +253,7 @@ void addRenderCommand(CLI::App& app) {
         j["camera"] = {{"position", vec(camera.position)}, {"focal_point", vec(camera.focalPoint)},
                        {"view_up", vec(camera.viewUp)}, {"view_angle", camera.viewAngle},
                        {"parallel_scale", camera.parallelScale}};
+        j["bounds"] = {box.lo.x, box.hi.x, box.lo.y, box.hi.y, box.lo.z, box.hi.z};  // the box rays are clipped to
         j["tf_range"] = {tf.lo, tf.hi};
         j["tf"] = nlohmann::json::parse(transferFunctionJson(tf));  // the curves, for other renderers (scripts/report/vtk_render.py)
         j["rays"] = st.rays;

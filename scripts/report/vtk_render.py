@@ -12,7 +12,9 @@ Usage (under X: xvfb-run -a /usr/bin/python3 vtk_render.py ...):
 --reference INPUT (a volume or a *.wlt.h5): `wavamr render INPUT --json` with
 the same options gives the camera and the transfer function (its "tf" object),
 and its image, the ground truth, is compared with VTK's (`wavamr compare`):
-the JSON line then has "psnr_db", "ssim", "reference_png". Without it the
+the JSON line then has "psnr_db", "ssim", "reference_png". The mesh is
+clipped to wavamr's box ("bounds" in its JSON) where it extends past it (the
+duplicate plane of periodic axes), before rendering and not timed. Without it the
 transfer function must be a JSON file and the camera is set up by VTK's own
 calls (ResetCamera on the mesh bounds, Azimuth, Elevation,
 OrthogonalizeViewUp, Zoom: the same camera, see docs/rendering.md).
@@ -131,6 +133,28 @@ def main():
         with open(args.tf) as f:
             tf = json.load(f)
 
+    if args.reference and "bounds" in ref:
+        # Periodic axes: the .vtu closes the box with the duplicate plane, one
+        # cell past the box wavamr renders (the input's extent). Clip the mesh
+        # to that box (not timed) and re-tetrahedralise the cut cells.
+        rb, mb = ref["bounds"], grid.GetBounds()
+        tol = 1e-9 * max(rb[1] - rb[0], rb[3] - rb[2], rb[5] - rb[4])
+        if any(mb[2 * k] < rb[2 * k] - tol or mb[2 * k + 1] > rb[2 * k + 1] + tol for k in range(3)):
+            box = vtk.vtkBox()
+            box.SetBounds(*rb)
+            clip = vtk.vtkClipDataSet()
+            clip.SetInputData(grid)
+            clip.SetClipFunction(box)
+            clip.InsideOutOn()
+            tets = vtk.vtkDataSetTriangleFilter()
+            tets.SetInputConnection(clip.GetOutputPort())
+            tets.TetrahedraOnlyOn()
+            tets.Update()
+            grid = tets.GetOutput()
+            result["clipped_to"] = rb
+            result["cells"] = grid.GetNumberOfCells()
+            result["points"] = grid.GetNumberOfPoints()
+
     colors = vtk.vtkColorTransferFunction()
     colors.SetColorSpaceToRGB()
     for x, r, g, b in tf["colors"]:
@@ -149,6 +173,11 @@ def main():
 
     mapper = MAPPERS[args.mapper]()
     mapper.SetInputData(grid)
+    if hasattr(mapper, "SetAutoAdjustSampleDistances"):
+        # The ray caster and ZSweep otherwise lower the image resolution to
+        # reach an interactive frame rate: one ray per pixel, as wavamr.
+        mapper.SetAutoAdjustSampleDistances(0)
+        mapper.SetImageSampleDistance(1.0)
     volume = vtk.vtkVolume()
     volume.SetMapper(mapper)
     volume.SetProperty(prop)
