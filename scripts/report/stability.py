@@ -172,13 +172,14 @@ def vtk_memory(R, W, out):
     for limit in (200e6, 0):
         R.memory = limit
         okr, res, why, dt = R.run(["xvfb-run", "-a", "/usr/bin/python3", os.path.join(here, "vtk_render.py"), mesh,
-                                   os.path.join(out, "stab_vtk.png"), "--mapper", "raycast", "--size", "200x200"])
+                                   os.path.join(out, "stab_vtk.png"), "--mapper", "raycast", "--size", "200x200", "--reference", p])
         results.append(okr)
         rows.append(["%.0f MB" % (limit / 1e6) if limit else "none", "ok in %.2f s" % dt if okr else "failed: " + why])
     R.memory = saved
     return {"title": "VTK mappers past their memory limit", "table": rows, "ok": (not results[0]) and results[1],
-            "text": "The same mesh rendered by VTK's ray-cast mapper in a child process with an address-space limit: "
-                    "past the limit the run fails and is recorded as failed (the paper's hyphens); the report goes on."}
+            "text": "The same tetra mesh rendered by VTK's unstructured ray-cast mapper in a child process, once with a "
+                    "200 MB address-space limit (below what VTK needs) and once without: past the limit the run fails, is "
+                    "recorded as failed with its reason (the paper's hyphens), and the report goes on."}
 
 
 SECTIONS = [boundary, eps_sweep, discontinuity, integers, constant_zero, tiny, vtk_memory]
