@@ -6,7 +6,8 @@
 #define WAVAMR_COMMANDS(X) \
     X(Encode)              \
     X(Decode)              \
-    X(Info)
+    X(Info)                \
+    X(Check)
 
 namespace wavamr::cli {
 #define WAVAMR_DECLARE(Name) void add##Name##Command(CLI::App& app);

@@ -80,6 +80,7 @@ bool conformingVerdict(const MeshCheck& r, double tol, std::string* why) {
         if (why) *why = w;
         return false;
     };
+    if (r.cells == 0) return fail("no cells");
     if (r.unmatchedInteriorFaces) return fail(std::to_string(r.unmatchedInteriorFaces) + " unmatched interior faces (cracks)");
     if (r.overusedFaces) return fail(std::to_string(r.overusedFaces) + " faces used by more than two cells");
     if (r.foldedFaces) return fail(std::to_string(r.foldedFaces) + " faces shared by two cells on the same side");
@@ -343,6 +344,10 @@ MeshCheck checkMesh(const CellMesh& mesh, const MeshCheckOptions& options) {
 
     r.conforming = conformingVerdict(r, options.volumeTolerance, nullptr);
     return r;
+}
+
+bool isConforming(const MeshCheck& figures, std::string* why, double volumeTolerance) {
+    return conformingVerdict(figures, volumeTolerance, why);
 }
 
 bool isConforming(const CellMesh& mesh, std::string* why, const MeshCheckOptions& options) {

@@ -72,4 +72,8 @@ MeshCheck checkMesh(const CellMesh& mesh, const MeshCheckOptions& options = {});
 /// @param options [in] see MeshCheckOptions.
 bool isConforming(const CellMesh& mesh, std::string* why = nullptr, const MeshCheckOptions& options = {});
 
+/// The same verdict from figures already computed by checkMesh().
+/// @param volumeTolerance [in] relative tolerance of the volume comparison.
+bool isConforming(const MeshCheck& figures, std::string* why = nullptr, double volumeTolerance = 1e-6);
+
 }  // namespace wavamr
