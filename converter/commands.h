@@ -4,10 +4,16 @@
 #include <CLI/CLI.hpp>
 
 #define WAVAMR_COMMANDS(X) \
+    X(Sample)              \
     X(Encode)              \
     X(Decode)              \
     X(Info)                \
+<<<<<<< HEAD
     X(Check)
+=======
+    X(Report)              \
+    X(Convert)
+>>>>>>> refs/heads/amr
 
 namespace wavamr::cli {
 #define WAVAMR_DECLARE(Name) void add##Name##Command(CLI::App& app);
