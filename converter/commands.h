@@ -8,12 +8,9 @@
     X(Encode)              \
     X(Decode)              \
     X(Info)                \
-<<<<<<< HEAD
-    X(Check)
-=======
     X(Report)              \
-    X(Convert)
->>>>>>> refs/heads/amr
+    X(Convert)             \
+    X(Check)
 
 namespace wavamr::cli {
 #define WAVAMR_DECLARE(Name) void add##Name##Command(CLI::App& app);
