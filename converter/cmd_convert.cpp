@@ -1,4 +1,4 @@
-// wavamr convert INPUT -o OUT.vtu|OUT.vtk [--cells tetra|voxel] [--eps E]
+// wavamr convert INPUT -o OUT.vtu|OUT.vtk [--cells tetra|voxel|conforming|delaunay] [--eps E]
 //                [--compression zlib|lz4|none] [--max-memory BYTES] [--check]
 // INPUT is a *.wlt.h5, or a uniform volume that is encoded first.
 //
@@ -16,6 +16,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "field_figures.h"
+#include "tetra_cells.h"
 #include "wavamr/amr/complete.h"
 #include "wavamr/amr/evaluate.h"
 #include "wavamr/amr/mesh.h"
@@ -78,6 +79,10 @@ struct CellKind {
     std::function<CellType(int dim)> type;
     std::function<std::int64_t(std::int64_t leaves, int dim)> cellCount;
     std::function<CellMesh(ConvertJob&, std::vector<double> values, ProgressCallback)> build;
+    /// Working memory of the build beyond the mesh it returns (optional).
+    std::function<std::int64_t(const ConvertJob&)> workBytes = {};
+    /// Refuses the kind before any work (optional).
+    std::function<void()> validate = {};
 };
 
 CellMesh buildLeafMesh(ConvertJob& job, std::vector<double> values, ProgressCallback cb, LeafCells mode) {
@@ -95,6 +100,17 @@ const std::vector<CellKind>& cellKinds() {
         {"voxel", [](int d) { return leafCellType(LeafCells::Box, d); },
          [](std::int64_t n, int d) { return n * cellsPerLeaf(LeafCells::Box, d); },
          [](ConvertJob& j, std::vector<double> v, ProgressCallback cb) { return buildLeafMesh(j, std::move(v), std::move(cb), LeafCells::Box); }},
+        // Crack-free kinds (tetra/, converter/tetra_cells.cpp).
+        {"conforming", [](int d) { return leafCellType(LeafCells::SixTetra, d); }, conformingCellEstimate,
+         [](ConvertJob& j, std::vector<double> v, ProgressCallback cb) {
+             return buildConformingCells(j.tree, j.nodes, std::move(v), j.field, std::move(cb), j.figures);
+         }},
+        {"delaunay", [](int d) { return leafCellType(LeafCells::SixTetra, d); },
+         [](std::int64_t n, int d) { return conformingCellEstimate(n, d) * 13 / 10; },
+         [](ConvertJob& j, std::vector<double> v, ProgressCallback cb) {
+             return buildDelaunayCells(j.nodes, std::move(v), j.field, std::move(cb), j.figures);
+         },
+         [](const ConvertJob& j) { return delaunayWorkBytes(j.nodes.count()); }, requireDelaunay},
     };
     return kinds;
 }
@@ -102,7 +118,10 @@ const std::vector<CellKind>& cellKinds() {
 const CellKind& findCellKind(const std::string& name) {
     std::string known;
     for (const CellKind& k : cellKinds()) {
-        if (name == k.name) return k;
+        if (name == k.name) {
+            if (k.validate) k.validate();
+            return k;
+        }
         known += std::string(known.empty() ? "" : ", ") + k.name;
     }
     throw InputError("--cells: unknown cell kind '" + name + "' (expected " + known + ")");
@@ -185,7 +204,7 @@ void writeVtkFormat(ConvertJob& job) {
     // Predicted peak: what is resident now, plus the larger of the value stage
     // (dense inverse) and the mesh stage (the legacy writer adds a 64-bit copy
     // of the cell arrays).
-    const std::int64_t meshBytes = predictMeshBytes(job.nodes.count(), cells, type);
+    const std::int64_t meshBytes = predictMeshBytes(job.nodes.count(), cells, type) + (kind.workBytes ? kind.workBytes(job) : 0);
     const std::int64_t held = currentRssBytes();
     const std::int64_t legacyCopy = extensionOf(a.output) == ".vtk" ? (cells * 8 + cells + 1) * 8 : 0;
     const std::int64_t valueStage = nodeValuesWorkBytes(job.nodes, job.field.grid);
@@ -235,7 +254,8 @@ void addConvertCommand(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("convert", "Complete a wavelet field to AMR and write it for ParaView/VisIt (.vtu, .vtk)");
     cmd->add_option("input", a->input, "Wavelet file (*.wlt.h5), or a volume (.npy, .raw, .vti, .nrrd, FILE.h5:/dataset) to encode first")->required();
     cmd->add_option("-o,--output", a->output, "Output: .vtu (XML, appended binary) or .vtk (legacy binary)")->required();
-    cmd->add_option("--cells", a->cells, "Cells per AMR leaf: tetra (six VTK_TETRA, the paper's split) or voxel (one VTK_VOXEL) (default tetra)");
+    cmd->add_option("--cells", a->cells, "Cells: tetra (six VTK_TETRA per leaf, the paper's split: cracks at level jumps), voxel (one VTK_VOXEL per leaf), "
+                                       "conforming (crack-free VTK_TETRA, hanging nodes shared) or delaunay (CGAL Delaunay of the AMR nodes) (default tetra)");
     cmd->add_option("--eps", a->eps, "Threshold: a wavelet file is re-thresholded when this is larger than its own; "
                                      "a volume is encoded with it (default: the file's own; 1e-2 for a volume)");
     cmd->add_option("--compression", a->compression, ".vtu block compression: zlib, lz4 or none (default zlib)");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <new>
@@ -281,8 +282,10 @@ private:
                 --out.stats.hangingLeaves;
                 return;
             }
-        // Cone from the corner giving the fewest tetrahedra.
+        // Cone from a corner: among the valid ones, the one whose worst
+        // tetrahedron is best (then the fewest tetrahedra, then the first).
         int bestV = -1, bestCount = std::numeric_limits<int>::max();
+        double bestQuality = -1.0;
         for (int v = 0; v < 8; ++v) {
             int near = 0;
             bool ok = true;
@@ -296,8 +299,16 @@ private:
                     }
                 near += int(faceTris_[f].size());
             }
-            if (ok && nTri - near < bestCount) {
-                bestCount = nTri - near;
+            if (!ok) continue;
+            double worst = std::numeric_limits<double>::infinity();
+            for (int c = 0; c < 3; ++c) {
+                const int f = 2 * c + (1 - ((v >> c) & 1));
+                for (const Tri& t : faceTris_[f]) worst = std::min(worst, tetQuality(cp[v], t));
+            }
+            const int count = nTri - near;
+            if (worst > bestQuality || (worst == bestQuality && count < bestCount)) {
+                bestQuality = worst;
+                bestCount = count;
                 bestV = v;
             }
         }
@@ -391,6 +402,27 @@ private:
             c[4 * k + 3] = std::int32_t(cornerId_[flip ? t[2] : t[3]]);
         }
         out.cellLevel.insert(out.cellLevel.end(), 5, std::uint8_t(L.level));
+    }
+
+    /// Shape of the tetrahedron (apex, t): |volume| / (sum of squared edge
+    /// lengths)^(3/2), scaled to 1 for the regular tetrahedron; 0 when flat.
+    static double tetQuality(const std::array<int, 3>& apex, const Tri& t) {
+        double p[4][3];
+        for (int a = 0; a < 3; ++a) {
+            p[0][a] = apex[std::size_t(a)];
+            for (int k = 0; k < 3; ++k) p[k + 1][a] = t[std::size_t(k)].p[std::size_t(a)];
+        }
+        double e2 = 0;
+        for (int i = 0; i < 4; ++i)
+            for (int j = i + 1; j < 4; ++j)
+                for (int a = 0; a < 3; ++a) e2 += (p[i][a] - p[j][a]) * (p[i][a] - p[j][a]);
+        double d[3][3];
+        for (int k = 0; k < 3; ++k)
+            for (int a = 0; a < 3; ++a) d[k][a] = p[k + 1][a] - p[0][a];
+        const double vol = std::abs(d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) - d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
+                                    d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0])) / 6.0;
+        // regular tetrahedron of edge 1: volume 1/(6 sqrt 2), sum of squares 6
+        return vol / std::pow(e2, 1.5) * (6.0 * std::sqrt(2.0) * std::pow(6.0, 1.5));
     }
 
     static void emitTet(std::int64_t apex, const std::array<std::int64_t, 3>& apex2, const Tri& t, int level, ChunkOut& out) {

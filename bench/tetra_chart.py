@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Chart of bench/results/tetra.json: mesh-stage speed against mesh size and
+quality for the six-tetra, conforming and Delaunay cell kinds.
+
+usage: bench/tetra_chart.py [RESULTS.json] [OUT.png]
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+here = os.path.dirname(os.path.abspath(__file__))
+src = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "results", "tetra.json")
+out = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "..", "docs", "tetra_chart.png")
+d = json.load(open(src))
+runs = d["runs"]
+colors = {"tetra": "#d62728", "conforming": "#1f77b4", "delaunay": "#2ca02c"}
+labels = {"tetra": "six-tetra split (cracks)", "conforming": "conforming (built-in)", "delaunay": "Delaunay (CGAL)"}
+markers = {"hydrogen": "o", "convection": "s"}
+
+fig, ax = plt.subplots(1, 3, figsize=(16, 4.8))
+for kind in ("tetra", "conforming", "delaunay"):
+    for sample in ("hydrogen", "convection"):
+        rs = sorted([r for r in runs if r["kind"] == kind and r["sample"] == sample], key=lambda r: r["cells"])
+        if not rs:
+            continue
+        lab = labels[kind] if sample == "hydrogen" else None
+        cells = [r["cells"] for r in rs]
+        rate = [r["cells"] / r["seconds_mesh"] / 1e6 for r in rs]
+        ax[0].plot(cells, [r["seconds_mesh"] for r in rs], marker=markers[sample], color=colors[kind], label=lab)
+        ax[1].plot([r["min_dihedral_deg"] for r in rs], rate, marker=markers[sample], color=colors[kind], linestyle="none", label=lab)
+        ax[2].plot([r["mean_aspect"] for r in rs], rate, marker=markers[sample], color=colors[kind], linestyle="none", label=lab)
+ax[0].set_xscale("log")
+ax[0].set_yscale("log")
+ax[0].set_xlabel("tetrahedra")
+ax[0].set_ylabel("mesh stage seconds")
+ax[0].set_title("speed against size")
+for a in ax[1:]:
+    a.set_yscale("log")
+    a.set_ylabel("million tetrahedra per second (mesh stage)")
+ax[1].set_xlabel("minimum dihedral angle (degrees, higher is better)")
+ax[1].set_title("speed against worst quality")
+ax[2].set_xlabel("mean radius ratio R/3r (1 is regular, lower is better)")
+ax[2].set_title("speed against mean quality")
+for a in ax:
+    a.grid(True, which="both", alpha=0.3)
+ax[0].legend(loc="upper left", fontsize=9)
+fig.text(0.5, 0.005, "circles: hydrogen, squares: convection; %d^3, eps %s; %s, %s cores; %s" % (
+    d["n"], ", ".join(sorted({"%g" % r["eps"] for r in runs})), d["machine"]["cpu"], d["machine"]["cores"], d["command"]),
+    ha="center", fontsize=8, color="#555")
+fig.tight_layout(rect=(0, 0.03, 1, 1))
+fig.savefig(out, dpi=110)
+print("wrote " + out)
