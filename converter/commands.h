@@ -8,8 +8,10 @@
     X(Encode)              \
     X(Decode)              \
     X(Info)                \
-    X(Report)              \
     X(Convert)             \
+    X(Render)              \
+    X(Compare)             \
+    X(Report)              \
     X(Check)
 
 namespace wavamr::cli {
