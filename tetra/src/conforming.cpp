@@ -79,7 +79,12 @@ private:
 
 /// Output of one chunk of leaves.
 struct ChunkOut {
-    PodBuffer<std::int32_t> conn;         ///< ids; a centre is -(1 + index in this chunk)
+    /// Per leaf: 0 meshed into the buffers below, 1 + parity for a plain leaf
+    /// (its five-split is written straight into the mesh in the second pass).
+    std::vector<std::uint8_t> kind;
+    std::vector<std::uint32_t> buffered;  ///< cells of each buffered leaf, in order
+    std::int64_t cells = 0;               ///< all cells of the chunk
+    PodBuffer<std::int32_t> conn;         ///< ids of buffered leaves' cells; a centre is -(1 + index in this chunk)
     std::vector<std::uint8_t> cellLevel;
     std::vector<std::array<int, 3>> centre2;  ///< doubled fine coordinates of the added points
     std::vector<std::uint8_t> centreLevel;
@@ -95,6 +100,41 @@ std::int64_t orient3(const std::array<std::int64_t, 3>& a, const std::array<std:
     return b0 * (c1 * d2 - c2 * d1) - b1 * (c0 * d2 - c2 * d0) + b2 * (c0 * d1 - c1 * d0);
 }
 
+// Five-split corner sets: parity 0 keeps {0,3,5,6} as the central tetrahedron.
+constexpr int kFive[2][5][4] = {
+    {{0, 3, 5, 6}, {1, 0, 3, 5}, {2, 0, 3, 6}, {4, 0, 5, 6}, {7, 3, 5, 6}},
+    {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 2, 7}, {5, 1, 4, 7}, {6, 2, 4, 7}},
+};
+/// Whether each listed tetrahedron is negatively oriented on the unit cube
+/// (then on every box with positive extents).
+const std::array<std::array<bool, 5>, 2> kFiveFlip = [] {
+    std::array<std::array<bool, 5>, 2> f{};
+    for (int par = 0; par < 2; ++par)
+        for (int k = 0; k < 5; ++k) {
+            std::array<std::int64_t, 3> p[4];
+            for (int v = 0; v < 4; ++v)
+                for (int a = 0; a < 3; ++a) p[v][std::size_t(a)] = (kFive[par][k][v] >> a) & 1;
+            f[std::size_t(par)][std::size_t(k)] = orient3(p[0], p[1], p[2], p[3]) < 0;
+        }
+    return f;
+}();
+
+/// Writes the five tetrahedra of a box with corner ids @p id (bit 0 = x, ...).
+template <class Id>
+void writeFive(const std::int64_t id[8], int parity, Id* c) {
+    for (int k = 0; k < 5; ++k) {
+        const int* t = kFive[parity][k];
+        const bool flip = kFiveFlip[std::size_t(parity)][std::size_t(k)];
+        c[4 * k] = Id(id[t[0]]);
+        c[4 * k + 1] = Id(id[t[1]]);
+        c[4 * k + 2] = Id(id[flip ? t[3] : t[2]]);
+        c[4 * k + 3] = Id(id[flip ? t[2] : t[3]]);
+    }
+}
+
+/// Parity of a leaf's lower corner in units of its level's cell extents.
+int leafParity(const std::array<int, 3>& lo, const int ext[3]) { return (lo[0] / ext[0] + lo[1] / ext[1] + lo[2] / ext[2]) & 1; }
+
 /// Meshes leaves one at a time; holds reusable buffers (one per chunk).
 class LeafMesher {
 public:
@@ -102,9 +142,12 @@ public:
         for (int k = 0; k < 3; ++k) used_[k] = used[k];
     }
 
-    void mesh(const Leaf& leaf, ChunkOut& out) {
-        if (dim_ == 3) mesh3(leaf, out);
-        else mesh2(leaf, out);
+    /// Meshes @p leaf; returns 0 when its cells went to @p out's buffers, or
+    /// 1 + parity for a plain leaf whose five-split is left to the caller.
+    int mesh(const Leaf& leaf, ChunkOut& out) {
+        if (dim_ == 3) return mesh3(leaf, out);
+        mesh2(leaf, out);
+        return 0;
     }
 
 private:
@@ -237,20 +280,19 @@ private:
     }
 
     // ---- 3-D ----------------------------------------------------------------
-    void mesh3(const Leaf& L, ChunkOut& out) {
+    int mesh3(const Leaf& L, ChunkOut& out) {
+        const bool anyClip = L.clipped(0) || L.clipped(1) || L.clipped(2);
+        if (!anyClip && plainLeaf(L)) {
+            // No hanging node: the five-split of the leaf's parity.
+            const int ext[3] = {q_.ext(0, L.level), q_.ext(1, L.level), q_.ext(2, L.level)};
+            ++out.stats.fiveSplit;
+            return 1 + leafParity(L.lo, ext);
+        }
         // Corner ids (bit 0: x upper, bit 1: y, bit 2: z), cropped box.
         std::array<int, 3> cp[8];
         for (int v = 0; v < 8; ++v) {
             for (int a = 0; a < 3; ++a) cp[v][a] = (v >> a) & 1 ? L.hi[a] : L.lo[a];
             cornerId_[v] = q_.nodeId(cp[v]);
-        }
-        bool anyClip = L.clipped(0) || L.clipped(1) || L.clipped(2);
-        if (!anyClip && plainLeaf(L)) {
-            // No hanging node: the five-split of the leaf's parity.
-            const int parity = (L.lo[0] / q_.ext(0, L.level) + L.lo[1] / q_.ext(1, L.level) + L.lo[2] / q_.ext(2, L.level)) & 1;
-            emitFive(L, parity, out);
-            ++out.stats.fiveSplit;
-            return;
         }
         ++out.stats.hangingLeaves;
         // Triangulate the six faces.
@@ -280,12 +322,11 @@ private:
                 emitFive(L, parity, out);
                 ++out.stats.fiveSplit;
                 --out.stats.hangingLeaves;
-                return;
+                return 0;
             }
         // Cone from a corner: among the valid ones, the one whose worst
         // tetrahedron is best (then the fewest tetrahedra, then the first).
-        int bestV = -1, bestCount = std::numeric_limits<int>::max();
-        double bestQuality = -1.0;
+        int valid[8], nValid = 0, count[8];
         for (int v = 0; v < 8; ++v) {
             int near = 0;
             bool ok = true;
@@ -300,16 +341,25 @@ private:
                 near += int(faceTris_[f].size());
             }
             if (!ok) continue;
-            double worst = std::numeric_limits<double>::infinity();
-            for (int c = 0; c < 3; ++c) {
-                const int f = 2 * c + (1 - ((v >> c) & 1));
-                for (const Tri& t : faceTris_[f]) worst = std::min(worst, tetQuality(cp[v], t));
-            }
-            const int count = nTri - near;
-            if (worst > bestQuality || (worst == bestQuality && count < bestCount)) {
-                bestQuality = worst;
-                bestCount = count;
-                bestV = v;
+            count[nValid] = nTri - near;
+            valid[nValid++] = v;
+        }
+        int bestV = nValid ? valid[0] : -1;
+        if (nValid > 1) {
+            double bestQuality = -1.0;
+            int bestCount = 0;
+            for (int k = 0; k < nValid; ++k) {
+                const int v = valid[k];
+                double worst = std::numeric_limits<double>::infinity();
+                for (int c = 0; c < 3; ++c) {
+                    const int f = 2 * c + (1 - ((v >> c) & 1));
+                    for (const Tri& t : faceTris_[f]) worst = std::min(worst, tetQuality(cp[v], t));
+                }
+                if (worst > bestQuality || (worst == bestQuality && count[k] < bestCount)) {
+                    bestQuality = worst;
+                    bestCount = count[k];
+                    bestV = v;
+                }
             }
         }
         if (bestV >= 0) {
@@ -320,7 +370,7 @@ private:
                 for (const Tri& t : faceTris_[f]) emitTet(cornerId_[bestV], apex2, t, L.level, out);
             }
             ++out.stats.cornerCone;
-            return;
+            return 0;
         }
         // Cone from an added centre point.
         const std::int64_t centre = -1 - std::int64_t(out.centre2.size());
@@ -332,6 +382,7 @@ private:
             for (const Tri& t : faceTris_[f]) emitTet(centre, apex2, t, L.level, out);
         ++out.stats.centreCone;
         ++out.stats.extraPoints;
+        return 0;
     }
 
     // Fast test for a leaf with no node on its boundary but its corners
@@ -358,14 +409,6 @@ private:
         return true;
     }
 
-    // Five-split corner sets: parity 0 keeps {0,3,5,6} as the central tetrahedron.
-    static constexpr int kFive[2][5][4] = {
-        {{0, 3, 5, 6}, {1, 0, 3, 5}, {2, 0, 3, 6}, {4, 0, 5, 6}, {7, 3, 5, 6}},
-        {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 2, 7}, {5, 1, 4, 7}, {6, 2, 4, 7}},
-    };
-    /// Whether each listed tetrahedron is negatively oriented on the unit cube
-    /// (then on every box with positive extents).
-    static const std::array<std::array<bool, 5>, 2> kFiveFlip;
 
     bool matchesFive(int parity) const {
         const int central[2][4] = {{0, 3, 5, 6}, {1, 2, 4, 7}};
@@ -390,17 +433,7 @@ private:
     }
 
     void emitFive(const Leaf& L, int parity, ChunkOut& out) {
-        // The listed order is positive on a box with positive extents for
-        // some tetrahedra and negative for others: kFiveFlip swaps those.
-        std::int32_t* c = out.conn.grow(20);
-        for (int k = 0; k < 5; ++k) {
-            const int* t = kFive[parity][k];
-            const bool flip = kFiveFlip[std::size_t(parity)][std::size_t(k)];
-            c[4 * k] = std::int32_t(cornerId_[t[0]]);
-            c[4 * k + 1] = std::int32_t(cornerId_[t[1]]);
-            c[4 * k + 2] = std::int32_t(cornerId_[flip ? t[3] : t[2]]);
-            c[4 * k + 3] = std::int32_t(cornerId_[flip ? t[2] : t[3]]);
-        }
+        writeFive(cornerId_, parity, out.conn.grow(20));
         out.cellLevel.insert(out.cellLevel.end(), 5, std::uint8_t(L.level));
     }
 
@@ -422,7 +455,8 @@ private:
         const double vol = std::abs(d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) - d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
                                     d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0])) / 6.0;
         // regular tetrahedron of edge 1: volume 1/(6 sqrt 2), sum of squares 6
-        return vol / std::pow(e2, 1.5) * (6.0 * std::sqrt(2.0) * std::pow(6.0, 1.5));
+        static const double kScale = 6.0 * std::sqrt(2.0) * 6.0 * std::sqrt(6.0);
+        return vol / (e2 * std::sqrt(e2)) * kScale;
     }
 
     static void emitTet(std::int64_t apex, const std::array<std::int64_t, 3>& apex2, const Tri& t, int level, ChunkOut& out) {
@@ -487,18 +521,6 @@ private:
     bool single_[6] = {};
 };
 
-constexpr int LeafMesher::kFive[2][5][4];
-const std::array<std::array<bool, 5>, 2> LeafMesher::kFiveFlip = [] {
-    std::array<std::array<bool, 5>, 2> f{};
-    for (int par = 0; par < 2; ++par)
-        for (int k = 0; k < 5; ++k) {
-            std::array<std::int64_t, 3> p[4];
-            for (int v = 0; v < 4; ++v)
-                for (int a = 0; a < 3; ++a) p[v][std::size_t(a)] = (kFive[par][k][v] >> a) & 1;
-            f[std::size_t(par)][std::size_t(k)] = orient3(p[0], p[1], p[2], p[3]) < 0;
-        }
-    return f;
-}();
 
 bool needsWideIds(std::int64_t nodes, std::int64_t connLength) {
     const std::int64_t lim = std::numeric_limits<std::int32_t>::max();
@@ -545,14 +567,24 @@ CellMesh buildConformingMesh(const AmrTree& tree, const AmrNodes& nodes, std::ve
         ChunkOut& out = chunks[std::size_t(ch)];
         Leaf L;
         CellBox box;
-        for (std::int64_t i = ch * kLeavesPerChunk; i < std::min(nLeaves, (ch + 1) * kLeavesPerChunk); ++i) {
+        const std::int64_t first = ch * kLeavesPerChunk, last = std::min(nLeaves, first + kLeavesPerChunk);
+        out.kind.reserve(std::size_t(last - first));
+        for (std::int64_t i = first; i < last; ++i) {
             const std::int64_t t = leaves[std::size_t(i)];
             croppedLeafBox(tree, t, box);
             L.level = tree.leafLevel(t);
             L.lo = box.lo;
             L.hi = box.hi;
             for (int a = 0; a < 3; ++a) L.hiU[a] = box.lo[a] + cellExtent(g, a, L.level);
-            mesher.mesh(L, out);
+            const std::size_t before = out.cellLevel.size();
+            const int kind = mesher.mesh(L, out);
+            out.kind.push_back(std::uint8_t(kind));
+            if (kind) {
+                out.cells += 5;
+            } else {
+                out.buffered.push_back(std::uint32_t(out.cellLevel.size() - before));
+                out.cells += std::int64_t(out.cellLevel.size() - before);
+            }
             ++out.stats.leaves;
         }
     });
@@ -564,7 +596,7 @@ CellMesh buildConformingMesh(const AmrTree& tree, const AmrNodes& nodes, std::ve
     ConformingStats total;
     for (std::int64_t ch = 0; ch < nChunks; ++ch) {
         const ChunkOut& o = chunks[std::size_t(ch)];
-        cellStart[std::size_t(ch + 1)] = cellStart[std::size_t(ch)] + std::int64_t(o.cellLevel.size());
+        cellStart[std::size_t(ch + 1)] = cellStart[std::size_t(ch)] + o.cells;
         centreStart[std::size_t(ch + 1)] = centreStart[std::size_t(ch)] + std::int64_t(o.centre2.size());
         total.leaves += o.stats.leaves;
         total.fiveSplit += o.stats.fiveSplit;
@@ -591,13 +623,39 @@ CellMesh buildConformingMesh(const AmrTree& tree, const AmrNodes& nodes, std::ve
     parallelFor(0, nChunks, [&](std::int64_t ch) {
         ChunkOut& o = chunks[std::size_t(ch)];
         const std::int64_t base = nodes.count() + centreStart[std::size_t(ch)];
-        std::int64_t at = cellStart[std::size_t(ch)] * npc;
-        for (const std::int32_t id : o.conn) {
-            const std::int64_t v = id >= 0 ? id : base + (-1 - id);
-            if (wide) m.conn64[std::size_t(at++)] = v;
-            else m.conn32[std::size_t(at++)] = std::int32_t(v);
+        std::int64_t cell = cellStart[std::size_t(ch)];  // next cell of the mesh
+        std::size_t fromBuf = 0, bufLeaf = 0;            // next buffered cell, next buffered leaf
+        const std::int32_t* conn = o.conn.begin();
+        CellBox box;
+        for (std::size_t k = 0; k < o.kind.size(); ++k) {
+            if (o.kind[k]) {
+                // plain leaf: its five-split, written in place
+                const std::int64_t t = leaves[std::size_t(ch * kLeavesPerChunk + std::int64_t(k))];
+                croppedLeafBox(tree, t, box);
+                const int level = tree.leafLevel(t);
+                std::int64_t id[8];
+                for (int v = 0; v < 8; ++v) {
+                    std::array<int, 3> c;
+                    for (int a = 0; a < 3; ++a) c[std::size_t(a)] = (v >> a) & 1 ? box.hi[std::size_t(a)] : box.lo[std::size_t(a)];
+                    id[v] = query.nodeId(c);
+                }
+                if (wide) writeFive(id, o.kind[k] - 1, m.conn64.data() + 4 * cell);
+                else writeFive(id, o.kind[k] - 1, m.conn32.data() + 4 * cell);
+                std::fill(m.cellLevel.begin() + cell, m.cellLevel.begin() + cell + 5, std::uint8_t(level));
+                cell += 5;
+                continue;
+            }
+            const std::uint32_t n = o.buffered[bufLeaf++];
+            for (std::size_t e = 0; e < std::size_t(n) * std::size_t(npc); ++e) {
+                const std::int32_t id = conn[fromBuf * std::size_t(npc) + e];
+                const std::int64_t v = id >= 0 ? id : base + (-1 - id);
+                if (wide) m.conn64[std::size_t(cell * npc) + e] = v;
+                else m.conn32[std::size_t(cell * npc) + e] = std::int32_t(v);
+            }
+            std::copy(o.cellLevel.begin() + std::ptrdiff_t(fromBuf), o.cellLevel.begin() + std::ptrdiff_t(fromBuf + n), m.cellLevel.begin() + cell);
+            fromBuf += n;
+            cell += n;
         }
-        std::copy(o.cellLevel.begin(), o.cellLevel.end(), m.cellLevel.begin() + cellStart[std::size_t(ch)]);
         std::copy(o.centre2.begin(), o.centre2.end(), centre2.begin() + centreStart[std::size_t(ch)]);
         std::copy(o.centreLevel.begin(), o.centreLevel.end(), centreLevel.begin() + centreStart[std::size_t(ch)]);
         o.conn.release();  // free as we go
