@@ -2,3 +2,7 @@
 # scripts beside them record results with the machine and command in results/.
 add_executable(bench_wavelet wavelet/bench_wavelet.cpp)
 target_link_libraries(bench_wavelet PRIVATE wavamr::wavelet wavamr::io nlohmann_json::nlohmann_json)
+if(TARGET wavamr_tetra)
+  add_executable(bench_tetra tetra/bench_tetra.cpp)
+  target_link_libraries(bench_tetra PRIVATE wavamr::tetra wavamr::io nlohmann_json::nlohmann_json)
+endif()

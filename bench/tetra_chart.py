@@ -30,18 +30,19 @@ for kind in ("tetra", "conforming", "delaunay"):
             continue
         lab = labels[kind] if sample == "hydrogen" else None
         cells = [r["cells"] for r in rs]
-        rate = [r["cells"] / r["seconds_mesh"] / 1e6 for r in rs]
-        ax[0].plot(cells, [r["seconds_mesh"] for r in rs], marker=markers[sample], color=colors[kind], label=lab)
+        secs = [r.get("mesh_seconds_1t", r["seconds_mesh"]) for r in rs]
+        rate = [c / t / 1e6 for c, t in zip(cells, secs)]
+        ax[0].plot(cells, secs, marker=markers[sample], color=colors[kind], label=lab)
         ax[1].plot([r["min_dihedral_deg"] for r in rs], rate, marker=markers[sample], color=colors[kind], linestyle="none", label=lab)
         ax[2].plot([r["mean_aspect"] for r in rs], rate, marker=markers[sample], color=colors[kind], linestyle="none", label=lab)
 ax[0].set_xscale("log")
 ax[0].set_yscale("log")
 ax[0].set_xlabel("tetrahedra")
-ax[0].set_ylabel("mesh stage seconds")
+ax[0].set_ylabel("mesh stage seconds (1 thread, least of %d)" % d.get("repeat", 1))
 ax[0].set_title("speed against size")
 for a in ax[1:]:
     a.set_yscale("log")
-    a.set_ylabel("million tetrahedra per second (mesh stage)")
+    a.set_ylabel("million tetrahedra per second (mesh stage, 1 thread)")
 ax[1].set_xlabel("minimum dihedral angle (degrees, higher is better)")
 ax[1].set_title("speed against worst quality")
 ax[2].set_xlabel("mean radius ratio R/3r (1 is regular, lower is better)")

@@ -64,6 +64,9 @@ void addCheckCommand(CLI::App& app) {
         j["max_cell_volume"] = c.maxCellVolume;
         j[c.dimension == 3 ? "min_dihedral_deg" : "min_angle_deg"] = c.minDihedralDeg;
         j[c.dimension == 3 ? "max_dihedral_deg" : "max_angle_deg"] = c.maxDihedralDeg;
+        j["cells_below_10deg"] = c.cellsBelowDeg[0];
+        j["cells_below_20deg"] = c.cellsBelowDeg[1];
+        j["cells_below_30deg"] = c.cellsBelowDeg[2];
         j["max_aspect"] = c.maxAspect;
         j["mean_aspect"] = c.meanAspect;
         j["conforming"] = c.conforming;

@@ -79,6 +79,7 @@ TEST(Check, FiveSplitCubeIsConforming) {
     // Corner tetrahedra: 90 degrees at the corner's edges, acos(1/sqrt 3) at the others.
     EXPECT_NEAR(c.minDihedralDeg, std::acos(1.0 / std::sqrt(3.0)) * kDeg, 1e-6);
     EXPECT_NEAR(c.maxDihedralDeg, 90.0, 1e-6);
+    EXPECT_EQ(c.cellsBelowDeg, (std::array<std::int64_t, 3>{0, 0, 0}));  // 54.7 degrees at worst
     std::string why;
     EXPECT_TRUE(isConforming(m, &why)) << why;
 }
@@ -166,6 +167,7 @@ TEST(Check, TrianglesIn2D) {
     EXPECT_NEAR(c.domainVolume, 2.0, 1e-12);
     EXPECT_TRUE(c.conforming);
     EXPECT_NEAR(c.minDihedralDeg, 45.0, 1e-6);  // triangle angles in 2-D
+    EXPECT_EQ(c.cellsBelowDeg, (std::array<std::int64_t, 3>{0, 0, 0}));
     // Same square, the hanging node ignored by the top triangle pair: (0,1,3) over it.
     m.conn32 = {0, 1, 3, 0, 3, 2, 0, 4, 1};  // the last one is flat
     c = checkMesh(m);

@@ -27,6 +27,10 @@ struct Quality {
     double volume = 0, minVol = std::numeric_limits<double>::infinity(), maxVol = -std::numeric_limits<double>::infinity();
     double minAngle = 180, maxAngle = 0, maxAspect = 0, sumAspect = 0;
     std::int64_t inverted = 0, rated = 0;
+    std::int64_t below[3] = {0, 0, 0};  ///< cells with smallest angle < 10, 20, 30 degrees
+    void rate(double cellMin) {
+        for (int k = 0; k < 3; ++k) below[k] += cellMin < 10.0 * (k + 1);
+    }
 };
 
 /// A face occurrence: sorted vertex ids packed with the orientation parity in bit 0.
@@ -192,7 +196,7 @@ MeshCheck checkMesh(const CellMesh& mesh, const MeshCheckOptions& options) {
                 // Outward normals of the faces opposite each vertex (area vectors x2).
                 const Vec n[4] = {cross(sub(p2, p1), sub(p3, p1)), cross(sub(p3, p0), sub(p2, p0)), cross(sub(p1, p0), sub(p3, p0)),
                                   cross(sub(p2, p0), sub(p1, p0))};
-                double area = 0, len[4];
+                double area = 0, len[4], cellMin = 180.0;
                 for (int k = 0; k < 4; ++k) {
                     len[k] = norm(n[k]);
                     area += 0.5 * len[k];
@@ -201,9 +205,11 @@ MeshCheck checkMesh(const CellMesh& mesh, const MeshCheckOptions& options) {
                     for (int l = k + 1; l < 4; ++l) {
                         const double c = std::clamp(-dot(n[k], n[l]) / (len[k] * len[l]), -1.0, 1.0);
                         const double ang = std::acos(c) * 180.0 / kPi;
+                        cellMin = std::min(cellMin, ang);
                         Q.minAngle = std::min(Q.minAngle, ang);
                         Q.maxAngle = std::max(Q.maxAngle, ang);
                     }
+                Q.rate(cellMin);
                 const double inr = 3.0 * vol / area;
                 const Vec o = {dot(u, u) * cross(v, w)[0] + dot(v, v) * cross(w, u)[0] + dot(w, w) * cross(u, v)[0],
                                dot(u, u) * cross(v, w)[1] + dot(v, v) * cross(w, u)[1] + dot(w, w) * cross(u, v)[1],
@@ -227,13 +233,16 @@ MeshCheck checkMesh(const CellMesh& mesh, const MeshCheckOptions& options) {
                 }
                 const double l0 = norm(sub(p2, p1)), l1 = norm(sub(p0, p2)), l2 = norm(sub(p1, p0));
                 const double L[3] = {l0, l1, l2};
+                double cellMin = 180.0;
                 for (int k = 0; k < 3; ++k) {
                     const double x = L[(k + 1) % 3], y = L[(k + 2) % 3];
                     const double c = std::clamp((x * x + y * y - L[k] * L[k]) / (2 * x * y), -1.0, 1.0);
                     const double ang = std::acos(c) * 180.0 / kPi;
+                    cellMin = std::min(cellMin, ang);
                     Q.minAngle = std::min(Q.minAngle, ang);
                     Q.maxAngle = std::max(Q.maxAngle, ang);
                 }
+                Q.rate(cellMin);
                 const double R = l0 * l1 * l2 / (4 * area), inr = area / (0.5 * (l0 + l1 + l2));
                 const double aspect = R / (2 * inr);
                 Q.maxAspect = std::max(Q.maxAspect, aspect);
@@ -253,7 +262,9 @@ MeshCheck checkMesh(const CellMesh& mesh, const MeshCheckOptions& options) {
         tot.sumAspect += Q.sumAspect;
         tot.inverted += Q.inverted;
         tot.rated += Q.rated;
+        for (int k = 0; k < 3; ++k) tot.below[k] += Q.below[k];
     }
+    for (int k = 0; k < 3; ++k) r.cellsBelowDeg[std::size_t(k)] = tot.below[k];
     r.volume = tot.volume;
     r.inverted = tot.inverted;
     r.minCellVolume = nCells ? tot.minVol : 0.0;

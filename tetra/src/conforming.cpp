@@ -193,6 +193,28 @@ private:
     // ---- one piece's boundary polygon and triangulation ----------------------
     // Nodes on the piece's four sides, as a counter-clockwise polygon in (a, b).
     // Returns true if some side carries a node besides the corners.
+    // Nodes strictly inside a side (p + u e_ax, u in (u0, u1U) clipped): from
+    // the leaf's edge cache when the side is a whole edge of the leaf (each
+    // edge is shared by two faces), else searched.
+    void sideNodes(const std::array<int, 3>& p, int ax, int u0, int u1U, bool scan) {
+        tmp_.clear();
+        if (leaf_ && u0 == leaf_->lo[ax] && u1U == leaf_->hiU[ax]) {
+            const int o1 = (ax + 1) % 3, o2 = (ax + 2) % 3;
+            const bool h1 = p[o1] == leaf_->hi[o1], h2 = p[o2] == leaf_->hi[o2];
+            if ((h1 || p[o1] == leaf_->lo[o1]) && (h2 || p[o2] == leaf_->lo[o2])) {
+                const int e = ax * 4 + int(h1) + 2 * int(h2);
+                if (!edgeDone_[e]) {
+                    edgeNodes_[e].clear();
+                    q_.segmentNodes(p, ax, u0, u1U, scan, edgeNodes_[e]);
+                    edgeDone_[e] = true;
+                }
+                tmp_ = edgeNodes_[e];
+                return;
+            }
+        }
+        q_.segmentNodes(p, ax, u0, u1U, scan, tmp_);
+    }
+
     bool piecePolygon(const Piece& P, int c, int a, int b, int w, bool clipFace) {
         RectPolygon& poly = poly_;
         poly.clear();
@@ -214,8 +236,7 @@ private:
         add(P.a0, P.b0, 1 | 8);
         p[a] = P.a0;
         p[b] = P.b0;
-        tmp_.clear();
-        q_.segmentNodes(p, a, P.a0, P.a1U, clipFace, tmp_);
+        sideNodes(p, a, P.a0, P.a1U, clipFace);
         bareSide_[0] = tmp_.empty();
         for (int u : tmp_) add(u, P.b0, 1);
         // right: a = a1, b ascending
@@ -223,8 +244,7 @@ private:
         add(P.a1, P.b0, 1 | 2);
         p[a] = P.a1;
         p[b] = P.b0;
-        tmp_.clear();
-        q_.segmentNodes(p, b, P.b0, P.b1U, clipFace || P.a1 < P.a1U, tmp_);
+        sideNodes(p, b, P.b0, P.b1U, clipFace || P.a1 < P.a1U);
         bareSide_[1] = tmp_.empty();
         for (int u : tmp_) add(P.a1, u, 2);
         // top: b = b1, a descending
@@ -232,8 +252,7 @@ private:
         add(P.a1, P.b1, 2 | 4);
         p[a] = P.a0;
         p[b] = P.b1;
-        tmp_.clear();
-        q_.segmentNodes(p, a, P.a0, P.a1U, clipFace || P.b1 < P.b1U, tmp_);
+        sideNodes(p, a, P.a0, P.a1U, clipFace || P.b1 < P.b1U);
         bareSide_[2] = tmp_.empty();
         for (auto it = tmp_.rbegin(); it != tmp_.rend(); ++it) add(*it, P.b1, 4);
         // left: a = a0, b descending
@@ -241,8 +260,7 @@ private:
         add(P.a0, P.b1, 4 | 8);
         p[a] = P.a0;
         p[b] = P.b0;
-        tmp_.clear();
-        q_.segmentNodes(p, b, P.b0, P.b1U, clipFace, tmp_);
+        sideNodes(p, b, P.b0, P.b1U, clipFace);
         bareSide_[3] = tmp_.empty();
         for (auto it = tmp_.rbegin(); it != tmp_.rend(); ++it) add(P.a0, *it, 8);
         for (int s = 0; s < 4; ++s) loaded |= !bareSide_[s];
@@ -269,9 +287,23 @@ private:
         else tetra_detail::splitTriangulation(poly_, ptri_);
     }
 
+    /// Node id of a point of the current leaf's boundary: its corner ids are known.
+    std::int64_t pointId(const std::array<int, 3>& p) const {
+        if (leaf_) {
+            int v = 0;
+            bool corner = true;
+            for (int a = 0; a < 3 && corner; ++a) {
+                if (p[a] == leaf_->hi[a]) v |= 1 << a;
+                else if (p[a] != leaf_->lo[a]) corner = false;
+            }
+            if (corner) return cornerId_[v];
+        }
+        return q_.nodeId(p);
+    }
+
     void emitPieceTriangles(std::vector<Tri>& faceTris) {
         ids_.resize(pts_.size());
-        for (std::size_t k = 0; k < pts_.size(); ++k) ids_[k] = q_.nodeId(pts_[k]);
+        for (std::size_t k = 0; k < pts_.size(); ++k) ids_[k] = pointId(pts_[k]);
         for (const auto& t : ptri_) {
             Tri tri;
             for (int v = 0; v < 3; ++v) tri[std::size_t(v)] = {ids_[std::size_t(t[std::size_t(v)])], pts_[std::size_t(t[std::size_t(v)])]};
@@ -294,6 +326,8 @@ private:
             for (int a = 0; a < 3; ++a) cp[v][a] = (v >> a) & 1 ? L.hi[a] : L.lo[a];
             cornerId_[v] = q_.nodeId(cp[v]);
         }
+        leaf_ = &L;
+        for (bool& d : edgeDone_) d = false;
         ++out.stats.hangingLeaves;
         // Triangulate the six faces.
         int nTri = 0;
@@ -477,6 +511,7 @@ private:
     // The leaf's polygon of corners and edge nodes, triangulated without
     // added points (edges are shared whole, so no rule needs agreeing on).
     void mesh2(const Leaf& L, ChunkOut& out) {
+        leaf_ = nullptr;  // each edge is used once: no cache
         const int a = used_[0], b = used_[1];
         Piece P;
         P.level = L.level;
@@ -518,6 +553,9 @@ private:
     bool bareSide_[4] = {true, true, true, true};
     std::int64_t cornerId_[8] = {};
     std::vector<Tri> faceTris_[6];
+    const Leaf* leaf_ = nullptr;      ///< the 3-D leaf being meshed (edge cache and corner ids)
+    std::vector<int> edgeNodes_[12];  ///< its edges' nodes: axis * 4 + (upper on axis+1) + 2 (upper on axis+2)
+    bool edgeDone_[12] = {};
     bool single_[6] = {};
 };
 

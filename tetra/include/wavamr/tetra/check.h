@@ -55,6 +55,8 @@ struct MeshCheck {
     double minCellVolume = 0.0, maxCellVolume = 0.0;
     double minDihedralDeg = 0.0, maxDihedralDeg = 0.0;  ///< tetrahedra: over all cells; triangles: angles
     double maxAspect = 0.0, meanAspect = 0.0;           ///< radius ratio R/(3r) (triangles: R/(2r))
+    /// Cells whose smallest dihedral angle (triangles: angle) is below 10, 20 and 30 degrees.
+    std::array<std::int64_t, 3> cellsBelowDeg{0, 0, 0};
     std::array<double, 3> domainLo{0, 0, 0}, domainHi{0, 0, 0};
     /// The verdict of isConforming() for the tolerance used.
     bool conforming = false;
