@@ -1,5 +1,5 @@
 // wavamr convert INPUT -o OUT.vtu|OUT.vtk|OUT.hdf5|OUT.vdb|OUT.htg [--format NAME]
-//                [--cells tetra|voxel] [--eps E] [--compression zlib|lz4|none]
+//                [--cells tetra|voxel|conforming|delaunay] [--eps E] [--compression zlib|lz4|none]
 //                [--centering cell|node] [--box-efficiency F] [--max-box-size N]
 //                [--vdb levels|single] [--vdb-resolution N] [--vdb-threshold T]
 //                [--max-memory BYTES] [--check]
@@ -20,6 +20,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "field_figures.h"
+#include "tetra_cells.h"
 #include "wavamr/amr/complete.h"
 #include "wavamr/amr/evaluate.h"
 #include "wavamr/amr/mesh.h"
@@ -90,6 +91,10 @@ struct CellKind {
     std::function<CellType(int dim)> type;
     std::function<std::int64_t(std::int64_t leaves, int dim)> cellCount;
     std::function<CellMesh(ConvertJob&, std::vector<double> values, ProgressCallback)> build;
+    /// Working memory of the build beyond the mesh it returns (optional).
+    std::function<std::int64_t(const ConvertJob&)> workBytes = {};
+    /// Refuses the kind before any work (optional).
+    std::function<void()> validate = {};
 };
 
 CellMesh buildLeafMesh(ConvertJob& job, std::vector<double> values, ProgressCallback cb, LeafCells mode) {
@@ -107,6 +112,17 @@ const std::vector<CellKind>& cellKinds() {
         {"voxel", [](int d) { return leafCellType(LeafCells::Box, d); },
          [](std::int64_t n, int d) { return n * cellsPerLeaf(LeafCells::Box, d); },
          [](ConvertJob& j, std::vector<double> v, ProgressCallback cb) { return buildLeafMesh(j, std::move(v), std::move(cb), LeafCells::Box); }},
+        // Crack-free kinds (tetra/, converter/tetra_cells.cpp).
+        {"conforming", [](int d) { return leafCellType(LeafCells::SixTetra, d); }, conformingCellEstimate,
+         [](ConvertJob& j, std::vector<double> v, ProgressCallback cb) {
+             return buildConformingCells(j.tree, j.nodes, std::move(v), j.field, std::move(cb), j.figures);
+         }},
+        {"delaunay", [](int d) { return leafCellType(LeafCells::SixTetra, d); },
+         [](std::int64_t n, int d) { return conformingCellEstimate(n, d) * 13 / 10; },
+         [](ConvertJob& j, std::vector<double> v, ProgressCallback cb) {
+             return buildDelaunayCells(j.nodes, std::move(v), j.field, std::move(cb), j.figures);
+         },
+         [](const ConvertJob& j) { return delaunayWorkBytes(j.nodes.count()); }, requireDelaunay},
     };
     return kinds;
 }
@@ -114,7 +130,10 @@ const std::vector<CellKind>& cellKinds() {
 const CellKind& findCellKind(const std::string& name) {
     std::string known;
     for (const CellKind& k : cellKinds()) {
-        if (name == k.name) return k;
+        if (name == k.name) {
+            if (k.validate) k.validate();
+            return k;
+        }
         known += std::string(known.empty() ? "" : ", ") + k.name;
     }
     throw InputError("--cells: unknown cell kind '" + name + "' (expected " + known + ")");
@@ -237,7 +256,7 @@ void writeVtkFormat(ConvertJob& job) {
     // Predicted peak: what is resident now, plus the larger of the value stage
     // (dense inverse) and the mesh stage (the legacy writer adds a 64-bit copy
     // of the cell arrays).
-    const std::int64_t meshBytes = predictMeshBytes(job.nodes.count(), cells, type);
+    const std::int64_t meshBytes = predictMeshBytes(job.nodes.count(), cells, type) + (kind.workBytes ? kind.workBytes(job) : 0);
     const std::int64_t held = currentRssBytes();
     // The legacy writer exports the cells to VTK's legacy layout (npts, ids...
     // in 64-bit) and byte-swaps it in part: about 1.5 such copies (measured).
@@ -536,7 +555,8 @@ void addConvertCommand(CLI::App& app) {
     cmd->add_option("--vdb", a->vdb, "OpenVDB: levels (one grid per AMR level) or single (one resampled grid) (default levels)");
     cmd->add_option("--vdb-resolution", a->vdbResolution, "OpenVDB single: voxels along the longest axis (default 256)");
     cmd->add_option("--vdb-threshold", a->vdbThreshold, "OpenVDB single: active where |u| > T*||u|| (default: the field's eps)");
-    cmd->add_option("--cells", a->cells, "Cells per AMR leaf: tetra (six VTK_TETRA, the paper's split) or voxel (one VTK_VOXEL) (default tetra)");
+    cmd->add_option("--cells", a->cells, "Cells (.vtu/.vtk): tetra (six VTK_TETRA per leaf, the paper's split: cracks at level jumps), voxel (one VTK_VOXEL per leaf), "
+                                       "conforming (crack-free VTK_TETRA, hanging nodes shared) or delaunay (CGAL Delaunay of the AMR nodes) (default tetra)");
     cmd->add_option("--eps", a->eps, "Threshold: a wavelet file is re-thresholded when this is larger than its own; "
                                      "a volume is encoded with it (default: the file's own; 1e-2 for a volume)");
     cmd->add_option("--compression", a->compression, ".vtu block compression: zlib, lz4 or none (default zlib)");

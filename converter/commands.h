@@ -11,7 +11,8 @@
     X(Convert)             \
     X(Render)              \
     X(Compare)             \
-    X(Report)
+    X(Report)              \
+    X(Check)
 
 namespace wavamr::cli {
 #define WAVAMR_DECLARE(Name) void add##Name##Command(CLI::App& app);
