@@ -121,7 +121,7 @@ TEST_F(RenderCli, BadInputExitsTwoAndWritesNothing) {
     const std::string cases[] = {
         field + " --method spectral",
         vol + " --method wavelet",
-        field + " --method amr",
+        vol + " --method amr",  // the AMR method needs a wavelet field
         field + " --tf " + path("bad_syntax.json"),
         field + " --tf " + path("bad_range.json"),
         field + " --tf " + path("bad_alpha.json"),
