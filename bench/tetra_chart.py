@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Chart of bench/results/tetra.json: mesh-stage speed against mesh size and
-quality for the six-tetra, conforming and Delaunay cell kinds.
+quality (share of cells with a dihedral angle below 20 degrees, mean radius ratio) for the six-tetra, conforming and Delaunay cell kinds.
 
 usage: bench/tetra_chart.py [RESULTS.json] [OUT.png]
 """
@@ -33,7 +33,8 @@ for kind in ("tetra", "conforming", "delaunay"):
         secs = [r.get("mesh_seconds_1t", r["seconds_mesh"]) for r in rs]
         rate = [c / t / 1e6 for c, t in zip(cells, secs)]
         ax[0].plot(cells, secs, marker=markers[sample], color=colors[kind], label=lab)
-        ax[1].plot([r["min_dihedral_deg"] for r in rs], rate, marker=markers[sample], color=colors[kind], linestyle="none", label=lab)
+        ax[1].plot([100.0 * r.get("cells_below_20deg", 0) / r["cells"] for r in rs], rate, marker=markers[sample], color=colors[kind],
+                   linestyle="none", label=lab)
         ax[2].plot([r["mean_aspect"] for r in rs], rate, marker=markers[sample], color=colors[kind], linestyle="none", label=lab)
 ax[0].set_xscale("log")
 ax[0].set_yscale("log")
@@ -43,8 +44,8 @@ ax[0].set_title("speed against size")
 for a in ax[1:]:
     a.set_yscale("log")
     a.set_ylabel("million tetrahedra per second (mesh stage, 1 thread)")
-ax[1].set_xlabel("minimum dihedral angle (degrees, higher is better)")
-ax[1].set_title("speed against worst quality")
+ax[1].set_xlabel("tetrahedra with a dihedral angle below 20 degrees (%, lower is better)")
+ax[1].set_title("speed against the share of poor cells")
 ax[2].set_xlabel("mean radius ratio R/3r (1 is regular, lower is better)")
 ax[2].set_title("speed against mean quality")
 for a in ax:
