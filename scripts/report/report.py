@@ -103,6 +103,12 @@ class Runner:
             return False, None, "no JSON on stdout", dt
 
 
+def xvfb():
+    """xvfb-run searching from a per-process display number, so that runs in
+    parallel (ctest -j) do not race for the same server number."""
+    return ["xvfb-run", "-a", "-n", str(100 + os.getpid() % 800)]
+
+
 FORMAT_FILES = {
     "tetra": ("tetra.vtu", ["--cells", "tetra"]),
     "voxel": ("voxel.vtu", ["--cells", "voxel"]),
@@ -205,7 +211,7 @@ def main(argv):
                     row["render"][r] = {"failed": "no tetra mesh"}
                     continue
                 mapper = {"vtk-pt": "projected", "vtk-rc": "raycast", "vtk-zs": "zsweep"}[r]
-                cmd = ["xvfb-run", "-a", "/usr/bin/python3", os.path.join(HERE, "vtk_render.py"), mesh, img,
+                cmd = xvfb() + ["/usr/bin/python3", os.path.join(HERE, "vtk_render.py"), mesh, img,
                        "--mapper", mapper, "--size", size, "--reference", a.input] + view
             if cmd is None:
                 row["render"][r] = {"failed": "unknown renderer"}
