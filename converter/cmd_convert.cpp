@@ -461,9 +461,7 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
             // Solver output: the blocks' cells are the AMR leaves, the field is
             // exact at every block node (io/wabbit.h). A larger --eps re-adapts.
             const WabbitData w = readWabbit({a->input});
-            if (w.sharedNodeMismatch > 0)
-                std::cerr << "wavamr: warning: " << a->input << ": blocks disagree on shared nodes by up to " << w.sharedNodeMismatch
-                          << " (" << w.sharedNodeMismatchAt << ")\n";
+            if (const std::string warn = sharedNodeWarning(w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
             job.end("read");
             job.begin();
             job.field = wabbitField(w);

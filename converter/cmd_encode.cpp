@@ -68,9 +68,7 @@ void addEncodeCommand(CLI::App& app) {
             // Solver output: blocks on their levels, prolongated onto the finest
             // level present, then encoded like any volume (docs/formats.md).
             const WabbitData w = readWabbit({a->input});
-            if (w.sharedNodeMismatch > 0)
-                std::cerr << "wavamr: warning: " << a->input << ": blocks disagree on shared nodes by up to "
-                          << w.sharedNodeMismatch << " (" << w.sharedNodeMismatchAt << ")\n";
+            if (const std::string warn = sharedNodeWarning(w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
             vol = wabbitToVolume(w, 0);
             for (int ax = 0; ax < 3; ++ax)
                 if (w.periodic[std::size_t(ax)] && a->periodic == "none") opt.periodic[std::size_t(ax)] = true;

@@ -183,6 +183,11 @@ std::vector<double> refineAxis(const std::vector<double>& in, std::array<int, 3>
 
 }  // namespace
 
+std::string sharedNodeWarning(const WabbitData& d) {
+    if (!(d.sharedNodeMismatch > 0)) return "";
+    return d.path + ": blocks disagree on shared nodes by up to " + std::to_string(d.sharedNodeMismatch) + " (" + d.sharedNodeMismatchAt + ")";
+}
+
 double wabbitTime(const std::string& path) {
     h5::Silence quiet;
     h5::File f = h5::File::openChecked(path);

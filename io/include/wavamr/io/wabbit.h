@@ -59,6 +59,10 @@ struct WabbitData {
 /// The `time` attribute of a WABBIT file (0 if absent). @throws InputError.
 double wabbitTime(const std::string& path);
 
+/// The warning to print when blocks disagree on shared nodes ("" when they agree):
+/// the file, the largest difference and where it is.
+std::string sharedNodeWarning(const WabbitData& data);
+
 /// True if @p path is an HDF5 file with WABBIT's `blocks` dataset and its attributes.
 bool isWabbitFile(const std::string& path);
 
