@@ -17,8 +17,7 @@ const char* cellTypeName(CellType t) {
     return "?";
 }
 
-namespace {
-int nodesOf(CellType t) {
+int nodesOfCellType(CellType t) {
     switch (t) {
         case CellType::Line: return 2;
         case CellType::Triangle: return 3;
@@ -28,6 +27,8 @@ int nodesOf(CellType t) {
     }
     return 0;
 }
+
+namespace {
 
 // The seed paper's split of a voxel (Figure 4), corners in VTK_VOXEL numbering.
 constexpr int kSixTetra[6][4] = {{0, 1, 2, 5}, {1, 3, 2, 5}, {0, 2, 4, 5}, {2, 6, 4, 5}, {3, 7, 2, 5}, {7, 6, 2, 5}};
@@ -57,7 +58,7 @@ CellType leafCellType(LeafCells mode, int dimension) {
 }
 
 std::int64_t predictMeshBytes(std::int64_t nodes, std::int64_t cells, CellType type) {
-    const std::int64_t conn = cells * nodesOf(type);
+    const std::int64_t conn = cells * nodesOfCellType(type);
     const std::int64_t idBytes = needsWideIds(nodes, conn) ? 8 : 4;
     const std::int64_t nodeBytes = nodes * (3 * 4 + 8 + 1);
     const std::int64_t cellBytes = conn * idBytes + cells * 1 /*level*/;
@@ -94,7 +95,7 @@ CellMesh buildCellMesh(const AmrTree& tree, const AmrNodes& nodes, std::vector<d
 
     CellMesh m;
     m.cellType = leafCellType(options.cells, d);
-    m.nodesPerCell = nodesOf(m.cellType);
+    m.nodesPerCell = nodesOfCellType(m.cellType);
     m.fieldName = field.name;
     m.values = std::move(values);
     m.nodeLevel = nodeLevels(nodes, g);

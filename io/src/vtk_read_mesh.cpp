@@ -66,17 +66,6 @@ bool knownType(int vtkType, CellType& out) {
     }
 }
 
-int nodesOf(CellType t) {
-    switch (t) {
-        case CellType::Line: return 2;
-        case CellType::Triangle: return 3;
-        case CellType::Pixel: return 4;
-        case CellType::Tetra: return 4;
-        case CellType::Voxel: return 8;
-    }
-    return 0;
-}
-
 std::string vtkTypeName(int t) {
     const char* n = vtkCellTypes::GetClassNameFromTypeId(t);
     return n ? std::string(n) + " (type " + std::to_string(t) + ")" : "type " + std::to_string(t);
@@ -160,7 +149,7 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
     }
     if (options.requireCellType && m.cellType != options.required)
         throw InputError(fileMessage(path, std::string("holds ") + cellTypeName(m.cellType) + " cells; " + cellTypeName(options.required) + " cells are required"));
-    m.nodesPerCell = nodesOf(m.cellType);
+    m.nodesPerCell = nodesOfCellType(m.cellType);
 
     // Points.
     m.points.resize(std::size_t(3 * nPoints));

@@ -34,6 +34,8 @@ enum class CellType : int {
 };
 /// VTK's name of a cell type ("VTK_TETRA", ...).
 const char* cellTypeName(CellType t);
+/// Nodes of one cell of a type (2, 3, 4, 4, 8).
+int nodesOfCellType(CellType t);
 
 /// How leaves become cells.
 enum class LeafCells {
