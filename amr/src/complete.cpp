@@ -209,15 +209,6 @@ std::uint64_t enclosing(const GridHierarchy& g, int l, const int p[3]) {
     return std::uint64_t(g.linear(c[0], c[1], c[2]));
 }
 
-bool sameGrid(const GridHierarchy& a, const GridHierarchy& b) {
-    if (a.order() != b.order() || a.maxLevel() != b.maxLevel()) return false;
-    for (int k = 0; k < 3; ++k) {
-        const AxisLayout &x = a.axis(k), &y = b.axis(k);
-        if (x.size != y.size || x.paddedSize != y.paddedSize || x.levels != y.levels || x.periodic != y.periodic) return false;
-    }
-    return true;
-}
-
 }  // namespace
 
 bool isComplete(const AmrTree& tree, const WaveletField& field, std::string* why) {

@@ -50,6 +50,26 @@ bool needsWideIds(std::int64_t nodes, std::int64_t connLength) {
     const std::int64_t lim = std::numeric_limits<std::int32_t>::max();
     return nodes >= lim || connLength >= lim;
 }
+
+/// Connectivity (32- or 64-bit ids) and per-cell level (the finest of its
+/// nodes) of sorted cells of K nodes.
+template <std::size_t K>
+void fillCells(CellMesh& m, const std::vector<std::array<std::int64_t, K>>& cells, std::int64_t n, CellType type) {
+    m.cellType = type;
+    m.nodesPerCell = int(K);
+    const bool wide = needsWideIds(n, std::int64_t(cells.size()) * std::int64_t(K));
+    m.cellLevel.resize(cells.size());
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+        std::uint8_t lv = 0;
+        for (std::int64_t v : cells[k]) {
+            if (wide) m.conn64.push_back(v);
+            else m.conn32.push_back(std::int32_t(v));
+            lv = std::max(lv, m.nodeLevel[std::size_t(v)]);
+        }
+        m.cellLevel[k] = lv;
+    }
+}
+
 }  // namespace
 
 bool delaunayAvailable() { return true; }
@@ -96,19 +116,7 @@ CellMesh buildDelaunayMesh(const AmrNodes& nodes, std::vector<double> values, co
         dt.clear();
         tbb::parallel_sort(cells.begin(), cells.end());
         report(80.0);
-        m.cellType = CellType::Tetra;
-        m.nodesPerCell = 4;
-        const bool wide = needsWideIds(n, std::int64_t(cells.size()) * 4);
-        m.cellLevel.resize(cells.size());
-        for (std::size_t k = 0; k < cells.size(); ++k) {
-            std::uint8_t lv = 0;
-            for (std::int64_t v : cells[k]) {
-                if (wide) m.conn64.push_back(v);
-                else m.conn32.push_back(std::int32_t(v));
-                lv = std::max(lv, m.nodeLevel[std::size_t(v)]);
-            }
-            m.cellLevel[k] = lv;
-        }
+        fillCells(m, cells, n, CellType::Tetra);
     } else if (d == 2) {
         const int a = used[0], b = used[1];
         std::vector<std::pair<Kernel::Point_2, std::int64_t>> pts(static_cast<std::size_t>(n));
@@ -126,19 +134,7 @@ CellMesh buildDelaunayMesh(const AmrNodes& nodes, std::vector<double> values, co
             cells.push_back(canonicalTri({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()}));
         }
         std::sort(cells.begin(), cells.end());
-        m.cellType = CellType::Triangle;
-        m.nodesPerCell = 3;
-        const bool wide = needsWideIds(n, std::int64_t(cells.size()) * 3);
-        m.cellLevel.resize(cells.size());
-        for (std::size_t k = 0; k < cells.size(); ++k) {
-            std::uint8_t lv = 0;
-            for (std::int64_t v : cells[k]) {
-                if (wide) m.conn64.push_back(v);
-                else m.conn32.push_back(std::int32_t(v));
-                lv = std::max(lv, m.nodeLevel[std::size_t(v)]);
-            }
-            m.cellLevel[k] = lv;
-        }
+        fillCells(m, cells, n, CellType::Triangle);
     } else {
         // 1-D: consecutive nodes along the used axis (already sorted by key).
         m.cellType = CellType::Line;

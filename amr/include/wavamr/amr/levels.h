@@ -76,8 +76,4 @@ std::array<int, 3> croppedCellDims(const GridHierarchy& grid, int rootLevel, int
 /// relative 1e-9): the cells of an isotropic level are then cubes.
 bool cubicCells(const GridHierarchy& grid, const std::array<double, 3>& spacing);
 
-/// True if the two grids are the same hierarchy: sizes, padding, periodicity,
-/// levels per axis and order (a tree made for one field fits the other).
-bool sameGrid(const GridHierarchy& a, const GridHierarchy& b);
-
 }  // namespace wavamr

@@ -72,6 +72,10 @@ int isotropicLevel(const GridHierarchy& grid);
 /// sorted. @pre 0 <= level <= grid.maxLevel().
 AmrTree refineTo(const AmrTree& tree, int level);
 
+/// True if the two grids are the same hierarchy: sizes, padding, periodicity,
+/// levels per axis and order (a tree made for one field fits the other).
+bool sameGrid(const GridHierarchy& a, const GridHierarchy& b);
+
 /// The uniform tree: every cell of level @p level is a leaf.
 AmrTree uniformTree(const GridHierarchy& grid, int level);
 
