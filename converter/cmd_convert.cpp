@@ -59,6 +59,8 @@ struct ConvertJob {
     WaveletField field;
     AmrTree tree;
     AmrNodes nodes;
+    /// Solver blocks, while they are the source of the node values (WABBIT input without --eps).
+    std::unique_ptr<WabbitData> wabbit;
     long long maxMemory = 0;
     nlohmann::json figures;
     std::function<void(double lo, double hi, double pct)> progress;  ///< pct of the stage mapped to [lo, hi]
@@ -276,7 +278,10 @@ void writeVtkFormat(ConvertJob& job) {
     job.begin();
     NodeValueOptions vo;
     vo.progress = [&](double p) { job.progress(30, 55, p); return false; };
-    std::vector<double> values = nodeValues(job.nodes, job.field, vo);
+    // WABBIT blocks give their nodes' values as the solver wrote them; any
+    // other field (or a re-thresholded one) is inverse-transformed there.
+    std::vector<double> values = job.wabbit ? wabbitNodeValues(*job.wabbit, job.nodes) : nodeValues(job.nodes, job.field, vo);
+    job.wabbit.reset();
     job.end("values");
 
     job.begin();
@@ -303,6 +308,7 @@ void writeVtkFormat(ConvertJob& job) {
 }
 
 void checkExportMemory(ConvertJob& job, const char* format, std::int64_t outBytes) {
+    job.wabbit.reset();  // the exports evaluate the field, not the blocks
     const std::int64_t held = currentRssBytes();
     // The level split holds ~9 bytes per tree cell; the decoded grid 8 per padded point.
     const std::int64_t predicted = held + job.tree.leafCount() * 2 * 9 + 8 * job.field.grid.paddedCount() + outBytes;
@@ -460,21 +466,22 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         } else if (isWabbitFile(a->input)) {
             // Solver output: the blocks' cells are the AMR leaves, the field is
             // exact at every block node (io/wabbit.h). A larger --eps re-adapts.
-            const WabbitData w = readWabbit({a->input});
-            if (const std::string warn = sharedNodeWarning(w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
+            auto w = std::make_unique<WabbitData>(readWabbit({a->input}));
+            if (const std::string warn = sharedNodeWarning(*w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
             job.end("read");
             job.begin();
-            job.field = wabbitField(w);
+            job.field = wabbitField(*w);
             job.end("encode");
-            job.figures["solver"] = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs},
-                                     {"levels", {w.minLevel, w.maxLevel}}, {"time", w.time}, {"pruned", w.pruned},
-                                     {"shared_node_mismatch", w.sharedNodeMismatch}};
+            job.figures["solver"] = {{"format", "wabbit"}, {"blocks", w->blocks.size()}, {"block_size", w->bs},
+                                     {"levels", {w->minLevel, w->maxLevel}}, {"time", w->time}, {"pruned", w->pruned},
+                                     {"shared_node_mismatch", w->sharedNodeMismatch}};
             if (a->eps > 0) {
                 job.begin();
                 job.field = rethreshold(job.field, a->eps);
                 job.end("rethreshold");
             } else {
-                job.tree = wabbitTree(w, job.field.grid);
+                job.tree = wabbitTree(*w, job.field.grid);
+                job.wabbit = std::move(w);
             }
         } else {
             job.field = readWaveletFile(a->input);

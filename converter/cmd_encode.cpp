@@ -6,6 +6,8 @@
 #include "cli.h"
 #include "commands.h"
 #include "field_figures.h"
+#include "wavamr/amr/evaluate.h"
+#include "wavamr/amr/nodes.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/volume.h"
@@ -62,21 +64,57 @@ void addEncodeCommand(CLI::App& app) {
         ro.endian = a->endian;
         ro.array = a->array;
         Stopwatch readTime;
-        Volume vol;
-        nlohmann::json solver;
         if (isWabbitFile(a->input)) {
-            // Solver output: blocks on their levels, prolongated onto the finest
-            // level present, then encoded like any volume (docs/formats.md).
-            const WabbitData w = readWabbit({a->input});
+            // Solver output: the field is built block by block (io/wabbit.h:
+            // every block node kept, no fine-grid array), then thresholded at
+            // --eps like any field, so encode and convert agree on it.
+            if (a->order != 4) throw InputError(fileMessage(a->input, "a WABBIT file is encoded with order 4 (its CDF40 wavelet); --order " +
+                                                                      std::to_string(a->order) + " does not apply"));
+            WabbitData w = readWabbit({a->input});
             if (const std::string warn = sharedNodeWarning(w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
-            vol = wabbitToVolume(w, 0);
-            for (int ax = 0; ax < 3; ++ax)
-                if (w.periodic[std::size_t(ax)] && a->periodic == "none") opt.periodic[std::size_t(ax)] = true;
-            solver = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs}, {"levels", {w.minLevel, w.maxLevel}},
-                      {"time", w.time}, {"iteration", w.iteration}, {"pruned", w.pruned}, {"shared_node_mismatch", w.sharedNodeMismatch}};
-        } else {
-            vol = readVolume(a->input, ro);
+            const double tRead = readTime.seconds();
+            Stopwatch encTime;
+            WaveletField exact = wabbitField(w);
+            WaveletField f = rethreshold(exact, a->eps);
+            const double tEncode = encTime.seconds();
+            nlohmann::json j = fieldFigures(f);
+            j["solver"] = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs}, {"levels", {w.minLevel, w.maxLevel}},
+                           {"time", w.time}, {"iteration", w.iteration}, {"pruned", w.pruned}, {"shared_node_mismatch", w.sharedNodeMismatch}};
+            if (a->check) {
+                // Error at the blocks' nodes, the data the solver wrote.
+                Stopwatch checkTime;
+                const AmrTree tree = wabbitTree(w, f.grid);
+                const AmrNodes nodes = amrNodes(tree);
+                const std::vector<double> got = nodeValues(nodes, f);
+                const std::vector<double> want = wabbitNodeValues(w, nodes);
+                double maxErr = 0, sumSq = 0;
+                for (std::size_t t = 0; t < got.size(); ++t) {
+                    const double e = std::abs(got[t] - want[t]);
+                    maxErr = std::max(maxErr, e);
+                    sumSq += e * e;
+                }
+                j["max_error"] = maxErr;
+                j["rms_error"] = got.empty() ? 0.0 : std::sqrt(sumSq / double(got.size()));
+                j["error_over_eps_norm"] = f.normValue > 0 ? maxErr / (a->eps * f.normValue) : 0.0;
+                j["check_points"] = got.size();
+                j["seconds_check"] = checkTime.seconds();
+            }
+            WabbitData().values.swap(w.values);
+            Stopwatch writeTime;
+            writeWaveletFile(a->output, f);
+            j["input"] = a->input;
+            j["output"] = a->output;
+            j["bytes"] = fileBytes(a->output);
+            j["input_bytes_float32"] = f.grid.inputCount() * 4;
+            j["seconds_read"] = tRead;
+            j["seconds_encode"] = tEncode;
+            j["seconds_write"] = writeTime.seconds();
+            j["seconds"] = total.seconds();
+            j["peak_rss_bytes"] = peakRssBytes();
+            emit(a->common, j);
+            return;
         }
+        Volume vol = readVolume(a->input, ro);
         const double tRead = readTime.seconds();
         Progress bar(a->common, "encode");
         opt.progress = bar.callback();
@@ -91,7 +129,6 @@ void addEncodeCommand(CLI::App& app) {
         writeWaveletFile(a->output, f);
         nlohmann::json j = fieldFigures(f);
         j["input"] = a->input;
-        if (!solver.is_null()) j["solver"] = solver;
         j["output"] = a->output;
         j["bytes"] = fileBytes(a->output);
         j["input_bytes_float32"] = f.grid.inputCount() * 4;

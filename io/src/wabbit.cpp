@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "hdf5_util.h"
+#include "wabbit_detail.h"
 #include "wavamr/error.h"
 #include "wavamr/wavelet/lifting.h"
 
@@ -44,8 +45,7 @@ struct RawFile {
     std::vector<double> domain;
     std::array<bool, 3> periodic{false, false, false};
     double time = 0;
-    std::vector<hsize_t> shape;          // blocks dataset
-    std::vector<double> blocks;
+    std::vector<hsize_t> shape;          // blocks dataset (read later, in chunks of blocks)
     std::vector<double> origin, spacing;  // (N, dim), reversed columns
     std::vector<int> level;
     std::vector<std::array<int, 3>> index;  // per block, (x, y, z) on its level
@@ -59,7 +59,17 @@ RawFile readRaw(const std::string& path) {
     if (!h5::hasLink(root, "blocks"))
         throw InputError(fileMessage(path, "an HDF5 file, but neither a WABBIT file (no 'blocks' dataset) nor a wavamr wavelet file"));
     RawFile r;
-    r.blocks = h5::readDataset<double>(path, root, "blocks", &r.shape);
+    {
+        h5::Handle ds(H5Dopen2(root, "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
+        if (!ds.valid()) throw InputError(fileMessage(path, "'blocks' is not a readable dataset"));
+        h5::Handle space(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
+        const int rank = H5Sget_simple_extent_ndims(space.id());
+        r.shape.assign(std::size_t(std::max(rank, 0)), 0);
+        if (rank > 0) H5Sget_simple_extent_dims(space.id(), r.shape.data(), nullptr);
+        h5::Handle type(H5Dget_type(ds.id()), h5::Handle::DatatypeK);
+        const H5T_class_t cls = H5Tget_class(type.id());
+        if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw InputError(fileMessage(path, "dataset 'blocks' is not numeric"));
+    }
     if (r.shape.size() != 3 && r.shape.size() != 4)
         throw InputError(fileMessage(path, "dataset 'blocks' has rank " + std::to_string(r.shape.size()) + " (expected 3 for 2-D, 4 for 3-D)"));
     r.dim = int(r.shape.size()) - 1;
@@ -149,36 +159,6 @@ RawFile readRaw(const std::string& path) {
         throw InputError(fileMessage(path, "no tree codes: neither 'block_treecode_num' nor 'block_treecode'"));
     }
     return r;
-}
-
-/// One 1-D subdivision step along axis a of a block array (dims n, x fastest).
-std::vector<double> refineAxis(const std::vector<double>& in, std::array<int, 3>& n, int a) {
-    std::array<int, 3> m = n;
-    m[std::size_t(a)] = 2 * (n[std::size_t(a)] - 1) + 1;
-    std::vector<double> out(std::size_t(m[0]) * m[1] * m[2]);
-    const int nc = n[std::size_t(a)];
-    const int order = std::min(4, nc);
-    auto at = [](const std::array<int, 3>& d, int i, int j, int k) { return std::size_t(i + std::int64_t(d[0]) * (j + std::int64_t(d[1]) * k)); };
-    for (int k = 0; k < m[2]; ++k)
-        for (int j = 0; j < m[1]; ++j)
-            for (int i = 0; i < m[0]; ++i) {
-                int c[3] = {i, j, k};
-                const int ia = c[a];
-                if ((ia & 1) == 0) {
-                    c[a] = ia / 2;
-                    out[at(m, i, j, k)] = in[at(n, c[0], c[1], c[2])];
-                    continue;
-                }
-                const Stencil st = predictionStencil(order == 3 ? 2 : order, nc, ia / 2, false);
-                double acc = 0;
-                for (int q = 0; q < st.size; ++q) {
-                    c[a] = st.start + q;
-                    acc += st.weights[q] * in[at(n, c[0], c[1], c[2])];
-                }
-                out[at(m, i, j, k)] = acc;
-            }
-    n = m;
-    return out;
 }
 
 }  // namespace
@@ -311,23 +291,43 @@ WabbitData readOne(const std::string& path) {
         b.treecode = r.treecode[k];
         for (int a = 0; a < D; ++a) b.lower[std::size_t(a)] = b.index[std::size_t(a)] * cells[std::size_t(a)] * b.stride;
     }
-    const std::vector<std::vector<double>> raw = {r.blocks};
-    const std::vector<std::string> paths = {path};
+    // Values without ghosts, read a chunk of blocks at a time (hyperslabs), so
+    // the stored dataset with its ghost layers is never held whole.
     const std::int64_t npb = d.nodesPerBlock();
     const std::int64_t sx = stored[0], sy = stored[1], sz = stored[2];
+    const std::int64_t stride = sx * sy * sz;
     const int nx = d.bs[0] + 1, ny = D > 1 ? d.bs[1] + 1 : 1, nz = D > 2 ? d.bs[2] + 1 : 1;
     const int g = ghosts, gy = D > 1 ? ghosts : 0, gz = D > 2 ? ghosts : 0;
-    for (std::size_t c = 0; c < raw.size(); ++c) {
+    {
+        h5::Silence quiet;
+        h5::File file = h5::File::openChecked(path);
+        h5::Handle ds(H5Dopen2(file.id(), "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
+        h5::Handle space(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
         std::vector<double> v(std::size_t(npb) * N);
-        for (std::size_t k = 0; k < N; ++k)
-            for (int z = 0; z < nz; ++z)
-                for (int y = 0; y < ny; ++y)
-                    for (int x = 0; x < nx; ++x) {
-                        const double val = raw[c][std::size_t(std::int64_t(k) * sx * sy * sz + (x + g) + sx * ((y + gy) + sy * (z + gz)))];
-                        if (!std::isfinite(val))
-                            throw InputError(fileMessage(paths[c], "dataset 'blocks': " + blockName(int(k)) + " holds a non-finite value"));
-                        v[std::size_t(std::int64_t(k) * npb + x + nx * (y + std::int64_t(ny) * z))] = val;
-                    }
+        const std::size_t chunkBlocks = std::max<std::size_t>(1, std::size_t((std::int64_t(32) << 20) / (8 * stride)));
+        std::vector<double> buf;
+        for (std::size_t k0 = 0; k0 < N; k0 += chunkBlocks) {
+            const std::size_t kn = std::min(chunkBlocks, N - k0);
+            std::vector<hsize_t> start(r.shape.size(), 0), count = r.shape;
+            start[0] = hsize_t(k0);
+            count[0] = hsize_t(kn);
+            H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+            h5::Handle mem(H5Screate_simple(int(count.size()), count.data(), nullptr), h5::Handle::DataspaceK);
+            buf.resize(kn * std::size_t(stride));
+            if (H5Dread(ds.id(), H5T_NATIVE_DOUBLE, mem.id(), space.id(), H5P_DEFAULT, buf.data()) < 0)
+                throw InputError(fileMessage(path, "cannot read dataset 'blocks' (corrupt or truncated)"));
+            for (std::size_t q = 0; q < kn; ++q) {
+                const std::size_t k = k0 + q;
+                for (int z = 0; z < nz; ++z)
+                    for (int y = 0; y < ny; ++y)
+                        for (int x = 0; x < nx; ++x) {
+                            const double val = buf[std::size_t(std::int64_t(q) * stride + (x + g) + sx * ((y + gy) + sy * (z + gz)))];
+                            if (!std::isfinite(val))
+                                throw InputError(fileMessage(path, "dataset 'blocks': " + blockName(int(k)) + " holds a non-finite value"));
+                            v[std::size_t(std::int64_t(k) * npb + x + nx * (y + std::int64_t(ny) * z))] = val;
+                        }
+            }
+        }
         d.values.push_back(std::move(v));
     }
 
@@ -405,7 +405,7 @@ Volume wabbitToVolume(const WabbitData& d, int component, std::vector<std::uint8
         std::vector<double> vals(d.values[std::size_t(component)].begin() + std::int64_t(k) * npb,
                                  d.values[std::size_t(component)].begin() + std::int64_t(k + 1) * npb);
         for (int s = b.stride; s > 1; s >>= 1)
-            for (int a = 0; a < d.dim; ++a) vals = refineAxis(vals, n, a);
+            for (int a = 0; a < d.dim; ++a) vals = detail::refineBlockAxis(vals, n, a);
         for (int z = 0; z < n[2]; ++z)
             for (int y = 0; y < n[1]; ++y)
                 for (int x = 0; x < n[0]; ++x) {

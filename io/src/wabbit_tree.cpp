@@ -1,8 +1,11 @@
 // WABBIT blocks as a wavelet field and as AMR leaves (see wabbit.h).
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 
 #include "wavamr/error.h"
 #include "wavamr/io/wabbit.h"
+#include "wavamr/parallel.h"
 #include "wavamr/wavelet/threshold.h"
 
 namespace wavamr {
@@ -31,15 +34,21 @@ void forBlockNodes(const WabbitData& d, const WabbitBlock& b, F f) {
 
 }  // namespace
 
-WaveletField wabbitField(const WabbitData& d, int component) {
+GridHierarchy wabbitGrid(const WabbitData& d) {
+    const GridHierarchy g(d.finePoints(), d.periodic, 4);
+    if (g.padded())
+        throw InputError(fileMessage(d.path, "blocks of " + std::to_string(d.bs[0]) + " cells need padding on wavamr's grid (" +
+                                                 g.describe() + "); such block sizes are not supported"));
+    for (const WabbitBlock& b : d.blocks) blockLevel(d, g, b);
+    return g;
+}
+
+WaveletField wabbitFieldDense(const WabbitData& d, int component) {
+    const GridHierarchy g = wabbitGrid(d);
     const Volume vol = wabbitToVolume(d, component);
     EncodeOptions opt;
     opt.order = 4;
     opt.periodic = d.periodic;
-    const GridHierarchy g(vol.dims, opt.periodic, opt.order);
-    if (g.padded())
-        throw InputError(fileMessage(d.path, "blocks of " + std::to_string(d.bs[0]) + " cells need padding on wavamr's grid (" +
-                                                 g.describe() + "); such block sizes are not supported"));
     std::vector<std::uint8_t> keep(std::size_t(g.paddedCount()), 0);
     for (const WabbitBlock& b : d.blocks) {
         blockLevel(d, g, b);
@@ -55,26 +64,42 @@ WaveletField wabbitField(const WabbitData& d, int component) {
 }
 
 AmrTree wabbitTree(const WabbitData& d, const GridHierarchy& g) {
+    // Leaves counted per level, written in place, each level's run sorted:
+    // 8 bytes a leaf, nothing else of that size.
     AmrTree t;
     t.grid = g;
-    std::vector<std::pair<int, std::uint64_t>> leaves;
     const int cz = d.dim > 2 ? d.bs[2] : 1, cy = d.dim > 1 ? d.bs[1] : 1, cx = d.bs[0];
-    for (const WabbitBlock& b : d.blocks) {
-        const int j = blockLevel(d, g, b);
+    const std::int64_t perBlock = std::int64_t(cx) * cy * cz;
+    t.levelOffset.assign(std::size_t(g.maxLevel() + 2), 0);
+    std::vector<int> level(d.blocks.size());
+    for (std::size_t k = 0; k < d.blocks.size(); ++k) {
+        level[k] = blockLevel(d, g, d.blocks[k]);
+        t.levelOffset[std::size_t(level[k] + 1)] += perBlock;
+    }
+    for (std::size_t k = 1; k < t.levelOffset.size(); ++k) t.levelOffset[k] += t.levelOffset[k - 1];
+    t.corner.resize(std::size_t(t.levelOffset.back()));
+    std::vector<std::int64_t> at(t.levelOffset.begin(), t.levelOffset.end() - 1);
+    std::vector<std::int64_t> start(d.blocks.size());
+    for (std::size_t k = 0; k < d.blocks.size(); ++k) {
+        start[k] = at[std::size_t(level[k])];
+        at[std::size_t(level[k])] += perBlock;
+    }
+    parallelFor(0, std::int64_t(d.blocks.size()), [&](std::int64_t k) {
+        const WabbitBlock& b = d.blocks[std::size_t(k)];
+        std::uint64_t* out = t.corner.data() + start[std::size_t(k)];
         for (int z = 0; z < cz; ++z)
             for (int y = 0; y < cy; ++y)
                 for (int x = 0; x < cx; ++x)
-                    leaves.emplace_back(j, std::uint64_t(g.linear(b.lower[0] + x * b.stride, b.lower[1] + y * b.stride, b.lower[2] + z * b.stride)));
-    }
-    std::sort(leaves.begin(), leaves.end());
-    t.levelOffset.assign(std::size_t(g.maxLevel() + 2), 0);
-    t.corner.reserve(leaves.size());
-    for (const auto& l : leaves) {
-        t.corner.push_back(l.second);
-        ++t.levelOffset[std::size_t(l.first + 1)];
-    }
-    for (std::size_t k = 1; k < t.levelOffset.size(); ++k) t.levelOffset[k] += t.levelOffset[k - 1];
+                    *out++ = std::uint64_t(g.linear(b.lower[0] + x * b.stride, b.lower[1] + y * b.stride, b.lower[2] + z * b.stride));
+    }, 16);
+    for (int j = 0; j <= g.maxLevel(); ++j)
+        tbb::parallel_sort(t.corner.begin() + t.levelOffset[std::size_t(j)], t.corner.begin() + t.levelOffset[std::size_t(j + 1)]);
     return t;
+}
+
+std::int64_t wabbitTreeWorkBytes(const WabbitData& d) {
+    const std::int64_t perBlock = std::int64_t(d.bs[0]) * (d.dim > 1 ? d.bs[1] : 1) * (d.dim > 2 ? d.bs[2] : 1);
+    return std::int64_t(d.blocks.size()) * (perBlock * 8 + 12);
 }
 
 std::vector<double> wabbitNodeValues(const WabbitData& d, const AmrNodes& nodes, int component) {

@@ -2,7 +2,8 @@
 reader tests. Values are f(x, y, z) sampled at each node, so every block's data is
 known exactly. Usage: make_wabbit.py OUT.h5 DIM VERSION GHOSTS MODE [TIME]
 VERSION: new (block_treecode_num + level, 20240410) or old (block_treecode, 20231602)
-MODE: full, pruned, overlap, outside, badshape, badorigin, mismatch"""
+MODE: full, pruned, overlap, outside, badshape, badorigin, mismatch, periodic (full, all axes
+periodic), ungraded (a level-3 corner block beside level-1 blocks: a 4:1 jump)"""
 import sys
 import h5py
 import numpy as np
@@ -31,6 +32,12 @@ for idx in np.ndindex(*([2] * dim)):
             blocks.append((2, (2 + c[0], c[1], c[2])))
     else:
         blocks.append((1, idx))
+if mode == "ungraded":
+    # Split the level-2 block at (2, 0, 0) once more: level-3 blocks touch level-1 ones.
+    blocks = [b for b in blocks if b != (2, (2, 0, 0))]
+    for c in np.ndindex(*([2] * dim)):
+        c = tuple(c) + (0,) * (3 - dim)
+        blocks.append((3, (4 + c[0], c[1], c[2])))
 if mode == "pruned":
     blocks = [b for b in blocks if b != (1, (0, 1, 0))]
 if mode == "overlap":
@@ -80,7 +87,7 @@ with h5py.File(out, "w") as h:
     ds.attrs["time"] = np.array([time_attr])
     ds.attrs["iteration"] = np.array([7], dtype=np.int32)
     ds.attrs["total_number_blocks"] = np.array([N], dtype=np.int32)
-    ds.attrs["periodic_BC"] = np.zeros(3, dtype=np.int32)
+    ds.attrs["periodic_BC"] = (np.ones if mode == "periodic" else np.zeros)(3, dtype=np.int32)
     ds.attrs["symmetry_BC"] = np.zeros(3, dtype=np.int32)
     h.create_dataset("coords_origin", data=origin)
     h.create_dataset("coords_spacing", data=spacing)

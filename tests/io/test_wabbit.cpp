@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "test_env.h"
 #include "wavamr/error.h"
 #include "wavamr/amr/evaluate.h"
+#include "wavamr/amr/tree.h"
 #include "wavamr/io/wabbit.h"
 
 using namespace wavamr;
@@ -206,4 +208,71 @@ TEST_F(Wabbit, TimeSeriesWritesOneFilePerStepAndAPvdCollection) {
     EXPECT_EQ(std::system(py.c_str()), 0) << py;
     EXPECT_TRUE(fs::exists(dir / "series_000000000100.vtu"));
     EXPECT_TRUE(fs::exists(dir / "series_000000000250.vtu"));
+}
+
+// The block-by-block field equals the dense oracle (the whole fine grid laid
+// out, transformed and masked): the same coarse values, kept points and
+// details, bit for bit; scale and range come from the block nodes.
+TEST_F(Wabbit, SparseFieldEqualsTheDenseOracleBitForBit) {
+    std::vector<std::string> files;
+    for (int dim : {2, 3})
+        for (const std::string mode : {"full", "pruned", "mismatch", "periodic", "ungraded"}) files.push_back(make(dim, "new", 0, mode));
+    files.push_back(make(3, "old", 2, "full"));
+    const fs::path folder = fs::path(wavamr::test::sharedData()) / "wabbit";
+    if (fs::is_directory(folder))
+        for (const auto& e : fs::directory_iterator(folder))
+            if (e.path().extension() == ".h5") files.push_back(e.path().string());
+    for (const std::string& path : files) {
+        SCOPED_TRACE(path);
+        const WabbitData d = readWabbit({path});
+        const WaveletField sparse = wabbitField(d);
+        const WaveletField dense = wabbitFieldDense(d);
+        ASSERT_TRUE(sameGrid(sparse.grid, dense.grid));
+        ASSERT_EQ(sparse.coarse.size(), dense.coarse.size());
+        for (std::size_t k = 0; k < dense.coarse.size(); ++k) ASSERT_EQ(sparse.coarse[k], dense.coarse[k]) << "coarse " << k;
+        EXPECT_EQ(sparse.groupOffset, dense.groupOffset);
+        ASSERT_EQ(sparse.index, dense.index);
+        std::int64_t differ = 0;
+        for (std::size_t k = 0; k < dense.value.size(); ++k) differ += sparse.value[k] != dense.value[k];
+        EXPECT_EQ(differ, 0) << "of " << dense.value.size() << " details";
+        EXPECT_NO_THROW(sparse.validate(path));
+        // Range and scale: over the nodes, so within the dense one (which adds
+        // the prolongation between a coarse block's nodes).
+        EXPECT_GE(sparse.inputMin, dense.inputMin);
+        EXPECT_LE(sparse.inputMax, dense.inputMax);
+        EXPECT_LE(sparse.normValue, dense.normValue);
+        EXPECT_GT(sparse.normValue, 0.9 * dense.normValue);
+        EXPECT_EQ(sparse.name, dense.name);
+        EXPECT_EQ(sparse.spacing, dense.spacing);
+        // Holes and a 4:1 level jump put stencil points on no block's node: the
+        // prolongation path (or 0) is taken and those points join the kept set.
+        if (path.find("ungraded") != std::string::npos || path.find("pruned") != std::string::npos) {
+            const AmrNodes nodes = amrNodes(wabbitTree(d, sparse.grid));
+            EXPECT_GT(sparse.keptCount(), nodes.distinctCount());
+        }
+    }
+}
+
+// encode and convert --eps give one field for one WABBIT file: the .vtu made
+// from the encoded file and the one converted straight from the blocks are the
+// same bytes; encode --check measures the error at the block nodes.
+TEST_F(Wabbit, EncodeAndConvertAgreeOnTheField) {
+    const std::string path = make(3, "new", 0, "full");
+    const std::string wlt = (dir / "e.wlt.h5").string(), a = (dir / "a.vtu").string(), b = (dir / "b.vtu").string();
+    const std::string bin = wavamr::test::binary();
+    ASSERT_EQ(std::system((bin + " encode " + path + " --eps 1e-3 --check --json -o " + wlt + " > " + (dir / "e.json").string()).c_str()), 0);
+    ASSERT_EQ(std::system((bin + " convert " + wlt + " -o " + a + " > /dev/null").c_str()), 0);
+    ASSERT_EQ(std::system((bin + " convert " + path + " --eps 1e-3 -o " + b + " > /dev/null").c_str()), 0);
+    auto bytes = [](const std::string& p) {
+        std::ifstream f(p, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    };
+    EXPECT_FALSE(bytes(a).empty());
+    EXPECT_EQ(bytes(a), bytes(b));
+    const std::string j = bytes((dir / "e.json").string());
+    const auto at = j.find("\"error_over_eps_norm\":");
+    ASSERT_NE(at, std::string::npos) << j;
+    const double c = std::atof(j.c_str() + at + 22);
+    EXPECT_GT(c, 0.0);
+    EXPECT_LE(c, 5.0);
 }

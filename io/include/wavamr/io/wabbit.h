@@ -79,20 +79,44 @@ WabbitData readWabbit(const std::vector<std::string>& paths);
 /// @param[out] covered if given, 1 where a block covers the fine point.
 Volume wabbitToVolume(const WabbitData& data, int component = 0, std::vector<std::uint8_t>* covered = nullptr);
 
-/// The wavelet field of a WABBIT file (component @p component): the fine-grid
-/// volume of wabbitToVolume, transformed with order 4 (WABBIT's CDF40 is the
-/// same interpolating wavelet), keeping every block node (and the points their
-/// stencils need) whatever its detail. So the field equals the blocks' data at
-/// every block node exactly, and the prolongation in between. eps is 0.
-/// @throws InputError if the block size cannot be laid on wavamr's grid
-///         hierarchy without padding (docs/formats.md).
+/// The grid hierarchy of a WABBIT file: the fine grid of its finest level
+/// (finePoints()), its periodic axes, order 4 (WABBIT's CDF40 is the same
+/// interpolating wavelet).
+/// @throws InputError if the block size cannot be laid on the hierarchy without
+///         padding, or a block's cells are not cells of one level (docs/formats.md).
+GridHierarchy wabbitGrid(const WabbitData& data);
+
+/// The wavelet field of a WABBIT file (component @p component), built block by
+/// block without any array of the fine grid: every block node is kept (and the
+/// points the prediction stencils need) whatever its detail, so the field equals
+/// the blocks' data at every block node and the prolongation in between. eps 0.
+///
+/// The same field as wabbitFieldDense bit for bit (coarse values, kept points,
+/// details: the same sums in the same order), except for the scale and range:
+/// normValue, inputMin and inputMax are taken over the block nodes (and 0 where a
+/// pruned tree has holes), not over the dense prolongation, which can overshoot
+/// the nodes between them.
+/// Work: about wabbitFieldWorkBytes(data) beyond the data itself.
+/// @throws InputError as wabbitGrid.
 WaveletField wabbitField(const WabbitData& data, int component = 0);
+
+/// Peak bytes wabbitField allocates: 32 per kept point (block nodes), and the
+/// block hash.
+std::int64_t wabbitFieldWorkBytes(const WabbitData& data);
+
+/// The reference for wabbitField (tests only): the fine-grid volume of
+/// wabbitToVolume, transformed whole with order 4 and encodeWithMask keeping
+/// every block node. Needs ~27 bytes per fine point.
+WaveletField wabbitFieldDense(const WabbitData& data, int component = 0);
 
 /// The AMR tree whose leaves are the blocks' cells, Bs^dim cells of the
 /// block's level each (WABBIT level L is wavamr level J - (Lmax - L)).
 /// Pruned trees leave holes: no leaf where no block is.
 /// @param grid [in] wabbitField(data).grid.
 AmrTree wabbitTree(const WabbitData& data, const GridHierarchy& grid);
+
+/// Bytes wabbitTree allocates: 8 per leaf (the tree itself) and a little per block.
+std::int64_t wabbitTreeWorkBytes(const WabbitData& data);
 
 /// Node values straight from the blocks' data (finer blocks last), one per
 /// node of @p nodes. Used to check nodeValues() of the field against the file.
