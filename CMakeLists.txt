@@ -34,8 +34,8 @@ if(WAVAMR_USE_CGAL)
   find_package(CGAL REQUIRED)
 endif()
 
-# Modules in dependency order: wavelet -> amr -> tetra -> io -> render -> converter.
-foreach(module wavelet samples amr tetra io render converter)
+# Modules in dependency order: wavelet -> amr -> tetra -> io -> render -> pipeline -> converter.
+foreach(module wavelet samples amr tetra io render pipeline converter)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,7 +1,7 @@
 file(GLOB _cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(wavamr ${_cli_srcs})
 target_link_libraries(wavamr PRIVATE wavamr::wavelet wavamr::io wavamr::samples CLI11::CLI11 nlohmann_json::nlohmann_json)
-foreach(m amr tetra render)
+foreach(m amr tetra render pipeline)
   if(TARGET wavamr_${m})
     target_link_libraries(wavamr PRIVATE wavamr::${m})
   endif()

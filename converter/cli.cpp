@@ -64,24 +64,6 @@ ProgressCallback Progress::callback() {
     };
 }
 
-long long peakRssBytes() {
-    std::ifstream f("/proc/self/status");
-    std::string line;
-    while (std::getline(f, line))
-        if (line.rfind("VmHWM:", 0) == 0) return std::atoll(line.c_str() + 6) * 1024LL;
-    struct rusage ru {};
-    getrusage(RUSAGE_SELF, &ru);
-    return (long long)ru.ru_maxrss * 1024LL;
-}
-
-long long availableMemoryBytes() {
-    std::ifstream f("/proc/meminfo");
-    std::string line;
-    while (std::getline(f, line))
-        if (line.rfind("MemAvailable:", 0) == 0) return std::atoll(line.c_str() + 13) * 1024LL;
-    return (long long)sysconf(_SC_PHYS_PAGES) * sysconf(_SC_PAGE_SIZE);
-}
-
 std::array<bool, 3> parseAxes(const std::string& s) {
     std::array<bool, 3> p{false, false, false};
     if (s == "none" || s.empty()) return p;

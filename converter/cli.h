@@ -8,6 +8,7 @@
 #include <string>
 
 #include "wavamr/parallel.h"
+#include "wavamr/pipeline/memory.h"
 
 namespace wavamr::cli {
 
@@ -55,10 +56,7 @@ private:
     std::chrono::steady_clock::time_point t0_;
 };
 
-/// Peak resident memory of this process so far, in bytes.
-long long peakRssBytes();
-/// Memory the machine has available now, in bytes (MemAvailable).
-long long availableMemoryBytes();
+// Memory figures (peakRssBytes, availableMemoryBytes, ...): wavamr/pipeline/memory.h.
 
 /// "xyz", "xz", "all", "none" -> per-axis flags. @throws InputError.
 std::array<bool, 3> parseAxes(const std::string& s);

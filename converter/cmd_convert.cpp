@@ -34,6 +34,8 @@
 #include "wavamr/io/vtk_mesh.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/io/wavelet_file.h"
+#include "wavamr/pipeline/load.h"
+#include "wavamr/pipeline/memory.h"
 #include "wavamr/io/pvd.h"
 #include "wavamr/wavelet/threshold.h"
 
@@ -70,10 +72,7 @@ struct ConvertJob {
     /// (Linux: 5 into /proc/self/clear_refs) and read when it ends; where the
     /// reset is refused the per-stage figure is the running peak.
     void begin() {
-        if (FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
-            std::fputs("5", f);
-            std::fclose(f);
-        }
+        resetPeakRss();
         stage = Stopwatch();
     }
     void end(const char* name) {
@@ -211,39 +210,7 @@ int nodesPerCellOf(CellType t) {
 /// now, the decoded padded grid and about @p outBytes for the output.
 void checkExportMemory(ConvertJob& job, const char* format, std::int64_t outBytes);
 
-/// Resident memory now (VmRSS), in bytes.
-long long currentRssBytes() {
-    std::ifstream f("/proc/self/status");
-    std::string line;
-    while (std::getline(f, line))
-        if (line.rfind("VmRSS:", 0) == 0) return std::atoll(line.c_str() + 6) * 1024LL;
-    return 0;
-}
-
-std::string megabytes(long long b) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.1f MB", double(b) / 1e6);
-    return buf;
-}
-
-/// "123", "1.5G", "800M", "64k" (powers of 1024). @throws InputError.
-long long parseBytes(const std::string& s) {
-    if (s.empty()) throw InputError("--max-memory: empty size");
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    std::string unit(end);
-    for (char& c : unit) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (!unit.empty() && unit.back() == 'b') unit.pop_back();
-    if (!unit.empty() && unit.back() == 'i') unit.pop_back();
-    double mult = 1;
-    if (unit == "k") mult = 1024.0;
-    else if (unit == "m") mult = 1024.0 * 1024;
-    else if (unit == "g") mult = 1024.0 * 1024 * 1024;
-    else if (unit == "t") mult = 1024.0 * 1024 * 1024 * 1024;
-    else if (!unit.empty()) throw InputError("--max-memory: '" + s + "' is not a size (e.g. 4000000000, 800M, 2G)");
-    if (!(v > 0) || !std::isfinite(v)) throw InputError("--max-memory: '" + s + "' is not a positive size");
-    return (long long)(v * mult);
-}
+std::string megabytes(long long b) { return megabytesText(b); }
 
 void writeVtkFormat(ConvertJob& job) {
     const ConvertArgs& a = job.args;
@@ -256,24 +223,23 @@ void writeVtkFormat(ConvertJob& job) {
     const std::int64_t cells = kind.cellCount(leaves, dim);
 
     // Predicted peak: what is resident now, plus the larger of the value stage
-    // (dense inverse) and the mesh stage (the legacy writer adds a 64-bit copy
-    // of the cell arrays).
+    // and the mesh stage (the legacy writer adds a 64-bit copy of the cell arrays).
     const std::int64_t meshBytes = predictMeshBytes(job.nodes.count(), cells, type) + (kind.workBytes ? kind.workBytes(job) : 0);
-    const std::int64_t held = currentRssBytes();
     // The legacy writer exports the cells to VTK's legacy layout (npts, ids...
     // in 64-bit) and byte-swaps it in part: about 1.5 such copies (measured).
     const std::int64_t legacyCopy =
         extensionOf(a.output) == ".vtk" ? cells * (nodesPerCellOf(type) + 1) * 8 * 3 / 2 : 0;
-    const std::int64_t valueStage = nodeValuesWorkBytes(job.nodes, job.field.grid);
-    const std::int64_t predicted = held + std::max(valueStage, meshBytes + legacyCopy);
+    // Values: straight from the blocks (8 bytes a node) or the sparse inverse.
+    const std::int64_t valueStage = job.wabbit ? 8 * job.nodes.count() : nodeValuesWorkBytes(job.nodes, job.field.grid);
+    MemoryPlan plan;
+    plan.add("values", valueStage);
+    plan.add("mesh", meshBytes + legacyCopy);
     job.figures["predicted_mesh_bytes"] = meshBytes;
-    job.figures["predicted_peak_bytes"] = predicted;
-    if (predicted > job.maxMemory)
-        throw InputError(fileMessage(a.output, "the conversion needs about " + megabytes(predicted) + " (" +
-                                                   std::to_string(cells) + " " + cellTypeName(type) + " cells, " +
-                                                   std::to_string(job.nodes.count()) + " nodes), more than the " +
-                                                   megabytes(job.maxMemory) + " allowed by --max-memory; raise --eps, "
-                                                   "use --cells voxel, or allow more memory"));
+    job.figures["predicted_peak_bytes"] = plan.peak();
+    job.figures["predicted_peak_stage"] = plan.peakStage();
+    plan.require(job.maxMemory, a.output,
+                 "the conversion (" + std::to_string(cells) + " " + cellTypeName(type) + " cells, " + std::to_string(job.nodes.count()) + " nodes)",
+                 "raise --eps, use --cells voxel, or allow more memory");
 
     job.begin();
     NodeValueOptions vo;
@@ -434,67 +400,35 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         checkOutputPath(a->output);
         if (a->eps < 0 || !std::isfinite(a->eps)) throw InputError("--eps must be a positive number");
         ConvertJob job(*a);
-        job.maxMemory = a->maxMemory.empty() ? availableMemoryBytes() : parseBytes(a->maxMemory);
+        job.maxMemory = a->maxMemory.empty() ? availableMemoryBytes() : parseByteSize(a->maxMemory);
 
         Progress bar(a->common, "convert");
         job.progress = [&bar](double lo, double hi, double pct) { bar.update(lo + (hi - lo) * pct / 100.0); };
 
-        job.begin();
-        const bool volumeInput = isVolumePath(a->input);
-        if (volumeInput) {
-            ReadOptions ro;
-            if (!a->dims.empty()) ro.dims = parseDims(a->dims);
-            ro.dtype = a->dtype;
-            ro.endian = a->endian;
-            const Volume vol = readVolume(a->input, ro);
-            job.end("read");
-            EncodeOptions eo;
-            eo.order = a->order;
-            eo.eps = a->eps > 0 ? a->eps : 1e-2;
-            eo.norm = parseNorm(a->norm);
-            eo.periodic = parseAxes(a->periodic);
-            eo.maxLevels = a->levels;
-            const GridHierarchy g(vol.dims, eo.periodic, eo.order, eo.maxLevels);
-            const long long encodeBytes = (long long)(g.paddedCount()) * 8 * 4 + vol.count() * 8;
-            if (encodeBytes > job.maxMemory)
-                throw InputError(fileMessage(a->input, "encoding needs about " + megabytes(encodeBytes) + ", more than the " +
-                                                           megabytes(job.maxMemory) + " allowed by --max-memory"));
-            eo.progress = [&](double p) { job.progress(0, 15, p); return false; };
-            job.begin();
-            job.field = encode(vol, eo);
-            job.end("encode");
-        } else if (isWabbitFile(a->input)) {
-            // Solver output: the blocks' cells are the AMR leaves, the field is
-            // exact at every block node (io/wabbit.h). A larger --eps re-adapts.
-            auto w = std::make_unique<WabbitData>(readWabbit({a->input}));
-            if (const std::string warn = sharedNodeWarning(*w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
-            job.end("read");
-            job.begin();
-            job.field = wabbitField(*w);
-            job.end("encode");
-            job.figures["solver"] = {{"format", "wabbit"}, {"blocks", w->blocks.size()}, {"block_size", w->bs},
-                                     {"levels", {w->minLevel, w->maxLevel}}, {"time", w->time}, {"pruned", w->pruned},
-                                     {"shared_node_mismatch", w->sharedNodeMismatch}};
-            if (a->eps > 0) {
-                job.begin();
-                job.field = rethreshold(job.field, a->eps);
-                job.end("rethreshold");
-            } else {
-                job.tree = wabbitTree(*w, job.field.grid);
-                job.wabbit = std::move(w);
-            }
-        } else {
-            job.field = readWaveletFile(a->input);
-            job.end("read");
-            if (a->eps > 0 && a->eps < job.field.eps)
-                std::cerr << "wavamr: warning: --eps " << a->eps << " is below the file's own eps " << job.field.eps
-                          << ": details dropped by the encoder cannot come back; converting at " << job.field.eps << "\n";
-            if (a->eps > job.field.eps) {
-                job.begin();
-                job.field = rethreshold(job.field, a->eps);
-                job.end("rethreshold");
-            }
-        }
+        // Any input: a volume (encoded), a wavelet file, WABBIT blocks
+        // (pipeline/load.h); refused here when the load alone would not fit.
+        LoadOptions lo;
+        if (!a->dims.empty()) lo.read.dims = parseDims(a->dims);
+        lo.read.dtype = a->dtype;
+        lo.read.endian = a->endian;
+        lo.encode.order = a->order;
+        lo.encode.eps = a->eps > 0 ? a->eps : 1e-2;
+        lo.encode.norm = parseNorm(a->norm);
+        lo.encode.periodic = parseAxes(a->periodic);
+        lo.encode.maxLevels = a->levels;
+        lo.encode.progress = [&](double p) { job.progress(0, 15, p); return false; };
+        lo.eps = a->eps;
+        lo.maxMemory = job.maxMemory;
+        StageLog log(&job.figures);
+        lo.log = &log;
+        LoadedField loaded = loadField(a->input, lo);
+        job.maxPeak = std::max(job.maxPeak, log.maxPeak());
+        job.field = std::move(loaded.field);
+        job.tree = std::move(loaded.tree);
+        job.wabbit = std::move(loaded.blocks);
+        const InputKind kind = loaded.kind;
+        if (loaded.figures.contains("solver")) job.figures["solver"] = loaded.figures["solver"];
+        job.figures["predicted_load_bytes"] = loaded.predictedLoadBytes;
 
         if (job.tree.corner.empty()) {
             job.begin();
@@ -526,7 +460,7 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         fig.update(job.figures);
         job.figures = fig;
         job.figures["input"] = a->input;
-        job.figures["input_kind"] = volumeInput ? "volume" : fig.contains("solver") ? "wabbit" : "wavelet";
+        job.figures["input_kind"] = inputKindName(kind);
         job.figures["output"] = a->output;
         job.figures["format"] = format.name;
         job.figures["cells_kind"] = a->cells;

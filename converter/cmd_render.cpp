@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cli.h"
+#include "wavamr/pipeline/load.h"
 #include "commands.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
@@ -132,21 +133,28 @@ void addRenderCommand(CLI::App& app) {
         TransferFunction tf;
         if (tfFile) tf = readTransferFunction(a->tf);
 
-        // Input kind and method.
-        const bool isField = isWaveletFile(a->input);
-        std::string method = a->method.empty() ? (isField ? "wavelet" : "uniform") : a->method;
+        // Input kind and method: any field input (a wavelet file, WABBIT
+        // blocks) renders by the wavelet or AMR method; a volume by uniform.
+        const InputKind kind = inputKind(a->input);
+        const bool isField = kind != InputKind::Volume;
+        std::string method = a->method.empty() ? (kind == InputKind::Wabbit ? "amr" : isField ? "wavelet" : "uniform") : a->method;
         if (method != "wavelet" && method != "uniform" && method != "amr")
             throw InputError("--method: unknown method '" + method + "' (expected wavelet, uniform or amr)");
         if (method == "amr" && !isField)
-            throw InputError(fileMessage(a->input, "--method amr needs a wavelet field (*.wlt.h5) to complete into an AMR tree; this input is a uniform volume (use --method uniform, or encode it first)"));
+            throw InputError(fileMessage(a->input, "--method amr needs a wavelet field (*.wlt.h5 or WABBIT blocks) to complete into an AMR tree; this input is a uniform volume (use --method uniform, or encode it first)"));
         if (method == "wavelet" && !isField)
-            throw InputError(fileMessage(a->input, "--method wavelet needs a wavelet field (*.wlt.h5); this input is a uniform volume (use --method uniform, or encode it first)"));
+            throw InputError(fileMessage(a->input, "--method wavelet needs a wavelet field (*.wlt.h5 or WABBIT blocks); this input is a uniform volume (use --method uniform, or encode it first)"));
 
         Stopwatch readTime;
         WaveletField field;
         Volume volume;
-        if (isField) field = readWaveletFile(a->input);
-        else {
+        LoadedField loaded;
+        if (isField) {
+            LoadOptions lo;
+            lo.keepBlocks = method == "amr";
+            loaded = loadField(a->input, lo);
+            field = std::move(loaded.field);
+        } else {
             ReadOptions ro;
             if (!a->dims.empty()) ro.dims = parseDims(a->dims);
             ro.dtype = a->dtype;
@@ -184,9 +192,11 @@ void addRenderCommand(CLI::App& app) {
             j["screen_space_pixels"] = a->screenSpace ? a->screenSpacePixels : 0.0;
         } else if (method == "amr") {
             // As convert: complete by bisection, node set, exact node values.
-            const AmrTree tree = completeByBisection(field);
+            // WABBIT blocks give the tree (their cells) and the node values.
+            const AmrTree tree = loaded.tree.corner.empty() ? completeByBisection(field) : std::move(loaded.tree);
             const AmrNodes nodes = amrNodes(tree);
-            const std::vector<double> values = nodeValues(nodes, field);
+            const std::vector<double> values = loaded.blocks ? wabbitNodeValues(*loaded.blocks, nodes) : nodeValues(nodes, field);
+            loaded.blocks.reset();
             AmrSamplerOptions ao;
             ao.conforming = !a->plainTrilinear;
             amr = std::make_unique<AmrSampler>(tree, nodes, values, field, ao);

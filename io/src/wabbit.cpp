@@ -176,6 +176,25 @@ double wabbitTime(const std::string& path) {
     return h5::hasAttr(ds.id(), "time") ? h5::readAttr<double>(path, ds.id(), "time") : 0.0;
 }
 
+WabbitShape wabbitShape(const std::string& path) {
+    h5::Silence quiet;
+    h5::File f = h5::File::openChecked(path);
+    if (!h5::hasLink(f.id(), "blocks")) throw InputError(fileMessage(path, "not a WABBIT file (no 'blocks' dataset)"));
+    h5::Handle ds(H5Dopen2(f.id(), "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
+    if (!ds.valid()) throw InputError(fileMessage(path, "'blocks' is not a readable dataset"));
+    h5::Handle space(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
+    const int rank = H5Sget_simple_extent_ndims(space.id());
+    if (rank != 3 && rank != 4) throw InputError(fileMessage(path, "dataset 'blocks' has rank " + std::to_string(rank) + " (expected 3 for 2-D, 4 for 3-D)"));
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank), 0);
+    H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+    WabbitShape s;
+    s.dim = rank - 1;
+    s.blocks = std::int64_t(dims[0]);
+    s.storedPerBlock = 1;
+    for (int a = 1; a < rank; ++a) s.storedPerBlock *= std::int64_t(dims[std::size_t(a)]);
+    return s;
+}
+
 bool isWabbitFile(const std::string& path) {
     h5::Silence quiet;
     if (H5Fis_hdf5(path.c_str()) <= 0) return false;

@@ -120,4 +120,28 @@ WaveletField readWaveletFile(const std::string& path) {
     return f;
 }
 
+namespace {
+std::int64_t datasetLength(const std::string& path, hid_t root, const char* name) {
+    if (!h5::hasLink(root, name)) throw InputError(fileMessage(path, std::string("missing dataset '") + name + "'"));
+    h5::Handle ds(H5Dopen2(root, name, H5P_DEFAULT), h5::Handle::DatasetK);
+    if (!ds.valid()) throw InputError(fileMessage(path, std::string("'") + name + "' is not a readable dataset"));
+    h5::Handle space(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    if (n < 0) throw InputError(fileMessage(path, std::string("cannot read the size of '") + name + "'"));
+    return std::int64_t(n);
+}
+}  // namespace
+
+WaveletFileSizes waveletFileSizes(const std::string& path) {
+    h5::Silence quiet;
+    h5::File file = h5::File::openChecked(path);
+    const hid_t root = file.id();
+    if (!h5::hasAttr(root, "format") || h5::readStringAttr(path, root, "format") != kFormat)
+        throw InputError(fileMessage(path, "an HDF5 file, but not a wavamr wavelet file (no format = \"wavamr-wavelet\")"));
+    WaveletFileSizes s;
+    s.coarse = datasetLength(path, root, "coarse");
+    s.details = datasetLength(path, root, "detail_index");
+    return s;
+}
+
 }  // namespace wavamr

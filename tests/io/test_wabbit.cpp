@@ -276,3 +276,22 @@ TEST_F(Wabbit, EncodeAndConvertAgreeOnTheField) {
     EXPECT_GT(c, 0.0);
     EXPECT_LE(c, 5.0);
 }
+
+// render takes solver output: the AMR method on the blocks' cells with their
+// node values, and the direct wavelet summation of the same field, agree.
+TEST_F(Wabbit, RendersSolverOutputByBothFieldMethods) {
+    const std::string path = make(3, "new", 0, "full");
+    const std::string bin = wavamr::test::binary();
+    const std::string amr = (dir / "amr.png").string(), wav = (dir / "wav.png").string();
+    ASSERT_EQ(std::system((bin + " render " + path + " -o " + amr + " --size 96x96 > /dev/null").c_str()), 0);
+    ASSERT_EQ(std::system((bin + " render " + path + " --method wavelet -o " + wav + " --size 96x96 > /dev/null").c_str()), 0);
+    const std::string json = (dir / "c.json").string();
+    ASSERT_EQ(std::system((bin + " compare " + amr + " " + wav + " --json > " + json).c_str()), 0);
+    std::ifstream f(json);
+    const std::string j((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const auto at = j.find("\"psnr_db\":");
+    ASSERT_NE(at, std::string::npos) << j;
+    EXPECT_GT(std::atof(j.c_str() + at + 10), 30.0) << j;
+    // A missing input is refused (exit 2), not taken for some other kind.
+    EXPECT_NE(std::system((bin + " render " + (dir / "none.h5").string() + " -o " + (dir / "x.png").string() + " 2> /dev/null").c_str()), 0);
+}

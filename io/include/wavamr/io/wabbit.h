@@ -63,6 +63,18 @@ double wabbitTime(const std::string& path);
 /// the file, the largest difference and where it is.
 std::string sharedNodeWarning(const WabbitData& data);
 
+/// Sizes of a WABBIT file from its header (no block data read).
+struct WabbitShape {
+    int dim = 3;                 ///< 2 or 3
+    std::int64_t blocks = 0;     ///< N
+    std::int64_t storedPerBlock = 0;  ///< points stored per block (with ghosts)
+    /// Bytes of the stored dataset read as float64 (the ghosts are stripped, so
+    /// the blocks' values in memory take at most this much).
+    std::int64_t valueBytes() const { return 8 * blocks * storedPerBlock; }
+};
+/// @throws InputError if @p path has no readable `blocks` dataset of rank 3 or 4.
+WabbitShape wabbitShape(const std::string& path);
+
 /// True if @p path is an HDF5 file with WABBIT's `blocks` dataset and its attributes.
 bool isWabbitFile(const std::string& path);
 

@@ -1,0 +1,117 @@
+#include "wavamr/pipeline/memory.h"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include "wavamr/error.h"
+
+namespace wavamr {
+
+namespace {
+long long statusField(const char* key) {
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    const std::size_t n = std::string(key).size();
+    while (std::getline(f, line))
+        if (line.compare(0, n, key) == 0) return std::atoll(line.c_str() + n) * 1024LL;
+    return -1;
+}
+}  // namespace
+
+long long currentRssBytes() { return std::max(0LL, statusField("VmRSS:")); }
+
+long long peakRssBytes() {
+    const long long v = statusField("VmHWM:");
+    if (v >= 0) return v;
+    struct rusage ru {};
+    getrusage(RUSAGE_SELF, &ru);
+    return (long long)ru.ru_maxrss * 1024LL;
+}
+
+bool resetPeakRss() {
+    FILE* f = std::fopen("/proc/self/clear_refs", "w");
+    if (!f) return false;
+    const bool ok = std::fputs("5", f) >= 0;
+    return std::fclose(f) == 0 && ok;
+}
+
+long long availableMemoryBytes() {
+    std::ifstream f("/proc/meminfo");
+    std::string line;
+    while (std::getline(f, line))
+        if (line.rfind("MemAvailable:", 0) == 0) return std::atoll(line.c_str() + 13) * 1024LL;
+    return (long long)sysconf(_SC_PHYS_PAGES) * sysconf(_SC_PAGE_SIZE);
+}
+
+long long parseByteSize(const std::string& s, const std::string& option) {
+    if (s.empty()) throw InputError(option + ": empty size");
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    std::string unit(end);
+    for (char& c : unit) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (!unit.empty() && unit.back() == 'b') unit.pop_back();
+    if (!unit.empty() && unit.back() == 'i') unit.pop_back();
+    double mult = 1;
+    if (unit == "k") mult = 1024.0;
+    else if (unit == "m") mult = 1024.0 * 1024;
+    else if (unit == "g") mult = 1024.0 * 1024 * 1024;
+    else if (unit == "t") mult = 1024.0 * 1024 * 1024 * 1024;
+    else if (!unit.empty()) throw InputError(option + ": '" + s + "' is not a size (e.g. 4000000000, 800M, 2G)");
+    if (end == s.c_str() || !(v > 0) || !std::isfinite(v)) throw InputError(option + ": '" + s + "' is not a positive size");
+    const double bytes = v * mult;
+    if (bytes < 1 || bytes > std::ldexp(1.0, 60)) throw InputError(option + ": '" + s + "' is outside 1 byte .. 1 EiB");
+    return (long long)bytes;
+}
+
+std::string megabytesText(long long b) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.1f MB", double(b) / 1e6);
+    return buf;
+}
+
+MemoryPlan::MemoryPlan(std::int64_t held) : held_(held < 0 ? currentRssBytes() : held) {}
+
+void MemoryPlan::add(const std::string& name, std::int64_t bytes, std::int64_t kept) {
+    bytes = std::max<std::int64_t>(bytes, 0);
+    stages_.push_back({name, bytes, std::clamp<std::int64_t>(kept, 0, bytes)});
+}
+
+std::int64_t MemoryPlan::peak() const {
+    std::int64_t base = held_, best = held_;
+    for (const Stage& s : stages_) {
+        best = std::max(best, base + s.bytes);
+        base += s.kept;
+    }
+    return best;
+}
+
+std::string MemoryPlan::peakStage() const {
+    std::int64_t base = held_, best = held_;
+    std::string at;
+    for (const Stage& s : stages_) {
+        if (base + s.bytes > best) {
+            best = base + s.bytes;
+            at = s.name;
+        }
+        base += s.kept;
+    }
+    return at;
+}
+
+void MemoryPlan::require(long long limit, const std::string& target, const std::string& what, const std::string& remedy) const {
+    const std::int64_t p = peak();
+    if (p <= limit) return;
+    std::string detail = "held " + megabytesText(held_);
+    for (const Stage& s : stages_) detail += ", " + s.name + " " + megabytesText(s.bytes);
+    throw InputError(fileMessage(target, what + " needs about " + megabytesText(p) + " at its " + peakStage() + " stage (" + detail +
+                                             "), more than the " + megabytesText(limit) + " allowed by --max-memory; " + remedy));
+}
+
+}  // namespace wavamr
