@@ -11,6 +11,7 @@
 
 #include "hdf5_util.h"
 #include "wabbit_detail.h"
+#include "wavamr/parallel.h"
 #include "wavamr/error.h"
 #include "wavamr/wavelet/lifting.h"
 
@@ -350,36 +351,51 @@ WabbitData readOne(const std::string& path) {
         d.values.push_back(std::move(v));
     }
 
-    // Nodes shared by two blocks must agree: check the nodes on block faces.
+    // Nodes shared by two blocks must agree: each face node of each block is
+    // compared with every later block that has it as a node (found through the
+    // block hash, so nothing of the size of all face nodes is held).
+    const detail::BlockLocator locate(d);
     const std::array<int, 3> fc = d.fineCells;
-    std::unordered_map<std::uint64_t, std::pair<double, int>> faceNodes;
     for (std::size_t c = 0; c < d.values.size(); ++c) {
-        faceNodes.clear();
-        for (std::size_t k = 0; k < N; ++k) {
-            const WabbitBlock& b = d.blocks[k];
+        struct Worst {
+            double diff = 0;
+            int a = -1, b = -1;
+            std::array<int, 3> at{0, 0, 0};
+        };
+        std::vector<Worst> worst(N);
+        const std::vector<double>& val = d.values[c];
+        parallelFor(0, std::int64_t(N), [&](std::int64_t k) {
+            const WabbitBlock& b = d.blocks[std::size_t(k)];
+            Worst& w = worst[std::size_t(k)];
             for (int z = 0; z < nz; ++z)
                 for (int y = 0; y < ny; ++y)
                     for (int x = 0; x < nx; ++x) {
                         const bool face = x == 0 || x == nx - 1 || (D > 1 && (y == 0 || y == ny - 1)) || (D > 2 && (z == 0 || z == nz - 1));
                         if (!face) continue;
-                        std::array<std::int64_t, 3> f = {b.lower[0] + std::int64_t(x) * b.stride, b.lower[1] + std::int64_t(y) * b.stride,
-                                                         b.lower[2] + std::int64_t(z) * b.stride};
+                        std::array<int, 3> f = {b.lower[0] + x * b.stride, b.lower[1] + y * b.stride, b.lower[2] + z * b.stride};
                         for (int a = 0; a < D; ++a)
                             if (d.periodic[std::size_t(a)]) f[std::size_t(a)] %= fc[std::size_t(a)];
-                        const std::uint64_t id = std::uint64_t(f[0]) | (std::uint64_t(f[1]) << 21) | (std::uint64_t(f[2]) << 42);
-                        const double val = d.values[c][std::size_t(std::int64_t(k) * npb + x + nx * (y + std::int64_t(ny) * z))];
-                        const auto ins = faceNodes.emplace(id, std::make_pair(val, int(k)));
-                        if (!ins.second) {
-                            const double diff = std::abs(ins.first->second.first - val);
-                            if (diff > d.sharedNodeMismatch) {
-                                d.sharedNodeMismatch = diff;
-                                d.sharedNodeMismatchAt = d.fieldNames[c] + ": " + blockName(ins.first->second.second) + " and " + blockName(int(k)) +
-                                                         " at fine node (" + std::to_string(f[0]) + ", " + std::to_string(f[1]) + ", " +
-                                                         std::to_string(f[2]) + ")";
-                            }
+                        const double mine = val[std::size_t(k * npb + x + nx * (y + std::int64_t(ny) * z))];
+                        for (int L = d.maxLevel; L >= d.minLevel; --L) {
+                            const int s = 1 << (d.maxLevel - L);
+                            bool on = true;
+                            for (int a = 0; a < D; ++a) on &= f[std::size_t(a)] % s == 0;
+                            if (!on) break;
+                            locate.forCandidates(L, f, [&](int o, const std::array<int, 3>& off) {
+                                if (o <= int(k)) return;
+                                const std::int64_t local = off[0] / s + std::int64_t(nx) * (off[1] / s + std::int64_t(ny) * (off[2] / s));
+                                const double diff = std::abs(val[std::size_t(std::int64_t(o) * npb + local)] - mine);
+                                if (diff > w.diff) w = {diff, int(k), o, f};
+                            });
                         }
                     }
-        }
+        }, 1);
+        for (const Worst& w : worst)
+            if (w.diff > d.sharedNodeMismatch) {
+                d.sharedNodeMismatch = w.diff;
+                d.sharedNodeMismatchAt = d.fieldNames[c] + ": " + blockName(w.a) + " and " + blockName(w.b) + " at fine node (" +
+                                         std::to_string(w.at[0]) + ", " + std::to_string(w.at[1]) + ", " + std::to_string(w.at[2]) + ")";
+            }
     }
     return d;
 }

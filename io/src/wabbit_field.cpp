@@ -38,51 +38,6 @@ namespace wavamr {
 
 namespace {
 
-/// Open-addressing hash of blocks by (WABBIT level, block index).
-class BlockIndex {
-public:
-    explicit BlockIndex(const WabbitData& d) {
-        std::size_t cap = 16;
-        while (cap < 2 * d.blocks.size() + 16) cap <<= 1;
-        key_.assign(cap, kEmpty);
-        id_.assign(cap, -1);
-        mask_ = cap - 1;
-        for (std::size_t b = 0; b < d.blocks.size(); ++b) {
-            const WabbitBlock& k = d.blocks[b];
-            const std::uint64_t key = pack(k.level, k.index[0], k.index[1], k.index[2]);
-            std::size_t h = hash(key);
-            while (key_[h] != kEmpty) h = (h + 1) & mask_;
-            key_[h] = key;
-            id_[h] = std::int32_t(b);
-        }
-    }
-    int find(int L, int x, int y, int z) const {
-        const std::uint64_t key = pack(L, x, y, z);
-        std::size_t h = hash(key);
-        while (key_[h] != kEmpty) {
-            if (key_[h] == key) return id_[h];
-            h = (h + 1) & mask_;
-        }
-        return -1;
-    }
-    std::int64_t bytes() const { return std::int64_t(key_.size() * 12); }
-
-private:
-    static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
-    static std::uint64_t pack(int L, int x, int y, int z) {
-        return (std::uint64_t(L) << 57) | (std::uint64_t(z) << 38) | (std::uint64_t(y) << 19) | std::uint64_t(x);
-    }
-    std::size_t hash(std::uint64_t k) const {
-        k ^= k >> 33;
-        k *= 0xff51afd7ed558ccdULL;
-        k ^= k >> 33;
-        return std::size_t(k) & mask_;
-    }
-    std::vector<std::uint64_t> key_;
-    std::vector<std::int32_t> id_;
-    std::size_t mask_ = 0;
-};
-
 /// A block and the position of a fine point among its nodes.
 struct NodeRef {
     int block = -1;
@@ -176,47 +131,13 @@ private:
         return o;
     }
 
-    /// Calls f(block, local fine offsets) for every level-L block whose closed
-    /// box holds p, with p's offsets in it (a point on a shared face is in both).
     template <class F>
-    void forCandidates(int L, const std::array<int, 3>& p, F&& f) const {
-        int cand[3][2], off[3][2], cnt[3];
-        for (int a = 0; a < 3; ++a) {
-            cnt[a] = 1;
-            cand[a][0] = 0;
-            off[a][0] = 0;
-            if (a >= d_.dim) continue;
-            const int w = d_.bs[std::size_t(a)] << (d_.maxLevel - L);
-            const int nb = 1 << L;
-            const int x = p[std::size_t(a)];
-            const int i = x / w, r = x % w;
-            cnt[a] = 0;
-            if (i < nb) {
-                cand[a][cnt[a]] = i;
-                off[a][cnt[a]++] = r;
-            }
-            if (r == 0) {
-                int im = i - 1;
-                if (im < 0 && d_.periodic[std::size_t(a)]) im += nb;
-                if (im >= 0 && im < nb) {
-                    cand[a][cnt[a]] = im;
-                    off[a][cnt[a]++] = w;
-                }
-            }
-            if (cnt[a] == 0) return;
-        }
-        for (int qz = 0; qz < cnt[2]; ++qz)
-            for (int qy = 0; qy < cnt[1]; ++qy)
-                for (int qx = 0; qx < cnt[0]; ++qx) {
-                    const int b = index_.find(L, cand[0][qx], cand[1][qy], cand[2][qz]);
-                    if (b >= 0) f(b, std::array<int, 3>{off[0][qx], off[1][qy], off[2][qz]});
-                }
-    }
+    void forCandidates(int L, const std::array<int, 3>& p, F&& f) const { index_.forCandidates(L, p, f); }
 
     const WabbitData& d_;
     const GridHierarchy& g_;
     const std::vector<double>& data_;
-    BlockIndex index_;
+    detail::BlockLocator index_;
     int n_[3] = {1, 1, 1};
     std::int64_t npb_ = 1;
     std::map<std::pair<int, int>, std::vector<double>> prolonged_;
