@@ -4,6 +4,7 @@
 
 #include "wavamr/error.h"
 #include "wavamr/wavelet/lifting.h"
+#include "wavamr/wavelet/sparse.h"
 #include "wavamr/wavelet/transform.h"
 
 namespace wavamr {
@@ -102,7 +103,23 @@ double detailAt(const WaveletField& f, int j, int fam, std::uint64_t idx) {
 
 }  // namespace
 
+std::vector<std::uint64_t> nodeFinePoints(const AmrNodes& nodes, const GridHierarchy& g) {
+    std::vector<std::uint64_t> pts(static_cast<std::size_t>(nodes.count()));
+    parallelForRange(0, nodes.count(), [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t n = b; n < e; ++n) {
+            const std::array<int, 3> c = wrapped(nodes, g, n);
+            pts[std::size_t(n)] = std::uint64_t(g.linear(c[0], c[1], c[2]));
+        }
+    }, 1 << 14);
+    return pts;
+}
+
 std::vector<double> nodeValues(const AmrNodes& nodes, const WaveletField& field, const NodeValueOptions& options) {
+    if (options.finest == NodeValueOptions::Finest::Sparse) {
+        SparseInverseOptions so;
+        so.progress = options.progress;
+        return valuesAt(field, nodeFinePoints(nodes, field.grid), so);
+    }
     const GridHierarchy& g = field.grid;
     const int J = g.maxLevel();
     auto report = [&](double pct) {
@@ -202,6 +219,8 @@ std::vector<double> nodeValues(const AmrTree& tree, const WaveletField& field) {
 }
 
 std::int64_t nodeValuesWorkBytes(const AmrNodes& nodes, const GridHierarchy& grid, NodeValueOptions::Finest finest) {
+    if (finest == NodeValueOptions::Finest::Sparse)
+        return 8 * nodes.count() + valuesAtWorkBytes(grid, nodeFinePoints(nodes, grid));
     const int L = plan(nodes, grid, finest).last;
     return 8 * (grid.levelCount(L) + (L > 0 ? grid.levelCount(L - 1) : 0)) + 8 * nodes.count();
 }
