@@ -2,6 +2,7 @@
 // decoded field, then the format-level writer (chombo_writer.cpp).
 #include "wavamr/io/chombo_export.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "decoded_grid.h"
@@ -25,23 +26,130 @@ Box toChomboAxes(const Box& b, const std::array<int, 3>& axes, int dim) {
 
 }  // namespace
 
-ChomboFile buildChombo(const WaveletField& field, const AmrTree& tree, const ChomboExportOptions& options, ChomboExportFigures* figures) {
+namespace {
+
+/// Calls f(p) with the fine coordinates of the values of row (j, k) of box
+/// @p c (Chombo axes, tree-level stride @p S), i ascending: cell centres, or
+/// nodes (to hi + 1) when @p node.
+template <class F>
+void forRowSamples(const Box& c, int D, const std::array<int, 3>& axes, int S, bool node, int j, int k, F&& f) {
+    for (int i = c.lo[0]; i <= c.hi[0] + (node ? 1 : 0); ++i) {
+        const int idx[3] = {i, j, k};
+        double p[3] = {0, 0, 0};
+        for (int q = 0; q < D; ++q) p[axes[std::size_t(q)]] = node ? double(idx[q]) * S : (idx[q] + 0.5) * S;
+        f(p);
+    }
+}
+
+/// The same over the whole box in the file's order (Fortran order, i fastest).
+template <class F>
+void forBoxSamples(const Box& c, int D, const std::array<int, 3>& axes, int S, bool node, F&& f) {
+    const int extra = node ? 1 : 0;
+    const int kHi = D == 3 ? c.hi[2] + extra : 0;
+    for (int k = c.lo[2]; k <= kHi; ++k)
+        for (int j = c.lo[1]; j <= c.hi[1] + extra; ++j) forRowSamples(c, D, axes, S, node, j, k, f);
+}
+
+/// Everything buildChombo() derives from the tree before it evaluates the field.
+struct ChomboPlan {
+    std::array<int, 3> axes{0, 1, 2};
+    int R = 0;
+    TreeLevels levels;
+    std::vector<LevelBoxes> blocks;
+    std::vector<ChomboLevel> out;             ///< dx, domain, boxes (Chombo axes); no data yet
+    std::vector<std::vector<std::int64_t>> offset;  ///< per level, first value of each box
+    std::vector<std::uint64_t> points;        ///< the fine points the values read (sorted unique)
+    std::int64_t collectBytes = 0;            ///< peak of collectPoints
+};
+
+ChomboPlan planChombo(const WaveletField& field, const AmrTree& tree, const ChomboExportOptions& options, const detail::Reporter& report) {
     const GridHierarchy& g = field.grid;
-    const detail::Reporter report(options.progress);
-    report(0);
     detail::checkExportable(field, tree, "Chombo");
     const int D = g.dimension();
     if (D < 2) throw InputError("Chombo: a " + std::to_string(D) + "-D field cannot be written: Chombo files hold 2-D or 3-D data");
     if (!cubicCells(g, field.spacing))
         throw InputError("Chombo: the cells are not cubes (spacing " + detail::triple(field.spacing, " x ") +
                          "): a Chombo level has one dx for all axes; use the .vtu, .htg or .npy outputs instead");
-    const std::array<int, 3> axes = detail::usedAxes(g);
-    const int R = isotropicLevel(g);
-    const TreeLevels levels = treeLevels(tree, R, "Chombo");
+    ChomboPlan plan;
+    plan.axes = detail::usedAxes(g);
+    plan.R = isotropicLevel(g);
+    plan.levels = treeLevels(tree, plan.R, "Chombo");
     report(10);
-    const std::vector<LevelBoxes> blocks = levelBoxes(levels, g, options.boxes);
+    plan.blocks = levelBoxes(plan.levels, g, options.boxes);
     report(20);
-    const detail::DecodedGrid dg(field);
+    const double h = field.spacing[std::size_t(plan.axes[0])];
+    // Items for the point list: rows (fixed j, k) of every box of every level.
+    struct RowRef {
+        std::size_t level, box;
+        std::int64_t firstRow;
+    };
+    std::vector<RowRef> boxRows;
+    std::int64_t rows = 0;
+    const int extra = options.nodeCentred ? 1 : 0;
+    for (std::size_t b = 0; b < plan.blocks.size(); ++b) {
+        const LevelBoxes& B = plan.blocks[b];
+        ChomboLevel L;
+        L.dx = h * g.stride(plan.axes[0], B.treeLevel);
+        L.probDomain = toChomboAxes(B.domain, plan.axes, D);
+        std::vector<std::int64_t> offset(1, 0);
+        for (const Box& box : B.boxes) {
+            const Box c = toChomboAxes(box, plan.axes, D);
+            boxRows.push_back({b, L.boxes.size(), rows});
+            rows += std::int64_t(c.hi[1] - c.lo[1] + 1 + extra) * (D == 3 ? c.hi[2] - c.lo[2] + 1 + extra : 1);
+            L.boxes.push_back(c);
+            offset.push_back(offset.back() + chomboBoxValues(c, D, options.nodeCentred));
+        }
+        plan.out.push_back(std::move(L));
+        plan.offset.push_back(std::move(offset));
+    }
+    const detail::FieldSamples probe(field);
+    plan.points = detail::collectPoints(rows, 16, [&](std::int64_t n, std::vector<std::uint64_t>& pts) {
+        const auto it = std::upper_bound(boxRows.begin(), boxRows.end(), n, [](std::int64_t v, const RowRef& r) { return v < r.firstRow; }) - 1;
+        const Box& c = plan.out[it->level].boxes[it->box];
+        const int S = g.stride(plan.axes[0], plan.blocks[it->level].treeLevel);
+        const std::int64_t r = n - it->firstRow, ny = c.hi[1] - c.lo[1] + 1 + extra;
+        const int j = c.lo[1] + int(r % ny), k = D == 3 ? c.lo[2] + int(r / ny) : 0;
+        forRowSamples(c, D, plan.axes, S, options.nodeCentred, j, k, [&](const double* p) {
+            if (options.nodeCentred) probe.needNode(int(p[0]), int(p[1]), int(p[2]), pts);
+            else probe.needAt(p[0], p[1], p[2], pts);
+        });
+    }, &plan.collectBytes);
+    return plan;
+}
+
+}  // namespace
+
+std::int64_t chomboExportWorkBytes(const WaveletField& field, const AmrTree& tree, const ChomboExportOptions& options) {
+    const ProgressCallback none;
+    const detail::Reporter quiet(none);
+    const ChomboPlan plan = planChombo(field, tree, options, quiet);
+    std::int64_t levelBytes = 0, widest = 0, values = 0, boxBytes = 0;
+    for (const LevelCells& L : plan.levels.levels) {
+        levelBytes += 9 * L.count();  // key + leaf flag
+        widest = std::max(widest, L.count());
+    }
+    levelBytes += 16 * widest;  // treeLevels' leaves and split lists of one level while it builds
+    for (std::size_t b = 0; b < plan.out.size(); ++b) {
+        values += plan.offset[b].back();
+        boxBytes += std::int64_t(plan.out[b].boxes.size() + plan.blocks[b].boxes.size()) * std::int64_t(sizeof(Box)) + 8 * std::int64_t(plan.offset[b].size());
+    }
+    const std::int64_t U = std::int64_t(plan.points.size());
+    const std::int64_t evaluate = detail::FieldSamples::workBytes(field, plan.points);
+    const std::int64_t fill = 16 * U + 8 * values;  // keys and values, and the file's data
+    return levelBytes + boxBytes + std::max({plan.collectBytes, evaluate, fill});
+}
+
+ChomboFile buildChombo(const WaveletField& field, const AmrTree& tree, const ChomboExportOptions& options, ChomboExportFigures* figures) {
+    const GridHierarchy& g = field.grid;
+    const detail::Reporter report(options.progress);
+    report(0);
+    ChomboPlan plan = planChombo(field, tree, options, report);
+    const int D = g.dimension();
+    const std::array<int, 3> axes = plan.axes;
+    const int R = plan.R;
+    const std::vector<LevelBoxes>& blocks = plan.blocks;
+    detail::FieldSamples samples(field);
+    samples.evaluate(std::move(plan.points));
     report(50);
 
     ChomboFile cf;
@@ -49,35 +157,17 @@ ChomboFile buildChombo(const WaveletField& field, const AmrTree& tree, const Cho
     cf.components = {field.name};
     cf.nodeCentred = options.nodeCentred;
     for (int q = 0; q < D; ++q) cf.periodic[std::size_t(q)] = g.axis(axes[std::size_t(q)]).periodic;
-    const double h = field.spacing[std::size_t(axes[0])];
-    const int nodeExtra = options.nodeCentred ? 1 : 0;
     std::int64_t values = 0;
     for (std::size_t b = 0; b < blocks.size(); ++b) {
-        const LevelBoxes& B = blocks[b];
-        const int S = g.stride(axes[0], B.treeLevel);
-        ChomboLevel L;
-        L.dx = h * S;
-        L.probDomain = toChomboAxes(B.domain, axes, D);
-        std::vector<std::int64_t> offset(1, 0);
-        for (const Box& box : B.boxes) {
-            L.boxes.push_back(toChomboAxes(box, axes, D));
-            offset.push_back(offset.back() + chomboBoxValues(L.boxes.back(), D, options.nodeCentred));
-        }
+        const int S = g.stride(axes[0], blocks[b].treeLevel);
+        ChomboLevel& L = plan.out[b];
+        const std::vector<std::int64_t>& offset = plan.offset[b];
         L.data.resize(std::size_t(offset.back()));
-        // Fortran order over Chombo's axes: i fastest.
         parallelFor(0, std::int64_t(L.boxes.size()), [&](std::int64_t n) {
-            const Box& c = L.boxes[std::size_t(n)];
             double* out = L.data.data() + offset[std::size_t(n)];
-            const int kHi = D == 3 ? c.hi[2] + nodeExtra : 0;
-            for (int k = c.lo[2]; k <= kHi; ++k)
-                for (int j = c.lo[1]; j <= c.hi[1] + nodeExtra; ++j)
-                    for (int i = c.lo[0]; i <= c.hi[0] + nodeExtra; ++i) {
-                        const int idx[3] = {i, j, k};
-                        double p[3] = {0, 0, 0};
-                        for (int q = 0; q < D; ++q)
-                            p[axes[std::size_t(q)]] = options.nodeCentred ? double(idx[q]) * S : (idx[q] + 0.5) * S;
-                        *out++ = options.nodeCentred ? dg.node(int(p[0]), int(p[1]), int(p[2])) : dg.at(p[0], p[1], p[2]);
-                    }
+            forBoxSamples(L.boxes[std::size_t(n)], D, axes, S, options.nodeCentred, [&](const double* p) {
+                *out++ = options.nodeCentred ? samples.node(int(p[0]), int(p[1]), int(p[2])) : samples.at(p[0], p[1], p[2]);
+            });
         });
         values += offset.back();
         cf.levels.push_back(std::move(L));

@@ -3,6 +3,8 @@
 // cell of the cropped domain, built depth first with a non-oriented cursor.
 #include "wavamr/io/htg.h"
 
+#include <algorithm>
+
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkHyperTree.h>
@@ -20,26 +22,48 @@ namespace wavamr {
 
 namespace {
 
+/// Bytes of VTK's HyperTreeGrid of @p trees hyper trees and @p vertices nodes:
+/// the values (8 per node) and the trees' refinement arrays, 12 per node in all
+/// (as vtkHyperTreeGrid::GetActualMemorySize reports), and about 1 KB per tree object.
+std::int64_t htgGridBytes(std::int64_t trees, std::int64_t vertices) {
+    constexpr std::int64_t kPerVertex = 12, kPerTree = 1024;
+    return kPerTree * trees + kPerVertex * vertices;
+}
+
+/// Bytes VTK's XML writer adds while it writes that grid: per-tree descriptors
+/// and the compressed appended-data buffers, about 28 per node (measured with
+/// VmHWM around exportHtg of 10^3 to 10^6 nodes; VTK does not declare them).
+std::int64_t htgWriterBytes(std::int64_t vertices) {
+    constexpr std::int64_t kPerVertex = 28;
+    return kPerVertex * vertices;
+}
+
 struct Builder {
     const GridHierarchy& g;
     const TreeLevels& levels;
-    const detail::DecodedGrid& dg;
+    const detail::FieldSamples& samples;
     std::array<int, 3> axes;
     int dim;
     vtkDoubleArray* values;
     int depth = 0;
+
+    /// Fine coordinates of the centre of cell c of level j.
+    static std::array<double, 3> centre(const GridHierarchy& g, const std::array<int, 3>& axes, int dim, int j, const std::array<int, 3>& c) {
+        std::array<double, 3> p{0, 0, 0};
+        for (int q = 0; q < dim; ++q) {
+            const int a = axes[std::size_t(q)];
+            p[std::size_t(a)] = (c[std::size_t(a)] + 0.5) * g.stride(a, j);
+        }
+        return p;
+    }
 
     // Cell c of level j, the cursor on its node: value, then children if it is split.
     // Child ichild has bit q set where it is the upper half along the q-th used
     // axis (VTK numbers children with the first axis fastest).
     void visit(vtkHyperTreeGridNonOrientedCursor* cursor, int j, const std::array<int, 3>& c) {
         const LevelCells& L = levels.at(j);
-        double p[3] = {0, 0, 0};
-        for (int q = 0; q < dim; ++q) {
-            const int a = axes[std::size_t(q)];
-            p[a] = (c[std::size_t(a)] + 0.5) * g.stride(a, j);
-        }
-        values->SetValue(cursor->GetGlobalNodeIndex(), dg.at(p[0], p[1], p[2]));
+        const std::array<double, 3> p = centre(g, axes, dim, j, c);
+        values->SetValue(cursor->GetGlobalNodeIndex(), samples.at(p[0], p[1], p[2]));
         depth = std::max(depth, j - levels.first + 1);
         const std::int64_t n = L.find(L.key(c[0], c[1], c[2]));
         if (n < 0) throw RuntimeError("HyperTreeGrid: internal error, cell missing from the tree's levels");
@@ -58,7 +82,55 @@ struct Builder {
     }
 };
 
+/// The corners of the centres of every cell of every level inside the cropped domain.
+std::vector<std::uint64_t> htgPoints(const WaveletField& field, const TreeLevels& levels, std::int64_t* peak) {
+    const GridHierarchy& g = field.grid;
+    const int R = levels.first, J = g.maxLevel();
+    const std::array<int, 3> axes = detail::usedAxes(g);
+    const int dim = g.dimension();
+    std::vector<std::int64_t> start{0};
+    for (int j = R; j <= J; ++j) start.push_back(start.back() + levels.at(j).count());
+    const detail::FieldSamples probe(field);
+    return detail::collectPoints(start.back(), 4096, [&](std::int64_t n, std::vector<std::uint64_t>& pts) {
+        const std::size_t l = std::size_t(std::upper_bound(start.begin(), start.end(), n) - start.begin()) - 1;
+        const int j = R + int(l);
+        const LevelCells& L = levels.at(j);
+        const std::array<int, 3> c = L.cell(n - start[l]);
+        const std::array<int, 3> d = croppedCellDims(g, R, j);
+        if (c[0] >= d[0] || c[1] >= d[1] || c[2] >= d[2]) return;
+        const std::array<double, 3> p = Builder::centre(g, axes, dim, j, c);
+        probe.needAt(p[0], p[1], p[2], pts);
+    }, peak);
+}
+
 }  // namespace
+
+std::int64_t htgExportWorkBytes(const WaveletField& field, const AmrTree& tree, const HtgExportOptions&) {
+    const GridHierarchy& g = field.grid;
+    const int R = isotropicLevel(g), J = g.maxLevel();
+    detail::checkExportable(field, tree, "HyperTreeGrid");
+    const TreeLevels levels = treeLevels(tree, R, "HyperTreeGrid");
+    std::int64_t levelBytes = 0, widest = 0, vertices = 0;
+    for (int j = R; j <= J; ++j) {
+        const LevelCells& L = levels.at(j);
+        levelBytes += 9 * L.count();  // key + leaf flag
+        widest = std::max(widest, L.count());
+        const std::array<int, 3> d = croppedCellDims(g, R, j);
+        for (std::int64_t t = 0; t < L.count(); ++t) {
+            const std::array<int, 3> c = L.cell(t);
+            vertices += c[0] < d[0] && c[1] < d[1] && c[2] < d[2];
+        }
+    }
+    levelBytes += 16 * widest;  // treeLevels' leaves and split lists of one level while it builds
+    std::int64_t collect = 0;
+    const std::vector<std::uint64_t> points = htgPoints(field, levels, &collect);
+    const std::int64_t U = std::int64_t(points.size());
+    const std::array<int, 3> roots = croppedCellDims(g, R, R);
+    const std::int64_t trees = std::int64_t(roots[0]) * roots[1] * roots[2];
+    // The looked-up points are released once VTK holds every value, before the writer runs.
+    const std::int64_t grid = htgGridBytes(trees, vertices);
+    return levelBytes + std::max({collect, detail::FieldSamples::workBytes(field, points), 16 * U + grid, grid + htgWriterBytes(vertices)});
+}
 
 HtgExportFigures exportHtg(const WaveletField& field, const AmrTree& tree, const std::string& path, const HtgExportOptions& options) {
     checkOutputPath(path);
@@ -75,7 +147,8 @@ HtgExportFigures exportHtg(const WaveletField& field, const AmrTree& tree, const
         throw InputError(fileMessage(path, e.what()));
     }
     report(10);
-    const detail::DecodedGrid dg(field);
+    detail::FieldSamples samples(field);
+    samples.evaluate(htgPoints(field, levels, nullptr));
     report(40);
     const std::array<int, 3> roots = croppedCellDims(g, R, R);
     fig.rootCells = roots;
@@ -111,7 +184,7 @@ HtgExportFigures exportHtg(const WaveletField& field, const AmrTree& tree, const
     vtkNew<vtkDoubleArray> values;
     values->SetName(field.name.c_str());
     values->SetNumberOfTuples(vertices);
-    Builder b{g, levels, dg, detail::usedAxes(g), g.dimension(), values, 0};
+    Builder b{g, levels, samples, detail::usedAxes(g), g.dimension(), values, 0};
     vtkNew<vtkHyperTreeGridNonOrientedCursor> cursor;
     const vtkIdType trees = htg->GetMaxNumberOfTrees();
     vtkIdType offset = 0;
@@ -130,6 +203,7 @@ HtgExportFigures exportHtg(const WaveletField& field, const AmrTree& tree, const
     fig.vertices = vertices;
     fig.depth = b.depth;
     report(80);
+    samples.release();  // every value is in VTK's array now
 
     AtomicOutput out(path);
     vtkNew<vtkXMLHyperTreeGridWriter> writer;

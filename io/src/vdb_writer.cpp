@@ -1,6 +1,7 @@
 // OpenVDB writer (kept apart: OpenVDB's headers are slow to compile).
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
 #include <mutex>
 
 #include "wavamr/error.h"
@@ -40,6 +41,37 @@ void writeVdb(const std::string& path, const std::vector<VdbGrid>& grids, const 
         throw RuntimeError(fileMessage(path, std::string("OpenVDB: ") + e.what()));
     }
     tmp.commit();
+}
+
+std::int64_t vdbTreeBytes(std::int64_t leaves, std::int64_t lower, std::int64_t upper) {
+    using Tree = openvdb::FloatTree;
+    using Leaf = Tree::LeafNodeType;
+    using Upper = Tree::RootNodeType::ChildNodeType;
+    using Mid = Upper::ChildNodeType;
+    // A leaf's voxel values live in a separate buffer; the root keeps one map entry per upper node.
+    constexpr std::int64_t kRootEntry = 64;
+    return leaves * std::int64_t(sizeof(Leaf) + Leaf::SIZE * sizeof(float)) + lower * std::int64_t(sizeof(Mid)) +
+           upper * (std::int64_t(sizeof(Upper)) + kRootEntry);
+}
+
+std::int64_t writeVdbWorkBytes(const std::vector<VdbGrid>& grids) {
+    std::int64_t bytes = 0;
+    for (const VdbGrid& g : grids) {
+        std::int64_t counts[3] = {0, 0, 0};
+        const int shifts[3] = {3, 7, 12};
+        for (int s = 0; s < 3; ++s) {
+            std::vector<std::uint64_t> keys(g.coords.size());
+            for (std::size_t i = 0; i < g.coords.size(); ++i) {
+                const auto& c = g.coords[i];
+                keys[i] = (std::uint64_t(std::uint32_t(c[0] >> shifts[s])) << 42) ^ (std::uint64_t(std::uint32_t(c[1] >> shifts[s])) << 21) ^
+                          std::uint64_t(std::uint32_t(c[2] >> shifts[s]));
+            }
+            std::sort(keys.begin(), keys.end());
+            counts[s] = std::int64_t(std::unique(keys.begin(), keys.end()) - keys.begin());
+        }
+        bytes += vdbTreeBytes(counts[0], counts[1], counts[2]);
+    }
+    return bytes;
 }
 
 }  // namespace wavamr

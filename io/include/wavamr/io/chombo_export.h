@@ -10,7 +10,9 @@
 /// summation (wavelet/evaluate.h); at every level but the finest a cell centre
 /// is a fine grid point, so the value is the decoded sample itself. Node-centred
 /// values (data_centering = 7, Chombo's NodeAMRIO) are the decoded samples at
-/// the boxes' nodes. dx is the world spacing times the level's stride; world
+/// the boxes' nodes. Only those fine points are evaluated (one sparse inverse,
+/// bit-identical to decode()), so memory follows the values written
+/// (chomboExportWorkBytes). dx is the world spacing times the level's stride; world
 /// coordinates are the root attribute wavamr_origin plus Chombo's (which start
 /// at 0). A 2-D field uses its two non-unit axes in order as Chombo's i, j.
 
@@ -64,6 +66,16 @@ struct ChomboExportFigures {
 ///         not tile it. RuntimeError if the progress callback asks to stop.
 ChomboFile buildChombo(const WaveletField& field, const AmrTree& tree, const ChomboExportOptions& options = {},
                        ChomboExportFigures* figures = nullptr);
+
+/// Peak bytes buildChombo() / exportChombo() allocate for @p field, @p tree
+/// and @p options, beside their inputs: the tree's levels (9 bytes per cell),
+/// the boxes, and the largest of the point list while it is collected, the
+/// sparse inverse over it (valuesAtWorkBytes) and the written values (8 bytes
+/// each) with the looked-up points. Follows the tree and the values written,
+/// never the fine grid. It derives the levels, boxes and point list as the
+/// export does (so it costs about as much time, and less memory).
+/// @throws InputError as buildChombo().
+std::int64_t chomboExportWorkBytes(const WaveletField& field, const AmrTree& tree, const ChomboExportOptions& options = {});
 
 /// buildChombo() then writeChombo() to @p path, atomically (no file on failure).
 /// @return the figures, bytes included.

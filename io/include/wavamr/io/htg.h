@@ -12,7 +12,8 @@
 /// are expressed as they are: HyperTreeGrid bisects each root cell along every
 /// axis, whatever its shape. Every tree node (leaf or not) carries the field at
 /// its centre, exactly (trilinear in the decoded grid, which equals Eq. (1)
-/// summation), in a cell array named after the field; the leaves' values are
+/// summation; only the fine points those centres read are evaluated, by one
+/// sparse inverse bit-identical to decode()), in a cell array named after the field; the leaves' values are
 /// the data, the others serve level-of-detail views.
 
 #include <array>
@@ -39,6 +40,15 @@ struct HtgExportFigures {
     int depth = 0;               ///< levels below the roots, plus one
     long long bytes = 0;
 };
+
+/// Peak bytes exportHtg() allocates for @p field and @p tree beside them: the
+/// tree's levels (9 bytes per cell), and the largest of the point list while
+/// it is collected, the sparse inverse over it (valuesAtWorkBytes), and the
+/// looked-up points with VTK's HyperTreeGrid and writer (per tree and per node;
+/// measured figures, VTK does not declare them). Follows the tree's cells,
+/// never the fine grid. It lists the points as the export does.
+/// @throws InputError as exportHtg().
+std::int64_t htgExportWorkBytes(const WaveletField& field, const AmrTree& tree, const HtgExportOptions& options = {});
 
 /// Builds the HyperTreeGrid and writes it to @p path (.htg) atomically.
 /// @param field [in] the field. @param tree [in] an AMR tree over its grid.

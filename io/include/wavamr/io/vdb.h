@@ -31,4 +31,15 @@ struct VdbOptions {
 /// Writes the grids (class fog volume) atomically.
 void writeVdb(const std::string& path, const std::vector<VdbGrid>& grids, const VdbOptions& options = {});
 
+/// Bytes of an OpenVDB FloatTree (5-4-3) with @p leaves leaf nodes (8^3
+/// voxels), @p lower lower internal nodes (16^3 leaves) and @p upper upper
+/// internal nodes (32^3 lower nodes): the nodes' sizes from OpenVDB's own
+/// types, the leaves' value buffers and the root's table entries.
+std::int64_t vdbTreeBytes(std::int64_t leaves, std::int64_t lower, std::int64_t upper);
+
+/// Peak bytes writeVdb() allocates for @p grids beside them: every grid's
+/// OpenVDB tree (built before the file is written), from the nodes their
+/// active voxels fall in.
+std::int64_t writeVdbWorkBytes(const std::vector<VdbGrid>& grids);
+
 }  // namespace wavamr

@@ -6,7 +6,8 @@
 /// isotropicLevel(grid) to the finest (coarser leaves are split down to it,
 /// as refineTo does), holding as active voxels the corners of that level's
 /// leaves inside the cropped domain (amr/levels.h), with the field's decoded
-/// values there (exact: the corners are fine grid points). Voxel (i, j, k) of
+/// values there (exact: the corners are fine grid points; only they are
+/// evaluated, by one sparse inverse bit-identical to decode()). Voxel (i, j, k) of
 /// tree level j is the fine point (i, j, k) * 2^(J-j), so its world position
 /// is origin + spacing * 2^(J-j) * (i, j, k): voxel size spacing * 2^(J-j),
 /// voxel (0,0,0) centred on the field's origin. Grids follow OpenVDB's
@@ -19,7 +20,8 @@
 /// Single: one grid named `<field>` sampled from the field on a uniform lattice
 /// of `resolution` voxels along the longest axis (fine step s = (size-1) /
 /// (resolution-1) on that axis, the same step on the others), trilinear in the
-/// decoded grid (equal to Eq. (1) summation); a voxel is active where
+/// decoded grid (equal to Eq. (1) summation), evaluated a batch of slabs at a
+/// time from the corners it reads; a voxel is active where
 /// |u| > activeThreshold * ||u|| (||u|| the field's own norm, normValue).
 
 #include <cstdint>
@@ -80,6 +82,17 @@ std::vector<VdbGrid> vdbLevelGrids(const WaveletField& field, const AmrTree& tre
 /// @throws InputError "OpenVDB: ..." for non-cubic cells or a resolution out of range.
 VdbGrid vdbResampledGrid(const WaveletField& field, const VdbExportOptions& options = {}, double* threshold = nullptr,
                          std::array<int, 3>* lattice = nullptr);
+
+/// Peak bytes exportVdb() allocates for @p field, @p tree and @p options,
+/// beside its inputs. Levels: the tree's levels (9 bytes per cell), the grids'
+/// voxels (16 bytes each), the largest of the corner keys of one level, the
+/// point list while it is collected, the sparse inverse over it
+/// (valuesAtWorkBytes) and the looked-up points; then the grids with their
+/// OpenVDB trees (writeVdbWorkBytes). It derives the grids as the export does.
+/// Single: an upper bound, a batch of lattice slabs plus every lattice sample
+/// active (the active count is only known once the field is evaluated).
+/// @throws InputError as exportVdb().
+std::int64_t vdbExportWorkBytes(const WaveletField& field, const AmrTree& tree, const VdbExportOptions& options = {});
 
 /// Builds the grids for options.mode and writes them to @p path atomically.
 /// @param tree [in] used in Levels mode only.
