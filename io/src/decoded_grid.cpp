@@ -5,7 +5,7 @@
 #include <tbb/task_arena.h>
 #include <tbb/parallel_sort.h>
 
-#include "sparse_standin.h"
+#include "wavamr/wavelet/sparse.h"
 #include "wavamr/error.h"
 #include "wavamr/io/detail/dense_oracle.h"
 #include "wavamr/wavelet/transform.h"
