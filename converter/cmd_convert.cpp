@@ -207,8 +207,8 @@ int nodesPerCellOf(CellType t) {
 }
 
 /// Refuses an export predicted to need more than --max-memory: what is resident
-/// now, the decoded padded grid and about @p outBytes for the output.
-void checkExportMemory(ConvertJob& job, const char* format, std::int64_t outBytes);
+/// now plus the export's own work bytes (its *ExportWorkBytes function).
+void checkExportMemory(ConvertJob& job, const char* format, std::int64_t workBytes);
 
 std::string megabytes(long long b) { return megabytesText(b); }
 
@@ -273,16 +273,14 @@ void writeVtkFormat(ConvertJob& job) {
     }
 }
 
-void checkExportMemory(ConvertJob& job, const char* format, std::int64_t outBytes) {
+void checkExportMemory(ConvertJob& job, const char* format, std::int64_t workBytes) {
     job.wabbit.reset();  // the exports evaluate the field, not the blocks
-    const std::int64_t held = currentRssBytes();
-    // The level split holds ~9 bytes per tree cell; the decoded grid 8 per padded point.
-    const std::int64_t predicted = held + job.tree.leafCount() * 2 * 9 + 8 * job.field.grid.paddedCount() + outBytes;
-    job.figures["predicted_peak_bytes"] = predicted;
-    if (predicted > job.maxMemory)
-        throw InputError(fileMessage(job.args.output, std::string("the ") + format + " export needs about " + megabytes(predicted) +
-                                                          ", more than the " + megabytes(job.maxMemory) +
-                                                          " allowed by --max-memory; raise --eps or allow more memory"));
+    MemoryPlan plan;
+    plan.add(std::string("export (") + format + ")", workBytes);
+    job.figures["predicted_peak_bytes"] = plan.peak();
+    job.figures["predicted_peak_stage"] = plan.peakStage();
+    plan.require(job.maxMemory, job.args.output, std::string("the ") + format + " export",
+                 "raise --eps, convert to .vtu --cells voxel, or allow more memory");
 }
 
 ProgressCallback stageProgress(ConvertJob& job, double lo, double hi) {
@@ -291,12 +289,11 @@ ProgressCallback stageProgress(ConvertJob& job, double lo, double hi) {
 
 void writeChomboFormat(ConvertJob& job) {
     const ConvertArgs& a = job.args;
-    // Every tree cell of the finest levels may be boxed twice over: 16 bytes per leaf and a margin.
-    checkExportMemory(job, "Chombo", job.tree.leafCount() * 8 * 4);
     ChomboExportOptions o;
     o.boxes.efficiency = a.boxEfficiency;
     o.boxes.maxSize = a.maxBoxSize;
     o.nodeCentred = a.centering == "node";
+    checkExportMemory(job, "Chombo", chomboExportWorkBytes(job.field, job.tree, o));
     o.progress = stageProgress(job, 30, 100);
     job.begin();
     const ChomboExportFigures f = exportChombo(job.field, job.tree, a.output, o);
@@ -315,12 +312,11 @@ void writeChomboFormat(ConvertJob& job) {
 void writeVdbFormat(ConvertJob& job) {
     const ConvertArgs& a = job.args;
     const bool single = a.vdb == "single";
-    checkExportMemory(job, "OpenVDB", single ? std::int64_t(a.vdbResolution) * a.vdbResolution * a.vdbResolution * 24
-                                             : job.tree.leafCount() * 8 * 24);
     VdbExportOptions o;
     o.mode = single ? VdbMode::Single : VdbMode::Levels;
     o.resolution = a.vdbResolution;
     o.activeThreshold = a.vdbThreshold;
+    checkExportMemory(job, "OpenVDB", vdbExportWorkBytes(job.field, job.tree, o));
     o.progress = stageProgress(job, 30, 90);
     job.begin();
     const VdbExportFigures f = exportVdb(job.field, job.tree, a.output, o);
@@ -341,8 +337,8 @@ void writeVdbFormat(ConvertJob& job) {
 }
 
 void writeHtgFormat(ConvertJob& job) {
-    checkExportMemory(job, "HyperTreeGrid", job.tree.leafCount() * 2 * 40);
     HtgExportOptions o;
+    checkExportMemory(job, "HyperTreeGrid", htgExportWorkBytes(job.field, job.tree, o));
     o.progress = stageProgress(job, 30, 100);
     job.begin();
     const HtgExportFigures f = exportHtg(job.field, job.tree, job.args.output, o);
