@@ -1,5 +1,6 @@
 #include "wavamr/pipeline/load.h"
 
+#include <algorithm>
 #include <iostream>
 
 #include "wavamr/error.h"
@@ -56,7 +57,8 @@ std::int64_t loadFieldWorkBytes(const std::string& path, const LoadOptions& o) {
             // bytes a block node at its peak, see wabbitFieldWorkBytes) and the
             // tree (8 bytes a leaf, about one per node).
             const std::int64_t nodes = s.blocks * s.storedPerBlock;
-            return s.valueBytes() + (32 << 20) + nodes * 32 + (o.eps > 0 ? rethresholdBytes(nodes) : nodes * 8);
+            const std::int64_t chunk = std::min<std::int64_t>(s.valueBytes(), std::int64_t(32) << 20);
+            return s.valueBytes() + chunk + nodes * 32 + (o.eps > 0 ? rethresholdBytes(nodes) : nodes * 8);
         }
         case InputKind::Volume: return 0;  // known once the header is read: see loadField
     }

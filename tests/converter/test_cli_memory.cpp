@@ -1,0 +1,89 @@
+// The memory preflight of convert: a conversion predicted to exceed
+// --max-memory is refused (exit 2) with the prediction, the limit and what
+// would lower it, before anything large is allocated and with no file left;
+// the prediction agrees with the measured peak of the stages it covers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cli_test_util.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct MemoryFixture : ::testing::Test {
+    fs::path dir;
+    void SetUp() override {
+        dir = fs::temp_directory_path() / ("wavamr_memory_" + std::to_string(::getpid()) + "_" +
+                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    std::string p(const std::string& name) const { return (dir / name).string(); }
+    bool noOutput() const {
+        for (const auto& e : fs::directory_iterator(dir)) {
+            const std::string n = e.path().filename().string();
+            if (n.rfind("out", 0) == 0) return false;
+        }
+        return true;
+    }
+};
+
+}  // namespace
+
+TEST_F(MemoryFixture, OverTheLimitIsRefusedWithThePredictionTheLimitAndARemedy) {
+    ASSERT_EQ(runWavamr("sample convection --n 64 -o " + p("c.wlt.h5") + " --eps 1e-3").status, 0);
+    const std::string wabbit = p("w.h5");
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + wavamr::test::sourceDir() + "/tests/io/make_wabbit.py " + wabbit + " 3 new 0 full").c_str()), 0);
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {p("c.wlt.h5"), "out.vtu"}, {p("c.wlt.h5"), "out.vtk"}, {p("c.wlt.h5"), "out.hdf5"}, {p("c.wlt.h5"), "out.vdb"},
+        {p("c.wlt.h5"), "out.htg"}, {wabbit, "out.vtu"},          {wabbit, "out.hdf5"},
+    };
+    for (const auto& [input, output] : cases) {
+        SCOPED_TRACE(input + " -> " + output);
+        const RunResult free = runWavamr("convert " + input + " -o " + p(output) + " --json");
+        ASSERT_EQ(free.status, 0) << free.err;
+        const long long predicted = json::parse(free.out)["predicted_peak_bytes"].get<long long>();
+        fs::remove(p(output));
+        // Just below the prediction: refused, the limit and a remedy named, nothing written.
+        const long long below = predicted * 9 / 10;
+        const RunResult r = runWavamr("convert " + input + " -o " + p(output) + " --max-memory " + std::to_string(below));
+        EXPECT_EQ(r.status, 2) << r.err;
+        EXPECT_NE(r.err.find("needs about"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("allowed by --max-memory"), std::string::npos) << r.err;
+        char limit[64];
+        std::snprintf(limit, sizeof limit, "%.1f MB", double(below) / 1e6);
+        EXPECT_NE(r.err.find(limit), std::string::npos) << r.err;
+        EXPECT_TRUE(r.err.find("raise --eps") != std::string::npos || r.err.find("allow more memory") != std::string::npos) << r.err;
+        EXPECT_TRUE(noOutput());
+        EXPECT_EQ(temporaryFilesIn(dir), 0);
+        // Above it: runs.
+        const RunResult ok = runWavamr("convert " + input + " -o " + p(output) + " --max-memory " + std::to_string(predicted * 13 / 10));
+        EXPECT_EQ(ok.status, 0) << ok.err;
+        fs::remove(p(output));
+    }
+}
+
+// The preflight's prediction against the kernel's high-water mark of the stages
+// it predicts (values + mesh + write for meshes; the export for the others), on
+// a field large enough that the stages dominate the process's own baseline.
+TEST_F(MemoryFixture, PredictionAgreesWithTheMeasuredPeak) {
+    ASSERT_EQ(runWavamr("sample convection --n 96 -o " + p("c.wlt.h5") + " --eps 1e-3").status, 0);
+    for (const std::string out : {"out.vtu", "out.hdf5", "out.vdb", "out.htg"}) {
+        SCOPED_TRACE(out);
+        const RunResult r = runWavamr("convert " + p("c.wlt.h5") + " -o " + p(out) + " --json");
+        ASSERT_EQ(r.status, 0) << r.err;
+        const json j = json::parse(r.out);
+        const double predicted = j["predicted_peak_bytes"].get<double>();
+        double measured = 0;
+        for (const char* stage : {"peak_rss_bytes_values", "peak_rss_bytes_mesh", "peak_rss_bytes_write"})
+            if (j.contains(stage)) measured = std::max(measured, j[stage].get<double>());
+        ASSERT_GT(measured, 0);
+        EXPECT_NEAR(predicted / measured, 1.0, 0.25) << "predicted " << predicted << " measured " << measured << " at "
+                                                     << j.value("predicted_peak_stage", std::string("?"));
+        fs::remove(p(out));
+    }
+}
