@@ -330,3 +330,33 @@ TEST(SparseInverse, HugeSparseFieldNeedsLittleMemory) {
             for (std::size_t t = pts.size() - 17; t < pts.size(); ++t) EXPECT_TRUE(sameBits(got[t], oracle(pts[t]))) << pts[t];
         }
 }
+
+// rethreshold on the lists equals the dense procedure it replaced (keepMask
+// on toDense, then fieldFromDense), on random fields, closed or not.
+TEST(SparseRethreshold, EqualsTheDenseProcedure) {
+    std::mt19937_64 rng(21);
+    for (int order : {2, 4, 6})
+        for (const Case& c : cases()) {
+            const GridHierarchy g(c.dims, c.periodic, order, c.maxLevels);
+            for (bool closed : {false, true}) {
+                WaveletField f = randomField(g, 0.2, closed, rng);
+                f.eps = 1e-3;
+                f.normValue = 2.0;
+                f.name = "v";
+                for (double eps : {0.05, 0.3}) {
+                    const WaveletField got = rethreshold(f, eps);
+                    const std::vector<double> dense = f.toDense();
+                    const WaveletField want = fieldFromDense(g, dense, keepMask(g, dense, eps * f.normValue));
+                    EXPECT_EQ(got.index, want.index) << g.describe();
+                    EXPECT_EQ(got.value, want.value);
+                    EXPECT_EQ(got.groupOffset, want.groupOffset);
+                    EXPECT_EQ(got.coarse, want.coarse);
+                    EXPECT_EQ(got.eps, eps);
+                    EXPECT_EQ(got.name, "v");
+                    if (closed) {
+                        EXPECT_LE(got.detailCount(), f.detailCount());  // (unclosed inputs gain zero details)
+                    }
+                }
+            }
+        }
+}

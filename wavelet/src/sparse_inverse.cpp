@@ -6,6 +6,7 @@
 #include <climits>
 #include <cstring>
 #include <memory>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
 #include "sparse_util.h"
@@ -29,6 +30,7 @@ struct LevelPlan {
     int n[3] = {1, 1, 1};   ///< level-grid points per axis
     int lg[3] = {0, 0, 0};  ///< log2 of the brick edge per axis
     int T[3] = {1, 1, 1};   ///< brick edge per axis
+    int sh[3] = {0, 0, 0};  ///< log2 of the level's stride per axis
     std::uint64_t nb[3] = {1, 1, 1};  ///< bricks per axis
     std::vector<std::uint64_t> keys;   ///< sorted brick keys
     std::vector<std::int64_t> store;   ///< per brick: its place among the kept bricks, or -1
@@ -63,6 +65,7 @@ LevelPlan levelGeometry(const GridHierarchy& g, int j, int log2) {
     LevelPlan L;
     for (int a = 0; a < 3; ++a) {
         L.n[a] = g.count(a, j);
+        L.sh[a] = strideShift(g, a, j);
         L.lg[a] = j == 0 ? 0 : (L.n[a] > 1 ? log2 : 0);
         L.T[a] = j == 0 ? L.n[a] : 1 << L.lg[a];
         L.nb[a] = std::uint64_t((L.n[a] + L.T[a] - 1) / L.T[a]);
@@ -138,6 +141,7 @@ Plan buildPlan(const GridHierarchy& g, const std::vector<std::uint64_t>& points,
     std::vector<std::vector<std::vector<std::uint64_t>>> parts(static_cast<std::size_t>(nChunks));
     std::vector<std::int64_t> fine(static_cast<std::size_t>(nChunks), 0);
     std::atomic<bool> outside{false};
+    const Unlinear unlinear(g);
     parallelFor(0, nChunks, [&](std::int64_t ci) {
         auto& byLevel = parts[std::size_t(ci)];
         byLevel.assign(std::size_t(J + 1), {});
@@ -150,14 +154,13 @@ Plan buildPlan(const GridHierarchy& g, const std::vector<std::uint64_t>& points,
                 return;
             }
             int c[3];
-            g.unlinear(std::int64_t(points[t]), c[0], c[1], c[2]);
+            unlinear(points[t], c);
             const int l = pointLevelOf(g, c[0], c[1], c[2]);
             if (l == 0) continue;
             ++nf;
             const LevelPlan& L = plan.level[std::size_t(l)];
-            std::uint64_t bc[3];
-            for (int a = 0; a < 3; ++a) bc[a] = std::uint64_t((c[a] / g.stride(a, l)) >> L.lg[a]);
-            const std::uint64_t k = L.key(bc[0], bc[1], bc[2]);
+            const std::uint64_t k = L.key(std::uint64_t(c[0] >> (L.sh[0] + L.lg[0])), std::uint64_t(c[1] >> (L.sh[1] + L.lg[1])),
+                                          std::uint64_t(c[2] >> (L.sh[2] + L.lg[2])));
             if (k != last[std::size_t(l)]) byLevel[std::size_t(l)].push_back(k);
             last[std::size_t(l)] = k;
         }
@@ -256,6 +259,7 @@ std::int64_t scratchDoubles(const GridHierarchy& g, const LevelPlan& L, int j) {
 /// Everything the evaluation of one level reads.
 struct LevelContext {
     const GridHierarchy* g;
+    const Unlinear* unlinear;
     const WaveletField* field;
     int j;
     const LevelPlan* L;     // level j
@@ -372,10 +376,10 @@ void evaluateBrick(const LevelContext& cx, std::int64_t slot, Scratch& s) {
         std::int64_t pointWise = 0;
         for (std::int64_t t = 0; t < nreq && pointWise < full; ++t) {
             int c[3];
-            g.unlinear(std::int64_t((*cx.points)[req[t]]), c[0], c[1], c[2]);
+            (*cx.unlinear)((*cx.points)[req[t]], c);
             std::int64_t len = 1, cost = 40;
             for (int a = 2; a >= 0; --a) {
-                if (r[a] && ((c[a] / sj[a]) & 1)) len *= P;
+                if (r[a] && ((c[a] >> L.sh[a]) & 1)) len *= P;
                 cost += len;
             }
             pointWise += cost;
@@ -385,11 +389,11 @@ void evaluateBrick(const LevelContext& cx, std::int64_t slot, Scratch& s) {
             for (std::int64_t t = 0; t < nreq; ++t) {
                 const std::uint64_t lin = (*cx.points)[req[t]];
                 int c[3];
-                g.unlinear(std::int64_t(lin), c[0], c[1], c[2]);
+                (*cx.unlinear)(lin, c);
                 int off[3], len[3], fam = 0;
                 const double* wt[3];
                 for (int a = 0; a < 3; ++a) {
-                    const int k = c[a] / sj[a];
+                    const int k = c[a] >> L.sh[a];
                     if (r[a] && (k & 1)) {
                         const Stencil st = predictionStencil(P, nc[a], k >> 1, per[a]);
                         off[a] = st.start - box[a].lo;
@@ -522,16 +526,16 @@ void evaluateBrick(const LevelContext& cx, std::int64_t slot, Scratch& s) {
                 at = gallop(idx, at, ge, rowStart);
                 double* row = B + std::int64_t(L.T[0]) * ((y - br[1].lo) + std::int64_t(L.T[1]) * (z - br[2].lo));
                 for (; at < ge && idx[at] <= rowEnd; ++at) {
-                    double& v = row[(idx[at] - rowStart) / std::uint64_t(s0)];
+                    double& v = row[(idx[at] - rowStart) >> L.sh[0]];
                     v = v + f.value[std::size_t(at)];
                 }
             }
     }
     for (std::int64_t t = 0; t < nreq; ++t) {
         int c[3];
-        g.unlinear(std::int64_t((*cx.points)[req[t]]), c[0], c[1], c[2]);
-        cx.out[req[t]] = B[(c[0] / sj[0] - br[0].lo) +
-                           std::int64_t(L.T[0]) * ((c[1] / sj[1] - br[1].lo) + std::int64_t(L.T[1]) * (c[2] / sj[2] - br[2].lo))];
+        (*cx.unlinear)((*cx.points)[req[t]], c);
+        cx.out[req[t]] = B[((c[0] >> L.sh[0]) - br[0].lo) +
+                           std::int64_t(L.T[0]) * (((c[1] >> L.sh[1]) - br[1].lo) + std::int64_t(L.T[1]) * ((c[2] >> L.sh[2]) - br[2].lo))];
     }
 }
 
@@ -578,6 +582,7 @@ std::vector<double> valuesAt(const WaveletField& field, const std::vector<std::u
     if (points.size() >= std::size_t(UINT32_MAX)) throw InputError("valuesAt: too many points (2^32 at most)");
     const Plan plan = buildPlan(g, points, options.brickLog2);
     const std::int64_t npts = std::int64_t(points.size());
+    const Unlinear unlinear(g);
     std::vector<double> out(static_cast<std::size_t>(npts));
 
     // Requested points by brick (CSR over the bricks of all levels); level-0
@@ -587,38 +592,34 @@ std::vector<double> valuesAt(const WaveletField& field, const std::vector<std::u
     const std::uint32_t nBricks = base[std::size_t(J + 1)];
     std::vector<std::uint32_t> offsets(std::size_t(nBricks) + 1, 0), list;
     {
-        std::vector<std::uint32_t> brickOf(static_cast<std::size_t>(npts));
-        const int n0[3] = {g.count(0, 0), g.count(1, 0), g.count(2, 0)};
-        const int s0[3] = {g.stride(0, 0), g.stride(1, 0), g.stride(2, 0)};
+        std::unique_ptr<std::uint32_t[]> brickOf(new std::uint32_t[std::size_t(npts)]);
+        const LevelPlan& C = plan.level[0];
         parallelForRange(0, npts, [&](std::int64_t b, std::int64_t e) {
-            std::uint64_t lastKey = kEmptyKey;
-            int lastLevel = -1;
-            std::uint32_t lastBrick = 0;
+            std::vector<std::uint64_t> lastKey(std::size_t(J + 1), kEmptyKey);
+            std::vector<std::uint32_t> lastBrick(std::size_t(J + 1), 0);
             for (std::int64_t t = b; t < e; ++t) {
                 int c[3];
-                g.unlinear(std::int64_t(points[std::size_t(t)]), c[0], c[1], c[2]);
+                unlinear(points[std::size_t(t)], c);
                 const int l = pointLevelOf(g, c[0], c[1], c[2]);
                 if (l == 0) {
-                    out[std::size_t(t)] = field.coarse[std::size_t(c[0] / s0[0] + std::int64_t(n0[0]) * (c[1] / s0[1] + std::int64_t(n0[1]) * (c[2] / s0[2])))];
+                    out[std::size_t(t)] = field.coarse[std::size_t((c[0] >> C.sh[0]) + std::int64_t(C.n[0]) * ((c[1] >> C.sh[1]) + std::int64_t(C.n[1]) * (c[2] >> C.sh[2])))];
                     brickOf[std::size_t(t)] = UINT32_MAX;
                     continue;
                 }
                 const LevelPlan& L = plan.level[std::size_t(l)];
-                const std::uint64_t k = L.key(std::uint64_t((c[0] / g.stride(0, l)) >> L.lg[0]),
-                                              std::uint64_t((c[1] / g.stride(1, l)) >> L.lg[1]),
-                                              std::uint64_t((c[2] / g.stride(2, l)) >> L.lg[2]));
-                if (k != lastKey || l != lastLevel) {
+                const std::uint64_t k = L.key(std::uint64_t(c[0] >> (L.sh[0] + L.lg[0])), std::uint64_t(c[1] >> (L.sh[1] + L.lg[1])),
+                                              std::uint64_t(c[2] >> (L.sh[2] + L.lg[2])));
+                if (k != lastKey[std::size_t(l)]) {
                     const std::int64_t r = L.index.find(k);
                     WAVAMR_ASSERT(r >= 0);
-                    lastBrick = base[std::size_t(l)] + std::uint32_t(r);
-                    lastKey = k;
-                    lastLevel = l;
+                    lastBrick[std::size_t(l)] = base[std::size_t(l)] + std::uint32_t(r);
+                    lastKey[std::size_t(l)] = k;
                 }
-                brickOf[std::size_t(t)] = lastBrick;
+                brickOf[std::size_t(t)] = lastBrick[std::size_t(l)];
             }
         }, 1 << 14);
-        for (std::uint32_t b : brickOf)
-            if (b != UINT32_MAX) ++offsets[std::size_t(b) + 1];
+        for (std::int64_t t = 0; t < npts; ++t)
+            if (brickOf[std::size_t(t)] != UINT32_MAX) ++offsets[std::size_t(brickOf[std::size_t(t)]) + 1];
         for (std::uint32_t b = 0; b < nBricks; ++b) offsets[std::size_t(b) + 1] += offsets[b];
         list.resize(offsets.back());
         std::vector<std::uint32_t> at(offsets.begin(), offsets.end() - 1);
@@ -630,14 +631,15 @@ std::vector<double> valuesAt(const WaveletField& field, const std::vector<std::u
 
     // Kept bricks of two consecutive levels (not zeroed: every value read is written first).
     std::unique_ptr<double[]> prev, cur;
+    tbb::enumerable_thread_specific<Scratch> scratch;
     for (int j = 1; j <= J; ++j) {
         const LevelPlan& L = plan.level[std::size_t(j)];
         if (L.keys.empty()) break;  // no brick here, none finer either
         cur.reset(new double[std::size_t(L.storedCount * L.volume())]);
-        LevelContext cx{&g, &field, j, &L, &plan.level[std::size_t(j - 1)], prev.get(), cur.get(), &points,
+        LevelContext cx{&g, &unlinear, &field, j, &L, &plan.level[std::size_t(j - 1)], prev.get(), cur.get(), &points,
                         list.data(), offsets.data() + base[std::size_t(j)], out.data()};
         parallelForRange(0, std::int64_t(L.keys.size()), [&](std::int64_t b, std::int64_t e) {
-            Scratch s;
+            Scratch& s = scratch.local();
             for (std::int64_t slot = b; slot < e; ++slot) {
                 switch (g.order()) {
                     case 2: evaluateBrick<2>(cx, slot, s); break;

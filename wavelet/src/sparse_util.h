@@ -25,6 +25,37 @@ inline int pointLevelOf(const GridHierarchy& g, int x, int y, int z) {
     return std::max({axisIndexLevel(g, 0, x), axisIndexLevel(g, 1, y), axisIndexLevel(g, 2, z)});
 }
 
+/// GridHierarchy::unlinear without hardware 64-bit division: a double
+/// reciprocal gives the quotient to within one, then one correction step
+/// (exact for indices below 2^52, hardware division above).
+class Unlinear {
+public:
+    explicit Unlinear(const GridHierarchy& g)
+        : nx_(std::uint64_t(g.axis(0).paddedSize)), ny_(std::uint64_t(g.axis(1).paddedSize)),
+          ix_(1.0 / double(nx_)), iy_(1.0 / double(ny_)) {}
+    void operator()(std::uint64_t idx, int c[3]) const {
+        const std::uint64_t q = div(idx, nx_, ix_);
+        const std::uint64_t q2 = div(q, ny_, iy_);
+        c[0] = int(idx - q * nx_);
+        c[1] = int(q - q2 * ny_);
+        c[2] = int(q2);
+    }
+
+private:
+    static std::uint64_t div(std::uint64_t n, std::uint64_t d, double inv) {
+        if (n >= (std::uint64_t(1) << 52)) return n / d;
+        std::uint64_t q = std::uint64_t(double(n) * inv);
+        if (q * d > n) --q;
+        else if (n - q * d >= d) ++q;
+        return q;
+    }
+    std::uint64_t nx_, ny_;
+    double ix_, iy_;
+};
+
+/// log2 of GridHierarchy::stride(a, j).
+inline int strideShift(const GridHierarchy& g, int a, int j) { return g.axis(a).levels - g.axisLevel(a, j); }
+
 inline std::uint64_t mixHash(std::uint64_t k) {
     k ^= k >> 31;
     k *= 0x9E3779B97F4A7C15ull;

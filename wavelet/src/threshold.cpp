@@ -7,6 +7,7 @@
 
 #include "wavamr/error.h"
 #include "wavamr/wavelet/lifting.h"
+#include "wavamr/wavelet/sparse.h"
 #include "wavamr/wavelet/transform.h"
 
 namespace wavamr {
@@ -186,9 +187,29 @@ WaveletField rethreshold(const WaveletField& field, double eps) {
     if (!(eps > 0) || !std::isfinite(eps))
         throw InputError("eps must be a positive number (got " + std::to_string(eps) + ")");
     if (eps <= field.eps) return field;
-    const std::vector<double> dense = field.toDense();
-    std::vector<std::uint8_t> keep = keepMask(field.grid, dense, eps * field.normValue);
-    WaveletField f = fieldFromDense(field.grid, dense, keep);
+    // On the detail lists (no dense grid): the survivors, their stencil
+    // closure, and the original value of every point in it (0 where the input
+    // kept none), as keepMask + fieldFromDense on toDense() would give.
+    const GridHierarchy& g = field.grid;
+    const double threshold = eps * field.normValue;
+    std::vector<std::uint64_t> survivors;
+    for (std::size_t t = 0; t < field.index.size(); ++t)
+        if (std::abs(field.value[t]) > threshold) survivors.push_back(field.index[t]);
+    WaveletField f;
+    f.grid = g;
+    f.index = sortToFieldOrder(g, closeUnderStencils(g, std::move(survivors)), f.groupOffset);
+    f.value.assign(f.index.size(), 0.0);
+    const std::size_t groups = f.groupOffset.size() - 1;
+    parallelFor(0, std::int64_t(groups), [&](std::int64_t gi) {
+        std::int64_t at = field.groupOffset[std::size_t(gi)];
+        const std::int64_t end = field.groupOffset[std::size_t(gi) + 1];
+        for (std::int64_t t = f.groupOffset[std::size_t(gi)]; t < f.groupOffset[std::size_t(gi) + 1]; ++t) {
+            const std::uint64_t idx = f.index[std::size_t(t)];
+            while (at < end && field.index[std::size_t(at)] < idx) ++at;
+            if (at < end && field.index[std::size_t(at)] == idx) f.value[std::size_t(t)] = field.value[std::size_t(at)];
+        }
+    });
+    f.coarse = field.coarse;
     f.origin = field.origin;
     f.spacing = field.spacing;
     f.name = field.name;

@@ -49,7 +49,9 @@ WaveletField encode(const Volume& volume, const EncodeOptions& options);
 
 /// Re-thresholds a field with a larger eps (relative to the same ||u||): drops
 /// details with |d| <= eps*||u|| unless a kept point's stencil needs them.
-/// An eps at or below the field's own returns it unchanged.
+/// An eps at or below the field's own returns it unchanged. Works on the
+/// detail lists (closeUnderStencils): memory follows the kept details, never
+/// the fine grid. Same result as keepMask + fieldFromDense on field.toDense().
 WaveletField rethreshold(const WaveletField& field, double eps);
 
 }  // namespace wavamr
