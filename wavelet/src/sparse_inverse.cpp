@@ -555,7 +555,10 @@ std::int64_t workBytes(const GridHierarchy& g, const Plan& plan, std::int64_t np
     const std::int64_t index = 4 * (bricks + 1) + 4 * plan.finePoints;  // offsets + list
     const std::int64_t result = 8 * npts;
     const std::int64_t p = plan.bytes();
-    return std::max({plan.buildPeak, p + result + index + 4 * npts, p + result + index + stores + concurrency() * scratch});
+    // The point-to-brick array (4 bytes a point) is freed before the levels
+    // run, but the allocator seldom returns a block from the middle of the
+    // heap: count it as held throughout, as resident memory shows.
+    return std::max(plan.buildPeak, p + result + index + 4 * npts + stores + concurrency() * scratch);
 }
 
 }  // namespace
