@@ -26,8 +26,9 @@ namespace wavamr {
 /// This is the closure step of keepMask/closeKeepMask (threshold.h), done on a
 /// list instead of a mask of the whole grid.
 ///
-/// Memory: about 24 bytes per point of the result (per-level hash sets and the
-/// sorted output) plus the input; nothing sized by the fine grid.
+/// Memory: O(input + result), about 16 to 48 bytes per point of the result
+/// (per-level hash sets at load <= 1/2, the per-level sorted lists and the
+/// output) plus a copy of the input; nothing sized by the fine grid.
 /// @param grid [in] the hierarchy.
 /// @param points [in] padded linear fine indices, any order, duplicates allowed.
 /// @pre every index < grid.paddedCount().
