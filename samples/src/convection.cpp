@@ -159,6 +159,17 @@ double convectionTemperature(const ConvectionModel& m, std::array<double, 3> p) 
     return baseProfile(p[2], m.width) + in + hot - cold;
 }
 
+AnalyticSample convectionSample(std::array<int, 3> dims, const ConvectionOptions& options) {
+    const ConvectionModel m = convectionModel(dims, options);
+    AnalyticSample s;
+    s.name = "temperature";
+    s.dims = dims;
+    s.spacing = {m.spacing, m.spacing, m.spacing};
+    for (int a = 0; a < 2; ++a) s.periodic[std::size_t(a)] = options.periodic && dims[std::size_t(a)] > 1;
+    s.value = [m](double x, double y, double z) { return convectionTemperature(m, {x, y, z}); };
+    return s;
+}
+
 Volume convection(std::array<int, 3> dims, const ConvectionOptions& options) {
     const ConvectionModel m = convectionModel(dims, options);
     Volume v = detail::makeGrid("convection", dims, 1.0, false);

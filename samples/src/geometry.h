@@ -7,18 +7,23 @@
 
 #include "wavamr/error.h"
 #include "wavamr/parallel.h"
+#include "wavamr/samples/samples.h"
 #include "wavamr/wavelet/volume.h"
 
 namespace wavamr::samples::detail {
 
 /// A Volume of @p dims whose longest axis spans @p edge (spacing edge / (max(dims) - 1));
 /// centred: the grid's centre at the world origin; else the first sample there.
-inline Volume makeGrid(const std::string& sample, std::array<int, 3> dims, double edge, bool centred) {
+/// allocate: fill values with zeros (else leave them empty: the geometry only).
+inline Volume makeGrid(const std::string& sample, std::array<int, 3> dims, double edge, bool centred, bool allocate = true) {
+    // A dense volume is capped at 16384 per axis and 4e9 points; a grid that is
+    // only evaluated point by point (top-down sampling) at 2^20 per axis.
+    const int most = allocate ? (1 << 14) : (1 << 20);
     for (int a = 0; a < 3; ++a)
-        if (dims[a] < 1 || dims[a] > (1 << 14))
+        if (dims[a] < 1 || dims[a] > most)
             throw InputError(sample + ": size " + std::to_string(dims[a]) + " along " + char('x' + a) +
-                             " (sizes must be in 1..16384)");
-    if ((double)dims[0] * dims[1] * dims[2] > 4.0e9) throw InputError(sample + ": more than 4e9 points");
+                             " (sizes must be in 1.." + std::to_string(most) + ")");
+    if (allocate && (double)dims[0] * dims[1] * dims[2] > 4.0e9) throw InputError(sample + ": more than 4e9 points");
     Volume v;
     v.dims = dims;
     v.dtype = "float64";
@@ -28,7 +33,7 @@ inline Volume makeGrid(const std::string& sample, std::array<int, 3> dims, doubl
         v.spacing[a] = h;
         v.origin[a] = centred ? -0.5 * (dims[a] - 1) * h : 0.0;
     }
-    v.values.assign(std::size_t(v.count()), 0.0);
+    if (allocate) v.values.assign(std::size_t(v.count()), 0.0);
     return v;
 }
 
@@ -43,5 +48,8 @@ void fillGrid(Volume& v, const F& f) {
         for (int i = 0; i < nx; ++i) out[i] = f(v.origin[0] + i * v.spacing[0], y, z);
     });
 }
+
+/// The dense volume of an analytic sample; @p label names it in size errors.
+Volume denseVolume(const std::string& label, const AnalyticSample& sample);
 
 }  // namespace wavamr::samples::detail

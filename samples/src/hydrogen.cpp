@@ -104,15 +104,21 @@ double hydrogenDensity(const HydrogenOptions& options, double x, double y, doubl
     return density(options, logRadialNorm(options.n, options.l), x, y, z);
 }
 
-Volume hydrogen(std::array<int, 3> dims, const HydrogenOptions& options) {
+AnalyticSample hydrogenSample(std::array<int, 3> dims, const HydrogenOptions& options) {
     checkQuantumNumbers(options);
     const double box = options.box > 0 ? options.box : defaultHydrogenBox(options.n);
     if (!std::isfinite(box)) throw InputError("hydrogen: the box edge must be a finite number of Bohr radii");
-    Volume v = detail::makeGrid("hydrogen", dims, box, /*centred=*/true);
+    const Volume g = detail::makeGrid("hydrogen", dims, box, /*centred=*/true, /*allocate=*/false);
+    AnalyticSample s;
+    s.name = "density";
+    s.dims = g.dims;
+    s.origin = g.origin;
+    s.spacing = g.spacing;
     const double logNorm = logRadialNorm(options.n, options.l);
-    detail::fillGrid(v, [&](double x, double y, double z) { return density(options, logNorm, x, y, z); });
-    v.name = "density";
-    return v;
+    s.value = [options, logNorm](double x, double y, double z) { return density(options, logNorm, x, y, z); };
+    return s;
 }
+
+Volume hydrogen(std::array<int, 3> dims, const HydrogenOptions& options) { return detail::denseVolume("hydrogen", hydrogenSample(dims, options)); }
 
 }  // namespace wavamr::samples

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,35 @@ struct SampleInfo {
 };
 /// The samples this module makes, in the order `wavamr sample --help` lists them.
 const std::vector<SampleInfo>& sampleCatalogue();
+
+/// A sample defined at every point of space, with the grid it is sampled on:
+/// what the top-down sampler (samples/topdown.h) evaluates point by point, and
+/// what the dense generators below fill a Volume with.
+struct AnalyticSample {
+    std::string name = "u";                           ///< field (array) name
+    std::array<int, 3> dims{1, 1, 1};                 ///< grid points per axis (x, y, z)
+    std::array<double, 3> origin{0, 0, 0};            ///< world position of grid point (0, 0, 0)
+    std::array<double, 3> spacing{1, 1, 1};           ///< world distance between grid points
+    std::array<bool, 3> periodic{false, false, false};///< axes on which the field repeats after dims[a] points
+    /// Value at a world point (x, y, z); defined everywhere, also past the grid.
+    std::function<double(double, double, double)> value;
+
+    /// Value at grid index (i, j, k), any integers (past the grid too): at world
+    /// origin + index * spacing, the same expression the dense generators use, so
+    /// at(i, j, k) equals their volume's sample bit for bit.
+    double at(std::int64_t i, std::int64_t j, std::int64_t k) const {
+        return value(origin[0] + double(i) * spacing[0], origin[1] + double(j) * spacing[1], origin[2] + double(k) * spacing[2]);
+    }
+};
+
+/// The dense volume of a sample: at(i, j, k) at every grid point, in parallel.
+/// @throws InputError for a size out of 1..16384 or more than 4e9 points.
+Volume sampleVolume(const AnalyticSample& sample);
+
+/// The analytic sample of a catalogue name with its default options (hydrogen
+/// 4,2,0; convection seed 1, periodic; gaussian width 0.15).
+/// @throws InputError for an unknown name.
+AnalyticSample analyticSample(const std::string& name, std::array<int, 3> dims);
 
 // ---------------------------------------------------------------- hydrogen
 
@@ -58,6 +88,8 @@ double hydrogenDensity(const HydrogenOptions& options, double x, double y, doubl
 /// Values in Bohr radii^-3; origin and spacing in Bohr radii.
 /// @throws InputError for quantum numbers out of range or a zero-size axis.
 Volume hydrogen(std::array<int, 3> dims, const HydrogenOptions& options = {});
+/// The analytic sample behind hydrogen(): same grid, same values.
+AnalyticSample hydrogenSample(std::array<int, 3> dims, const HydrogenOptions& options = {});
 
 // ---------------------------------------------------------------- convection
 
@@ -113,20 +145,31 @@ double convectionTemperature(const ConvectionModel& model, std::array<double, 3>
 /// means sample i sits at x = i h and the field repeats after dims[0] h.
 /// @throws InputError as convectionModel().
 Volume convection(std::array<int, 3> dims, const ConvectionOptions& options = {});
+/// The analytic sample behind convection(): convectionTemperature on the same
+/// grid (x and y periodic where options.periodic and the axis has more than one
+/// point). sampleVolume() of it equals convection() bit for bit, which fills the
+/// volume by a faster per-slice route.
+AnalyticSample convectionSample(std::array<int, 3> dims, const ConvectionOptions& options = {});
 
 // ---------------------------------------------------------------- analytic
 
 /// exp(-|p - c|^2 / (2 width^2)) on the unit cube [0, 1]^3 (spacing 1/(max(dims)-1)),
 /// c its centre. Default width 0.15.
 Volume gaussian(std::array<int, 3> dims, double width = 0.15);
+/// The analytic sample behind gaussian().
+AnalyticSample gaussianSample(std::array<int, 3> dims, double width = 0.15);
 
 /// The linear field u = x + 2 y + 3 z on the unit cube (spacing 1/(max(dims)-1)):
 /// its wavelet details vanish for every order.
 Volume ramp(std::array<int, 3> dims);
+/// The analytic sample behind ramp().
+AnalyticSample rampSample(std::array<int, 3> dims);
 
 /// A discontinuity: u = 1 where x > x0, 0 elsewhere, on the unit cube
 /// (spacing 1/(max(dims)-1)); x0 lies half-way between the two middle samples
 /// of the x axis, so that no sample sits on the jump.
 Volume step(std::array<int, 3> dims);
+/// The analytic sample behind step().
+AnalyticSample stepSample(std::array<int, 3> dims);
 
 }  // namespace wavamr::samples
