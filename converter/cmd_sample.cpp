@@ -1,5 +1,7 @@
-// wavamr sample NAME -o FILE [--n N | --dims X,Y,Z] [sample options] [--eps E --order N]
-// FILE: .npy, .raw (x fastest, little-endian) or .wlt.h5 (encoded right away).
+// wavamr sample NAME -o FILE [--n N | --dims X,Y,Z] [sample options] [--eps E --order N] [--sparse | --dense]
+// FILE: .npy, .raw (x fastest, little-endian) or .wlt.h5 (encoded right away;
+// top-down sparse sampling with --sparse or past 2^24 points, docs/samples.md).
+// wavamr sample wabbit-shell -o FILE.h5 --level J --bs 16 [--ghosts G]: a synthetic WABBIT file.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -10,8 +12,10 @@
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/volume.h"
+#include "wavamr/io/wabbit_write.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/samples/samples.h"
+#include "wavamr/samples/topdown.h"
 #include "wavamr/wavelet/threshold.h"
 
 namespace wavamr::cli {
@@ -21,9 +25,13 @@ namespace {
 struct SampleArgs {
     Common common;
     std::string name, output, dims, dtype = "float32", qn = "4,2,0", norm = "max";
-    int n = 64, order = 4;
-    double eps = 1e-2, box = 0.0, width = 0.15, edgeWidth = 1.0, plumes = 12.0;
-    bool real = false, bounded = false;
+    int n = 64, order = 4, margin = 2;
+    double eps = 1e-2, box = 0.0, width = 0.15, edgeWidth = 1.0, plumes = 12.0, refineFactor = 0.1;
+    bool real = false, bounded = false, sparse = false, dense = false;
+    // wabbit-shell
+    int level = 4, minLevel = 1, bs = 16, ghosts = 0, dim = 3;
+    double radius = 0.3;
+    CLI::Option* widthOption = nullptr;
     std::uint64_t seed = 1;
 };
 
@@ -48,6 +56,52 @@ samples::HydrogenOptions parseQuantumNumbers(const std::string& s) {
     return o;
 }
 
+/// Above this many points a .wlt.h5 sample is made top-down (the dense path
+/// would hold several arrays of this size).
+constexpr std::int64_t kTopDownPoints = std::int64_t(1) << 24;
+
+constexpr const char* kWabbitShell = "wabbit-shell";
+
+/// `sample wabbit-shell`: a graded tree around a sphere, written block by block.
+void writeWabbitShell(const SampleArgs& a, nlohmann::json& j) {
+    if (extensionOf(a.output) != ".h5") throw InputError(fileMessage(a.output, "wabbit-shell writes a WABBIT .h5 file"));
+    WabbitShellOptions so;
+    so.dim = a.dim;
+    so.level = a.level;
+    so.minLevel = std::min(a.minLevel, a.level);
+    so.radius = a.radius;
+    Stopwatch treeTime;
+    const std::vector<WabbitBlockId> blocks = wabbitShellTree(so);
+    const double tTree = treeTime.seconds();
+    WabbitWriteOptions wo;
+    wo.dim = a.dim;
+    wo.bs = a.bs;
+    wo.ghosts = a.ghosts;
+    wo.maxLevel = a.level;
+    const double w = a.widthOption && a.widthOption->count() ? a.width : 0.05;
+    if (!(w > 0)) throw InputError("--width must be a positive number");
+    const double R = a.radius, s = 1.0 / (2.0 * w * w);
+    const int D = a.dim;
+    Stopwatch writeTime;
+    const WabbitWriteSummary sum = writeWabbit(a.output, blocks, wo, [R, s, D](double x, double y, double z) {
+        const double dx = x - 0.5, dy = y - 0.5, dz = D == 3 ? z - 0.5 : 0.0;
+        const double r = std::sqrt(dx * dx + dy * dy + dz * dz) - R;
+        return std::exp(-r * r * s);
+    });
+    j["blocks"] = sum.blocks;
+    j["blocks_per_level"] = sum.blocksPerLevel;
+    j["level"] = a.level;
+    j["bs"] = a.bs;
+    j["ghosts"] = a.ghosts;
+    j["dim"] = a.dim;
+    j["radius"] = a.radius;
+    j["width"] = w;
+    j["effective_resolution"] = std::int64_t(a.bs) << a.level;
+    j["work_bytes"] = sum.workBytes + wabbitShellTreeWorkBytes(sum.blocks);
+    j["seconds_generate"] = tTree;
+    j["seconds_write"] = writeTime.seconds();
+}
+
 }  // namespace
 
 void addSampleCommand(CLI::App& app) {
@@ -58,6 +112,9 @@ void addSampleCommand(CLI::App& app) {
         choices.push_back(s.name);
         help += "\n  " + s.name + ": " + s.description;
     }
+    choices.push_back(kWabbitShell);
+    help += std::string("\n  ") + kWabbitShell + ": a synthetic WABBIT file (.h5): blocks refined to --level around a sphere, "
+            "2:1 graded, exp(-(r-R)^2/(2 w^2)) at the block nodes";
     CLI::App* cmd = app.add_subcommand("sample", help);
     cmd->add_option("name", a->name, "Sample name")->required()->check(CLI::IsMember(choices));
     cmd->add_option("-o,--output", a->output, "Output: .npy, .raw (x fastest, little-endian), or .wlt.h5 (encoded at once)")->required();
@@ -73,14 +130,38 @@ void addSampleCommand(CLI::App& app) {
     cmd->add_flag("--bounded", a->bounded, "convection: bounded side walls instead of periodic x and y");
     cmd->add_option("--edge-width", a->edgeWidth, "convection: tanh width of layers and plume surfaces, in grid spacings (default 1)");
     cmd->add_option("--plumes", a->plumes, "convection: plumes per unit wall area on each wall (default 12)");
-    cmd->add_option("--width", a->width, "gaussian: standard deviation on the unit cube (default 0.15)");
+    a->widthOption = cmd->add_option("--width", a->width, "gaussian: standard deviation on the unit cube (default 0.15); "
+                                                          "wabbit-shell: shell width (default 0.05)");
     cmd->add_option("--order", a->order, ".wlt.h5: wavelet order 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
     cmd->add_option("--eps", a->eps, ".wlt.h5: relative threshold (default 1e-2)");
-    cmd->add_option("--norm", a->norm, ".wlt.h5: max or l2 (default max)");
+    cmd->add_option("--norm", a->norm, ".wlt.h5: max or l2 (default max; top-down: max only)");
+    cmd->add_flag("--sparse", a->sparse, ".wlt.h5: top-down sparse sampling, never dense (the default past 2^24 points)");
+    cmd->add_flag("--dense", a->dense, ".wlt.h5: sample the dense volume and encode it, whatever the size");
+    cmd->add_option("--margin", a->margin, "top-down: candidate cells around each refined detail (default 2)")->check(CLI::Range(1, 8));
+    cmd->add_option("--refine-factor", a->refineFactor, "top-down: refine below details above this times eps ||u|| (default 0.1)")
+        ->check(CLI::Range(1e-6, 1.0));
+    cmd->add_option("--level", a->level, "wabbit-shell: finest block level J (default 4)")->check(CLI::Range(0, 20));
+    cmd->add_option("--min-level", a->minLevel, "wabbit-shell: coarsest block level (default 1)")->check(CLI::Range(0, 20));
+    cmd->add_option("--bs", a->bs, "wabbit-shell: cells per block per axis (default 16)")->check(CLI::Range(2, 4096));
+    cmd->add_option("--ghosts", a->ghosts, "wabbit-shell: ghost layers stored around each block (default 0)")->check(CLI::Range(0, 64));
+    cmd->add_option("--radius", a->radius, "wabbit-shell: sphere radius in the unit cube (default 0.3)");
+    cmd->add_option("--dim", a->dim, "wabbit-shell: 2 or 3 (default 3)")->check(CLI::IsMember({2, 3}));
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         ThreadScope threads(a->common.threads);
         Stopwatch total;
+        if (a->name == kWabbitShell) {
+            checkOutputPath(a->output);
+            nlohmann::json j;
+            writeWabbitShell(*a, j);
+            j["name"] = a->name;
+            j["output"] = a->output;
+            j["bytes"] = fileBytes(a->output);
+            j["seconds"] = total.seconds();
+            j["peak_rss_bytes"] = peakRssBytes();
+            emit(a->common, j);
+            return;
+        }
         const std::string ext = extensionOf(a->output);
         const bool wavelet = endsWith(a->output, ".wlt.h5");
         if (!wavelet && ext != ".npy" && ext != ".raw")
@@ -88,6 +169,63 @@ void addSampleCommand(CLI::App& app) {
         checkOutputPath(a->output);
         if (wavelet && !(a->eps > 0)) throw InputError("--eps must be a positive number");
         const std::array<int, 3> dims = a->dims.empty() ? std::array<int, 3>{a->n, a->n, a->n} : parseDims(a->dims);
+        if (a->sparse && a->dense) throw InputError("--sparse and --dense exclude each other");
+        if (a->sparse && !wavelet) throw InputError(fileMessage(a->output, "--sparse writes a .wlt.h5 field (.npy and .raw are dense volumes)"));
+        const bool topDown = wavelet && !a->dense && (a->sparse || double(dims[0]) * dims[1] * dims[2] > double(kTopDownPoints));
+        if (topDown) {
+            if (parseNorm(a->norm) != NormKind::Max) throw InputError("--norm l2: top-down sampling measures ||u|| by the max norm only");
+            samples::AnalyticSample s;
+            if (a->name == "hydrogen") {
+                samples::HydrogenOptions o = parseQuantumNumbers(a->qn);
+                o.real = a->real;
+                o.box = a->box;
+                s = samples::hydrogenSample(dims, o);
+            } else if (a->name == "convection") {
+                samples::ConvectionOptions o;
+                o.seed = a->seed;
+                o.periodic = !a->bounded;
+                o.edgeWidth = a->edgeWidth;
+                o.plumeDensity = a->plumes;
+                s = samples::convectionSample(dims, o);
+            } else if (a->name == "gaussian") {
+                s = samples::gaussianSample(dims, a->width);
+            } else {
+                s = samples::analyticSample(a->name, dims);
+            }
+            samples::TopDownOptions to;
+            to.order = a->order;
+            to.eps = a->eps;
+            to.float32 = a->dtype == "float32";
+            to.margin = a->margin;
+            to.refineFactor = a->refineFactor;
+            Progress bar(a->common, "sample");
+            to.progress = bar.callback();
+            samples::TopDownStats st;
+            Stopwatch genTime;
+            const WaveletField f = samples::sampleTopDown(s, to, &st);
+            const double tGenerate = genTime.seconds();
+            Stopwatch writeTime;
+            writeWaveletFile(a->output, f);
+            nlohmann::json j = fieldFigures(f);
+            j["name"] = a->name;
+            j["output"] = a->output;
+            j["sampler"] = "topdown";
+            j["dtype"] = f.sourceType;
+            j["details_kept"] = f.detailCount();
+            j["samples_evaluated"] = st.samples;
+            j["details_computed"] = st.computed;
+            j["details_closure"] = st.closureAdded;
+            j["work_bytes"] = st.workBytes;
+            j["margin"] = a->margin;
+            j["refine_factor"] = a->refineFactor;
+            j["bytes"] = fileBytes(a->output);
+            j["seconds_generate"] = tGenerate;
+            j["seconds_write"] = writeTime.seconds();
+            j["seconds"] = total.seconds();
+            j["peak_rss_bytes"] = peakRssBytes();
+            emit(a->common, j);
+            return;
+        }
 
         Stopwatch genTime;
         Volume v;
@@ -131,6 +269,8 @@ void addSampleCommand(CLI::App& app) {
             const WaveletField f = encode(v, eo);
             writeWaveletFile(a->output, f);
             j = fieldFigures(f);
+            j["sampler"] = "dense";
+            j["details_kept"] = f.detailCount();
         } else if (ext == ".npy") {
             writeNpy(a->output, v.values, v.dims, a->dtype == "float64");
         } else {

@@ -202,7 +202,6 @@ private:
             parts.clear();
             std::sort(keys.begin(), keys.end());
             keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-            bufferPeak_ = std::max(bufferPeak_, std::int64_t(keys.capacity()));
             evaluate(keys);
             parallelFor(0, std::int64_t(e - b), [&](std::int64_t t) {
                 const std::size_t i = b + std::size_t(t);
@@ -285,7 +284,7 @@ private:
     SampleCache cache_;
     double norm_ = 0.0, lo_ = 0.0, hi_ = 0.0;
     bool haveRange_ = false;
-    std::int64_t computed_ = 0, bufferPeak_ = 0;
+    std::int64_t computed_ = 0;
 };
 
 WaveletField TopDown::run(TopDownStats* stats) {
@@ -384,13 +383,26 @@ WaveletField TopDown::run(TopDownStats* stats) {
                             if (lv >= 1) out[std::size_t(lv)].push_back(key({L[0].pos[qx], L[1].pos[qy], L[2].pos[qz]}));
                         }
             }
+            // Neighbours share most stencil points: unique per part keeps the lists near their final size.
+            for (auto& v : out) {
+                std::sort(v.begin(), v.end());
+                v.erase(std::unique(v.begin(), v.end()), v.end());
+            }
         });
-        for (const auto& p : parts)
-            for (int lv = 1; lv < j; ++lv) need[std::size_t(lv)].insert(need[std::size_t(lv)].end(), p[std::size_t(lv)].begin(), p[std::size_t(lv)].end());
-        for (int lv = 1; lv < j; ++lv) {
-            auto& n = need[std::size_t(lv)];
-            std::sort(n.begin(), n.end());
-            n.erase(std::unique(n.begin(), n.end()), n.end());
+        // Merged a batch of parts at a time, so duplicates never pile up.
+        for (std::size_t p0 = 0; p0 < parts.size(); p0 += 64) {
+            for (int lv = 1; lv < j; ++lv) {
+                auto& n = need[std::size_t(lv)];
+                const std::size_t before = n.size();
+                for (std::size_t p = p0; p < std::min(parts.size(), p0 + 64); ++p) {
+                    auto& v = parts[p][std::size_t(lv)];
+                    n.insert(n.end(), v.begin(), v.end());
+                    std::vector<std::uint64_t>().swap(v);
+                }
+                std::sort(n.begin() + std::ptrdiff_t(before), n.end());
+                std::inplace_merge(n.begin(), n.begin() + std::ptrdiff_t(before), n.end());
+                n.erase(std::unique(n.begin(), n.end()), n.end());
+            }
         }
     }
 
