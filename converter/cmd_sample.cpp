@@ -215,6 +215,8 @@ void addSampleCommand(CLI::App& app) {
             j["samples_evaluated"] = st.samples;
             j["details_computed"] = st.computed;
             j["details_closure"] = st.closureAdded;
+            j["details_held"] = st.held;
+            j["largest_level_candidates"] = st.largestLevel;
             j["work_bytes"] = st.workBytes;
             j["margin"] = a->margin;
             j["refine_factor"] = a->refineFactor;

@@ -82,6 +82,22 @@ inline int wrap(int c, int n) {
     return c < 0 ? c + n : c;
 }
 
+/// Appends the (sorted, unique) parts to the sorted unique @p all, a few at a
+/// time, freeing each part as it goes: neighbouring parts share many keys, so
+/// the peak stays near the result's size rather than the parts' sum.
+void mergeUnique(std::vector<std::uint64_t>& all, std::vector<std::vector<std::uint64_t>>& parts) {
+    for (std::size_t p0 = 0; p0 < parts.size(); p0 += 16) {
+        const std::size_t before = all.size();
+        for (std::size_t p = p0; p < std::min(parts.size(), p0 + 16); ++p) {
+            all.insert(all.end(), parts[p].begin(), parts[p].end());
+            std::vector<std::uint64_t>().swap(parts[p]);
+        }
+        std::sort(all.begin() + std::ptrdiff_t(before), all.end());
+        std::inplace_merge(all.begin(), all.begin() + std::ptrdiff_t(before), all.end());
+        all.erase(std::unique(all.begin(), all.end()), all.end());
+    }
+}
+
 class TopDown {
 public:
     TopDown(const AnalyticSample& s, const TopDownOptions& o, const GridHierarchy& g) : s_(s), o_(o), g_(g) {}
@@ -198,10 +214,7 @@ private:
                 out.erase(std::unique(out.begin(), out.end()), out.end());
             });
             std::vector<std::uint64_t> keys;
-            for (const auto& p : parts) keys.insert(keys.end(), p.begin(), p.end());
-            parts.clear();
-            std::sort(keys.begin(), keys.end());
-            keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+            mergeUnique(keys, parts);
             evaluate(keys);
             parallelFor(0, std::int64_t(e - b), [&](std::int64_t t) {
                 const std::size_t i = b + std::size_t(t);
@@ -237,44 +250,46 @@ private:
     /// Level-j points within `margin` level-(j-1) cells of each parent (sorted, unique).
     std::vector<std::uint64_t> children(int j, const std::vector<std::uint64_t>& parents) const {
         const int reach = 2 * o_.margin - 1;  // in level-j spacings
+        // Parts of 512 parents, 32 parts at a time, merged as they come.
         const std::int64_t sub = 512, nsub = (std::int64_t(parents.size()) + sub - 1) / sub;
-        std::vector<std::vector<std::uint64_t>> parts(static_cast<std::size_t>(nsub));
-        parallelFor(0, nsub, [&](std::int64_t p) {
-            auto& out = parts[std::size_t(p)];
-            const std::size_t pb = std::size_t(p * sub), pe = std::min(parents.size(), pb + std::size_t(sub));
-            for (std::size_t t = pb; t < pe; ++t) {
-                const auto c = coords(parents[t]);
-                int list[3][64];
-                int len[3];
-                for (int a = 0; a < 3; ++a) {
-                    len[a] = 0;
-                    const AxisLayout& ax = g_.axis(a);
-                    if (ax.paddedSize == 1) {
-                        list[a][len[a]++] = 0;
-                        continue;
-                    }
-                    const int s = g_.stride(a, j);
-                    for (int dlt = -reach; dlt <= reach; ++dlt) {
-                        int x = c[std::size_t(a)] + dlt * s;
-                        if (ax.periodic) x = wrap(x, ax.paddedSize);
-                        else if (x < 0 || x > ax.paddedSize - 1) continue;
-                        list[a][len[a]++] = x;
-                    }
-                }
-                for (int qz = 0; qz < len[2]; ++qz)
-                    for (int qy = 0; qy < len[1]; ++qy)
-                        for (int qx = 0; qx < len[0]; ++qx) {
-                            const std::array<int, 3> q{list[0][qx], list[1][qy], list[2][qz]};
-                            if (onLevel(j, q)) out.push_back(key(q));
-                        }
-            }
-            std::sort(out.begin(), out.end());
-            out.erase(std::unique(out.begin(), out.end()), out.end());
-        });
         std::vector<std::uint64_t> all;
-        for (const auto& p : parts) all.insert(all.end(), p.begin(), p.end());
-        std::sort(all.begin(), all.end());
-        all.erase(std::unique(all.begin(), all.end()), all.end());
+        for (std::int64_t p0 = 0; p0 < nsub; p0 += 32) {
+            const std::int64_t p1 = std::min(nsub, p0 + 32);
+            std::vector<std::vector<std::uint64_t>> parts(static_cast<std::size_t>(p1 - p0));
+            parallelFor(p0, p1, [&](std::int64_t p) {
+                auto& out = parts[std::size_t(p - p0)];
+                const std::size_t pb = std::size_t(p * sub), pe = std::min(parents.size(), pb + std::size_t(sub));
+                for (std::size_t t = pb; t < pe; ++t) {
+                    const auto c = coords(parents[t]);
+                    int list[3][64];
+                    int len[3];
+                    for (int a = 0; a < 3; ++a) {
+                        len[a] = 0;
+                        const AxisLayout& ax = g_.axis(a);
+                        if (ax.paddedSize == 1) {
+                            list[a][len[a]++] = 0;
+                            continue;
+                        }
+                        const int s = g_.stride(a, j);
+                        for (int dlt = -reach; dlt <= reach; ++dlt) {
+                            int x = c[std::size_t(a)] + dlt * s;
+                            if (ax.periodic) x = wrap(x, ax.paddedSize);
+                            else if (x < 0 || x > ax.paddedSize - 1) continue;
+                            list[a][len[a]++] = x;
+                        }
+                    }
+                    for (int qz = 0; qz < len[2]; ++qz)
+                        for (int qy = 0; qy < len[1]; ++qy)
+                            for (int qx = 0; qx < len[0]; ++qx) {
+                                const std::array<int, 3> q{list[0][qx], list[1][qy], list[2][qz]};
+                                if (onLevel(j, q)) out.push_back(key(q));
+                            }
+                }
+                std::sort(out.begin(), out.end());
+                out.erase(std::unique(out.begin(), out.end()), out.end());
+            });
+            mergeUnique(all, parts);
+        }
         return all;
     }
 
@@ -368,40 +383,34 @@ WaveletField TopDown::run(TopDownStats* stats) {
         std::vector<double>().swap(heldVal[std::size_t(j)]);
         // Their stencil points of levels >= 1.
         const std::int64_t sub = 256, nsub = (std::int64_t(ki.size()) + sub - 1) / sub;
-        std::vector<std::vector<std::vector<std::uint64_t>>> parts(static_cast<std::size_t>(nsub));
-        parallelFor(0, nsub, [&](std::int64_t p) {
-            auto& out = parts[std::size_t(p)];
-            out.assign(std::size_t(j), {});
-            AxisList L[3];
-            const std::size_t pb = std::size_t(p * sub), pe = std::min(ki.size(), pb + std::size_t(sub));
-            for (std::size_t t = pb; t < pe; ++t) {
-                stencil(j, coords(ki[t]), L);
-                for (int qz = 0; qz < L[2].len; ++qz)
-                    for (int qy = 0; qy < L[1].len; ++qy)
-                        for (int qx = 0; qx < L[0].len; ++qx) {
-                            const int lv = g_.pointLevel(L[0].pos[qx], L[1].pos[qy], L[2].pos[qz]);
-                            if (lv >= 1) out[std::size_t(lv)].push_back(key({L[0].pos[qx], L[1].pos[qy], L[2].pos[qz]}));
-                        }
-            }
-            // Neighbours share most stencil points: unique per part keeps the lists near their final size.
-            for (auto& v : out) {
-                std::sort(v.begin(), v.end());
-                v.erase(std::unique(v.begin(), v.end()), v.end());
-            }
-        });
-        // Merged a batch of parts at a time, so duplicates never pile up.
-        for (std::size_t p0 = 0; p0 < parts.size(); p0 += 64) {
-            for (int lv = 1; lv < j; ++lv) {
-                auto& n = need[std::size_t(lv)];
-                const std::size_t before = n.size();
-                for (std::size_t p = p0; p < std::min(parts.size(), p0 + 64); ++p) {
-                    auto& v = parts[p][std::size_t(lv)];
-                    n.insert(n.end(), v.begin(), v.end());
-                    std::vector<std::uint64_t>().swap(v);
+        for (std::int64_t p0 = 0; p0 < nsub; p0 += 32) {
+            const std::int64_t p1 = std::min(nsub, p0 + 32);
+            std::vector<std::vector<std::vector<std::uint64_t>>> parts(static_cast<std::size_t>(p1 - p0));
+            parallelFor(p0, p1, [&](std::int64_t p) {
+                auto& out = parts[std::size_t(p - p0)];
+                out.assign(std::size_t(j), {});
+                AxisList L[3];
+                const std::size_t pb = std::size_t(p * sub), pe = std::min(ki.size(), pb + std::size_t(sub));
+                for (std::size_t t = pb; t < pe; ++t) {
+                    stencil(j, coords(ki[t]), L);
+                    for (int qz = 0; qz < L[2].len; ++qz)
+                        for (int qy = 0; qy < L[1].len; ++qy)
+                            for (int qx = 0; qx < L[0].len; ++qx) {
+                                const int lv = g_.pointLevel(L[0].pos[qx], L[1].pos[qy], L[2].pos[qz]);
+                                if (lv >= 1) out[std::size_t(lv)].push_back(key({L[0].pos[qx], L[1].pos[qy], L[2].pos[qz]}));
+                            }
                 }
-                std::sort(n.begin() + std::ptrdiff_t(before), n.end());
-                std::inplace_merge(n.begin(), n.begin() + std::ptrdiff_t(before), n.end());
-                n.erase(std::unique(n.begin(), n.end()), n.end());
+                // Neighbours share most stencil points: unique per part keeps the lists near their final size.
+                for (auto& v : out) {
+                    std::sort(v.begin(), v.end());
+                    v.erase(std::unique(v.begin(), v.end()), v.end());
+                }
+            });
+            // Merged a batch of parts at a time, so duplicates never pile up.
+            for (int lv = 1; lv < j; ++lv) {
+                std::vector<std::vector<std::uint64_t>> perLevel(parts.size());
+                for (std::size_t p = 0; p < parts.size(); ++p) perLevel[p].swap(parts[p][std::size_t(lv)]);
+                mergeUnique(need[std::size_t(lv)], perLevel);
             }
         }
     }
@@ -458,10 +467,12 @@ std::int64_t sampleTopDownWorkBytes(std::int64_t samples, std::int64_t largestLe
                                     int dim) {
     // Sample cache: 16-byte slots; while it grows the old half and the new table coexist.
     const std::int64_t cache = std::int64_t(cacheCapacity(std::size_t(std::max<std::int64_t>(samples, 0)))) * 16 * 3 / 2;
-    // One level's candidates and their details (16 bytes each, twice while filtered).
+    // One level's candidates and their details, with the merge buffer of their
+    // keys (8 + 8 + 8 bytes each) and the parts still being merged (~8).
     const std::int64_t level = largestLevel * 32;
-    // Held details (index + value), then the kept ones and the closure's need lists.
-    const std::int64_t details = held * 16 + kept * (16 + 16);
+    // Held details (index + value, grown by doubling), then the kept ones by
+    // level, the field's copy and the closure's need lists.
+    const std::int64_t details = held * 32 + kept * (16 + 16 + 16);
     // Stencil keys of one batch: candidates x stencil points, per part and merged.
     std::int64_t stencil = 1;
     for (int a = 0; a < dim; ++a) stencil *= order;
