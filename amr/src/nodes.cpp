@@ -1,9 +1,7 @@
 #include "wavamr/amr/nodes.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
-#include <memory>
 
 #include "wavamr/parallel.h"
 
@@ -46,7 +44,7 @@ std::vector<std::int64_t> croppedLeaves(const AmrTree& tree) {
 }
 
 std::array<int, 3> AmrNodes::coord(std::int64_t n) const {
-    std::uint64_t k = key_[std::size_t(n)];
+    std::uint64_t k = index_.keys()[std::size_t(n)];
     std::array<int, 3> c{};
     c[0] = int(k % std::uint64_t(dims_[0]));
     k /= std::uint64_t(dims_[0]);
@@ -55,11 +53,16 @@ std::array<int, 3> AmrNodes::coord(std::int64_t n) const {
     return c;
 }
 
-std::int64_t AmrNodes::find(std::uint64_t k) const {
-    const std::uint64_t w = k >> 6;
-    if (w >= bits_.size() || !((bits_[w] >> (k & 63)) & 1)) return -1;
-    return indexOf(k);
+namespace {
+/// Axes of size > 1, in order; returns their number.
+int usedAxes(const GridHierarchy& g, int used[3]) {
+    int d = 0;
+    for (int a = 0; a < 3; ++a)
+        if (g.axis(a).size > 1) used[d++] = a;
+    return d;
 }
+constexpr std::int64_t kLeafChunk = 1 << 14;  ///< leaves per chunk of corner keys
+}  // namespace
 
 AmrNodes amrNodes(const AmrTree& tree) {
     const GridHierarchy& g = tree.grid;
@@ -68,52 +71,27 @@ AmrNodes amrNodes(const AmrTree& tree) {
         const AxisLayout& ax = g.axis(a);
         nodes.dims_[a] = ax.size <= 1 ? 1 : ax.periodic ? ax.paddedSize + 1 : ax.size;
     }
-    const std::uint64_t total = std::uint64_t(nodes.dims_[0]) * std::uint64_t(nodes.dims_[1]) * std::uint64_t(nodes.dims_[2]);
-    const std::size_t words = std::size_t((total + 63) / 64);
-    std::unique_ptr<std::atomic<std::uint64_t>[]> bits(new std::atomic<std::uint64_t>[words]);
-    parallelForRange(0, std::int64_t(words), [&](std::int64_t b, std::int64_t e) {
-        for (std::int64_t w = b; w < e; ++w) bits[w].store(0, std::memory_order_relaxed);
-    }, 1 << 14);
-
-    // Mark the 2^d corners of every cropped leaf.
-    int used[3], d = 0;
-    for (int a = 0; a < 3; ++a)
-        if (g.axis(a).size > 1) used[d++] = a;
-    parallelForRange(0, tree.leafCount(), [&](std::int64_t b, std::int64_t e) {
+    // The 2^d corners of every cropped leaf, one corner at a time: within a
+    // level each corner's keys ascend with the leaves (mostly: clipping can
+    // reorder some), so a chunk's keys are a few runs to merge.
+    int used[3];
+    const int d = usedAxes(g, used);
+    std::vector<std::uint64_t> keys = collectKeys(tree.leafCount(), [&](std::int64_t b, std::int64_t e, std::vector<std::uint64_t>& out) {
+        std::vector<CellBox> boxes;
+        boxes.reserve(std::size_t(e - b));
         CellBox box;
-        for (std::int64_t t = b; t < e; ++t) {
-            if (!croppedLeafBox(tree, t, box)) continue;
-            for (int c = 0; c < (1 << d); ++c) {
-                int p[3] = {box.lo[0], box.lo[1], box.lo[2]};
+        for (std::int64_t t = b; t < e; ++t)
+            if (croppedLeafBox(tree, t, box)) boxes.push_back(box);
+        out.reserve(boxes.size() << d);
+        for (int c = 0; c < (1 << d); ++c)
+            for (const CellBox& cb : boxes) {
+                int p[3] = {cb.lo[0], cb.lo[1], cb.lo[2]};
                 for (int q = 0; q < d; ++q)
-                    if ((c >> q) & 1) p[used[q]] = box.hi[used[q]];
-                const std::uint64_t k = nodes.key(p[0], p[1], p[2]);
-                bits[k >> 6].fetch_or(std::uint64_t(1) << (k & 63), std::memory_order_relaxed);
+                    if ((c >> q) & 1) p[used[q]] = cb.hi[used[q]];
+                out.push_back(nodes.key(p[0], p[1], p[2]));
             }
-        }
-    }, 4096);
-
-    nodes.bits_.resize(words);
-    nodes.rank_.resize(words);
-    for (std::size_t w = 0; w < words; ++w) nodes.bits_[w] = bits[w].load(std::memory_order_relaxed);
-    bits.reset();
-    std::uint64_t acc = 0;
-    for (std::size_t w = 0; w < words; ++w) {
-        nodes.rank_[w] = acc;
-        acc += std::uint64_t(__builtin_popcountll(nodes.bits_[w]));
-    }
-    nodes.key_.resize(std::size_t(acc));
-    parallelForRange(0, std::int64_t(words), [&](std::int64_t b, std::int64_t e) {
-        for (std::int64_t w = b; w < e; ++w) {
-            std::uint64_t m = nodes.bits_[std::size_t(w)];
-            std::size_t at = std::size_t(nodes.rank_[std::size_t(w)]);
-            while (m) {
-                const int bit = __builtin_ctzll(m);
-                nodes.key_[at++] = std::uint64_t(w) * 64 + std::uint64_t(bit);
-                m &= m - 1;
-            }
-        }
-    }, 1 << 12);
+    }, kLeafChunk);
+    nodes.index_ = KeyIndex(std::move(keys));
 
     // Distinct grid points: nodes on a periodic axis' upper plane (index
     // paddedSize) are the same points as their wrapped images. The image is
@@ -141,6 +119,29 @@ AmrNodes amrNodes(const AmrTree& tree) {
     images.erase(std::unique(images.begin(), images.end()), images.end());
     nodes.distinct_ = nodes.count() - onSeam + std::int64_t(images.size());
     return nodes;
+}
+
+std::int64_t amrNodesWorkBytes(const AmrTree& tree) {
+    const GridHierarchy& g = tree.grid;
+    int used[3];
+    const int d = usedAxes(g, used);
+    // Estimates: a leaf brings about one node (its lower corner; the upper
+    // faces' corners are the next leaves', hanging nodes add a few percent);
+    // a chunk of leaves holds about twice its leaves in distinct corners (its
+    // slab's two faces); nodes of a level whose spacing along the first axis
+    // is s share blocks of 64 keys 64 / s at a time.
+    const std::int64_t leaves = tree.leafCount();
+    std::int64_t nodes = 0;
+    double blocks = 0;
+    for (int j = 0; j <= g.maxLevel(); ++j) {
+        const std::int64_t n = tree.levelLeafCount(j);
+        nodes += n;
+        blocks += double(n) * std::min(1.0, double(d ? cellExtent(g, used[0], j) : 64) / 64.0);
+    }
+    nodes += nodes / 20 + 1;
+    const std::int64_t chunks = (leaves + kLeafChunk - 1) / kLeafChunk;
+    const std::int64_t collect = collectKeysWorkBytes(std::min(leaves, kLeafChunk) << d, chunks, 2 * leaves);
+    return std::max(collect, KeyIndex::bytesFor(nodes, std::int64_t(blocks) + 1));
 }
 
 std::vector<std::uint8_t> nodeLevels(const AmrNodes& nodes, const GridHierarchy& g) {

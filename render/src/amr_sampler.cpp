@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -12,27 +13,8 @@
 namespace wavamr {
 
 namespace {
-/// Sets bit k of a shared bitmap from many threads.
-inline void setBit(std::vector<std::atomic<std::uint64_t>>& bits, std::uint64_t k) {
-    bits[k >> 6].fetch_or(std::uint64_t(1) << (k & 63), std::memory_order_relaxed);
-}
-std::vector<std::uint64_t> load(const std::vector<std::atomic<std::uint64_t>>& bits) {
-    std::vector<std::uint64_t> out(bits.size());
-    for (std::size_t w = 0; w < bits.size(); ++w) out[w] = bits[w].load(std::memory_order_relaxed);
-    return out;
-}
 constexpr double kNudge = 1e-6;  ///< fine cells: how far past a face span() looks for the next leaf
 }  // namespace
-
-void AmrSampler::RankedBits::finish() {
-    rank.resize(bits.size());
-    std::uint64_t acc = 0;
-    for (std::size_t w = 0; w < bits.size(); ++w) {
-        rank[w] = std::uint32_t(acc);
-        acc += std::uint64_t(__builtin_popcountll(bits[w]));
-    }
-    if (acc > 0xffffffffull) throw RuntimeError("AMR sampler: more than 2^32 leaves or nodes");
-}
 
 AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::vector<double>& values,
                        const WaveletField& field, const AmrSamplerOptions& opt)
@@ -76,24 +58,21 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
         const auto& n = cells_[std::size_t(j)];
         return std::uint64_t(cx + n[0] * (cy + std::int64_t(n[1]) * cz));
     };
-    auto levelCells = [&](int j) {
-        const auto& n = cells_[std::size_t(j)];
-        return std::uint64_t(n[0]) * std::uint64_t(n[1]) * std::uint64_t(n[2]);
-    };
 
     // Leaves, and per level the cells that are leaves / have finer leaves.
     levelOffset_ = tree.levelOffset;
     const std::int64_t nleaves = tree.leafCount();
     leaves_.resize(std::size_t(nleaves));
-    std::vector<std::vector<std::atomic<std::uint64_t>>> split(std::size_t(J_ + 1)), leafBits(std::size_t(J_ + 1));
+    leafCells_.resize(std::size_t(J_ + 1));
     for (int j = 0; j <= J_; ++j) {
-        const std::size_t words = std::size_t((levelCells(j) + 63) / 64);
-        leafBits[std::size_t(j)] = std::vector<std::atomic<std::uint64_t>>(words);
-        if (j < J_) split[std::size_t(j)] = std::vector<std::atomic<std::uint64_t>>(words);
-    }
-    for (int j = 0; j <= J_; ++j) {
-        parallelForRange(levelOffset_[std::size_t(j)], levelOffset_[std::size_t(j + 1)], [&](std::int64_t b, std::int64_t e) {
-            for (std::int64_t t = b; t < e; ++t) {
+        const std::int64_t off = levelOffset_[std::size_t(j)], n = levelOffset_[std::size_t(j + 1)] - off;
+        // The tree sorts a level's leaves by linear corner index (z, y, x
+        // lexicographic), which orders their cell indices the same way: the
+        // keys come sorted and a cell's rank is its leaf's place in the level.
+        std::vector<std::uint64_t> cellKeys(static_cast<std::size_t>(n));
+        parallelForRange(0, n, [&](std::int64_t b, std::int64_t e) {
+            for (std::int64_t i = b; i < e; ++i) {
+                const std::int64_t t = off + i;
                 int x, y, z;
                 g.unlinear(std::int64_t(tree.corner[std::size_t(t)]), x, y, z);
                 Leaf& L = leaves_[std::size_t(t)];
@@ -103,62 +82,54 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
                 L.level = std::uint8_t(j);
                 L.hanging = 0;
                 const auto& s = stride_[std::size_t(j)];
-                setBit(leafBits[std::size_t(j)], cellLinear(j, x / s[0], y / s[1], z / s[2]));
-                for (int k = 0; k < j; ++k) {
-                    const auto& sk = stride_[std::size_t(k)];
-                    setBit(split[std::size_t(k)], cellLinear(k, x / sk[0], y / sk[1], z / sk[2]));
-                }
+                cellKeys[std::size_t(i)] = cellLinear(j, x / s[0], y / s[1], z / s[2]);
             }
         }, 4096);
+        if (std::adjacent_find(cellKeys.begin(), cellKeys.end(), std::greater_equal<std::uint64_t>()) != cellKeys.end())
+            throw InputError("AMR sampler: the leaves of level " + std::to_string(j) + " are not sorted and unique");
+        leafCells_[std::size_t(j)] = KeyIndex(std::move(cellKeys));
     }
+    // Split cells, finest first: the parents of the next level's leaves and
+    // of its split cells.
     split_.resize(std::size_t(J_ + 1));
-    leafBits_.resize(std::size_t(J_ + 1));
-    for (int j = 0; j <= J_; ++j) {
-        if (j < J_) split_[std::size_t(j)] = load(split[std::size_t(j)]);
-        leafBits_[std::size_t(j)].bits = load(leafBits[std::size_t(j)]);
-        leafBits_[std::size_t(j)].finish();
+    for (int j = J_ - 1; j >= 0; --j) {
+        const auto& sc = stride_[std::size_t(j)];
+        const auto& sf = stride_[std::size_t(j + 1)];
+        const auto& nf = cells_[std::size_t(j + 1)];
+        const std::vector<std::uint64_t>& fineLeaves = leafCells_[std::size_t(j + 1)].keys();
+        const std::vector<std::uint64_t>& fineSplit = split_[std::size_t(j + 1)].keys();
+        const std::int64_t na = std::int64_t(fineLeaves.size()), nb = std::int64_t(fineSplit.size());
+        split_[std::size_t(j)] = KeyIndex(collectKeys(na + nb, [&](std::int64_t b, std::int64_t e, std::vector<std::uint64_t>& out) {
+            for (std::int64_t i = b; i < e; ++i) {
+                std::uint64_t k = i < na ? fineLeaves[std::size_t(i)] : fineSplit[std::size_t(i - na)];
+                const std::int64_t cx = std::int64_t(k % std::uint64_t(nf[0]));
+                k /= std::uint64_t(nf[0]);
+                const std::int64_t cy = std::int64_t(k % std::uint64_t(nf[1])), cz = std::int64_t(k / std::uint64_t(nf[1]));
+                const std::uint64_t parent = cellLinear(j, cx * sf[0] / sc[0], cy * sf[1] / sc[1], cz * sf[2] / sc[2]);
+                if (out.empty() || out.back() != parent) out.push_back(parent);  // siblings are often adjacent
+            }
+        }));
     }
-    split.clear();
-    leafBits.clear();
     progress(15);
 
     // The node registry: every corner of every (uncropped) leaf, periodic
     // coordinates wrapped, keyed by the padded fine index.
-    {
-        std::vector<std::atomic<std::uint64_t>> bits(std::size_t((g.paddedCount() + 63) / 64));
-        parallelForRange(0, nleaves, [&](std::int64_t b, std::int64_t e) {
+    // One corner at a time: each corner's keys mostly ascend with the leaves.
+    nodeIndex_ = KeyIndex(collectKeys(nleaves, [&](std::int64_t b, std::int64_t e, std::vector<std::uint64_t>& out) {
+        out.reserve(std::size_t(8 * (e - b)));
+        for (int c = 0; c < 8; ++c)
             for (std::int64_t t = b; t < e; ++t) {
                 const Leaf& L = leaves_[std::size_t(t)];
                 const auto& s = stride_[L.level];
-                for (int c = 0; c < 8; ++c) {
-                    int p[3];
-                    for (int a = 0; a < 3; ++a) {
-                        p[a] = L.lo[a] + (((c >> a) & 1) ? s[std::size_t(a)] : 0);
-                        if (periodic_[std::size_t(a)] && p[a] == extent_[std::size_t(a)]) p[a] = 0;
-                    }
-                    setBit(bits, std::uint64_t(g.linear(p[0], p[1], p[2])));
+                int p[3];
+                for (int a = 0; a < 3; ++a) {
+                    p[a] = L.lo[a] + (((c >> a) & 1) ? s[std::size_t(a)] : 0);
+                    if (periodic_[std::size_t(a)] && p[a] == extent_[std::size_t(a)]) p[a] = 0;
                 }
+                out.push_back(std::uint64_t(g.linear(p[0], p[1], p[2])));
             }
-        }, 4096);
-        nodeBits_.bits = load(bits);
-        nodeBits_.finish();
-    }
-    std::vector<std::uint64_t> keys;
-    {
-        const std::size_t words = nodeBits_.bits.size();
-        const std::size_t count = words ? std::size_t(nodeBits_.rank.back()) + std::size_t(__builtin_popcountll(nodeBits_.bits.back())) : 0;
-        keys.resize(count);
-        parallelForRange(0, std::int64_t(words), [&](std::int64_t b, std::int64_t e) {
-            for (std::int64_t w = b; w < e; ++w) {
-                std::uint64_t m = nodeBits_.bits[std::size_t(w)];
-                std::size_t at = nodeBits_.rank[std::size_t(w)];
-                while (m) {
-                    keys[at++] = std::uint64_t(w) * 64 + std::uint64_t(__builtin_ctzll(m));
-                    m &= m - 1;
-                }
-            }
-        }, 1 << 12);
-    }
+    }));
+    const std::vector<std::uint64_t>& keys = nodeIndex_.keys();
     progress(25);
 
     // Values: the AMR node's where the point is one (a periodic 0 plane may be
@@ -194,8 +165,15 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
         if (missing[std::size_t(n)]) extra.push_back(n);
     extraNodes_ = std::int64_t(extra.size());
     if (!extra.empty()) {
+        // The inverse transform up to the finest level whose grid is no
+        // larger than a few times what the sampler holds: J-1 on inputs whose
+        // nodes fill a good part of the grid, coarser on sparse ones, where a
+        // dense level J-1 would follow the fine grid. Every level gives the
+        // same values, to round-off.
         EvaluateOptions eo;
+        const std::int64_t budget = 8 * (nnodes + nleaves);
         eo.coarseLevel = std::max(J_ - 1, 0);
+        while (eo.coarseLevel > 0 && g.levelCount(eo.coarseLevel) > budget) --eo.coarseLevel;
         const FieldEvaluator evaluator(field, eo);
         parallelFor(0, std::int64_t(extra.size()), [&](std::int64_t i) {
             const std::int64_t n = extra[std::size_t(i)];
@@ -272,8 +250,7 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
                             }
                         }
                         if (!ok) continue;
-                        const std::uint64_t k = cellLinear(j, q[0], q[1], q[2]);
-                        if ((split_[std::size_t(j)][k >> 6] >> (k & 63)) & 1) found = true;
+                        if (split_[std::size_t(j)].contains(cellLinear(j, q[0], q[1], q[2]))) found = true;
                     }
             if (found) {
                 L.hanging = 1;
@@ -283,6 +260,10 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
         hanging += h;
     }, 2048);
     hangingLeaves_ = hanging;
+    // From here on the registries are only looked up.
+    nodeIndex_.dropKeys();
+    for (KeyIndex& k : leafCells_) k.dropKeys();
+    for (KeyIndex& k : split_) k.dropKeys();
     progress(100);
 }
 
@@ -293,9 +274,7 @@ std::int64_t AmrSampler::nodeIndex(std::int64_t x, std::int64_t y, std::int64_t 
         if (periodic_[std::size_t(a)]) p[a] = ((p[a] % e) + e) % e;
         else if (p[a] < 0 || p[a] > e) return -1;
     }
-    const std::uint64_t k = std::uint64_t(grid_.linear(int(p[0]), int(p[1]), int(p[2])));
-    if (!nodeBits_.test(k)) return -1;
-    return nodeBits_.rankOf(k);
+    return nodeIndex_.find(std::uint64_t(grid_.linear(int(p[0]), int(p[1]), int(p[2]))));
 }
 
 std::int64_t AmrSampler::locate(const double u[3], SampleCounters* counters) const {
@@ -309,8 +288,7 @@ std::int64_t AmrSampler::locate(const double u[3], SampleCounters* counters) con
             c[a] = std::clamp<std::int64_t>(ci, 0, n[std::size_t(a)] - 1);
         }
         const std::uint64_t k = std::uint64_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]));
-        if (j == J_ || !((split_[std::size_t(j)][k >> 6] >> (k & 63)) & 1))
-            return levelOffset_[std::size_t(j)] + leafBits_[std::size_t(j)].rankOf(k);
+        if (j == J_ || !split_[std::size_t(j)].contains(k)) return levelOffset_[std::size_t(j)] + leafCells_[std::size_t(j)].find(k);
     }
 }
 
@@ -436,9 +414,9 @@ void AmrSampler::sample(const RayContext& ctx, double t0, double dt, int n, doub
 
 std::int64_t AmrSampler::bytes() const {
     std::int64_t b = std::int64_t(leaves_.size() * sizeof(Leaf)) + std::int64_t((nodeValue_.size() + surplus_.size()) * 8) +
-                     std::int64_t(nodeBits_.bits.size() * 8 + nodeBits_.rank.size() * 4);
-    for (const auto& v : split_) b += std::int64_t(v.size() * 8);
-    for (const auto& r : leafBits_) b += std::int64_t(r.bits.size() * 8 + r.rank.size() * 4);
+                     nodeIndex_.bytes();
+    for (const auto& v : split_) b += v.bytes();
+    for (const auto& v : leafCells_) b += v.bytes();
     return b;
 }
 

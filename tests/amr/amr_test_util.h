@@ -38,6 +38,57 @@ inline WaveletField randomField(const GridHierarchy& g, double prob, unsigned se
     return fieldFromDense(g, dense, keep);
 }
 
+/// A field built without anything sized by the fine grid: zero coarse values
+/// and one detail per distinct point of @p points (fine coordinates, none on
+/// the level-0 grid), each with value @p value. For grids too large for
+/// fieldWithKept (16385^3).
+inline WaveletField sparseField(const GridHierarchy& g, std::vector<std::array<int, 3>> points, double value = 1.0) {
+    WaveletField f;
+    f.grid = g;
+    f.coarse.assign(std::size_t(g.levelCount(0)), 0.0);
+    std::vector<std::array<std::int64_t, 3>> order;  // (level, family, linear)
+    for (const auto& p : points) {
+        const int l = g.pointLevel(p[0], p[1], p[2]);
+        if (l == 0) continue;
+        order.push_back({l, g.family(p[0], p[1], p[2]), g.linear(p[0], p[1], p[2])});
+    }
+    std::sort(order.begin(), order.end());
+    order.erase(std::unique(order.begin(), order.end()), order.end());
+    const int J = g.maxLevel();
+    f.groupOffset.assign(std::size_t((J + 1) * 8 + 1), 0);
+    for (const auto& o : order) {
+        f.index.push_back(std::uint64_t(o[2]));
+        f.value.push_back(value);
+        ++f.groupOffset[std::size_t(o[0] * 8 + o[1] + 1)];
+    }
+    for (std::size_t i = 1; i < f.groupOffset.size(); ++i) f.groupOffset[i] += f.groupOffset[i - 1];
+    f.validate("sparseField");
+    return f;
+}
+
+/// Points around @p centre down to the finest level: per level j >= 1, the
+/// level-j points of the 3x3x3 block of level-j spacings around it (clamped
+/// to the padded grid) — a few hundred details at most.
+inline std::vector<std::array<int, 3>> spotPoints(const GridHierarchy& g, std::array<int, 3> centre) {
+    std::vector<std::array<int, 3>> pts;
+    for (int j = 1; j <= g.maxLevel(); ++j) {
+        int s[3], c[3];
+        for (int a = 0; a < 3; ++a) {
+            s[a] = g.axis(a).size > 1 ? g.stride(a, j) : 0;
+            c[a] = s[a] ? centre[a] / s[a] * s[a] : 0;
+        }
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    std::array<int, 3> p{c[0] + dx * s[0], c[1] + dy * s[1], c[2] + dz * s[2]};
+                    bool ok = true;
+                    for (int a = 0; a < 3; ++a) ok &= p[a] >= 0 && p[a] < g.axis(a).paddedSize;
+                    if (ok && g.pointLevel(p[0], p[1], p[2]) == j) pts.push_back(p);
+                }
+    }
+    return pts;
+}
+
 /// (level, lower corner fine coordinates) of each leaf, as a sorted set.
 using LeafSet = std::set<std::pair<int, std::array<int, 3>>>;
 

@@ -1,8 +1,6 @@
 #include "tree_query.h"
 
 #include <algorithm>
-#include <atomic>
-#include <memory>
 
 #include "wavamr/parallel.h"
 
@@ -24,10 +22,6 @@ TreeQuery::TreeQuery(const AmrTree& tree, const AmrNodes& nodes) : tree_(tree), 
             cellLimit_[a] = ax.size - 1;
         }
     }
-    const std::array<int, 3> nd = nodes.dims();
-    const std::uint64_t space = std::uint64_t(nd[0]) * std::uint64_t(nd[1]) * std::uint64_t(nd[2]);
-    present_.assign(std::size_t((space + 63) / 64), 0);
-    for (std::uint64_t k : nodes.keys()) present_[std::size_t(k >> 6)] |= std::uint64_t(1) << (k & 63);
     ext_.resize(std::size_t(J + 1));
     for (int j = 0; j <= J; ++j)
         for (int a = 0; a < 3; ++a) ext_[std::size_t(j)][a] = cellExtent(g, a, j);
@@ -38,27 +32,22 @@ TreeQuery::TreeQuery(const AmrTree& tree, const AmrNodes& nodes) : tree_(tree), 
             if (g.axis(a).size > 1 && !g.refines(a, j)) all = false;
         refinesAll_[std::size_t(j)] = all;
     }
-    // Split-cell bitmaps where the centre test does not apply: mark the
-    // level-j ancestor of every finer leaf.
-    splitBits_.resize(std::size_t(J + 1));
+    // Split cells where the centre test does not apply: the level-j ancestor
+    // of every finer leaf.
+    splitCells_.resize(std::size_t(J + 1));
     for (int j = 0; j < J; ++j) {
         if (refinesAll(j + 1)) continue;
-        const std::int64_t nx = cellCount(g, 0, j), ny = cellCount(g, 1, j), nz = cellCount(g, 2, j);
-        const std::int64_t cells = nx * ny * nz;
-        const std::size_t words = std::size_t((cells + 63) / 64);
-        std::unique_ptr<std::atomic<std::uint64_t>[]> bits(new std::atomic<std::uint64_t>[words]);
-        for (std::size_t w = 0; w < words; ++w) bits[w].store(0, std::memory_order_relaxed);
+        const std::int64_t nx = cellCount(g, 0, j), ny = cellCount(g, 1, j);
         const int s[3] = {g.stride(0, j), g.stride(1, j), g.stride(2, j)};
-        parallelForRange(tree.levelOffset[std::size_t(j + 1)], tree.leafCount(), [&](std::int64_t b, std::int64_t e) {
-            for (std::int64_t t = b; t < e; ++t) {
-                const std::array<int, 3> c = tree.leafLower(t);
-                const std::int64_t idx = c[0] / s[0] + nx * (c[1] / s[1] + ny * std::int64_t(c[2] / s[2]));
-                bits[std::size_t(idx >> 6)].fetch_or(std::uint64_t(1) << (idx & 63), std::memory_order_relaxed);
+        const std::int64_t first = tree.levelOffset[std::size_t(j + 1)];
+        splitCells_[std::size_t(j)] = KeyIndex(collectKeys(tree.leafCount() - first, [&](std::int64_t b, std::int64_t e, std::vector<std::uint64_t>& out) {
+            for (std::int64_t i = b; i < e; ++i) {
+                const std::array<int, 3> c = tree.leafLower(first + i);
+                const std::uint64_t idx = std::uint64_t(c[0] / s[0] + nx * (c[1] / s[1] + ny * std::int64_t(c[2] / s[2])));
+                if (out.empty() || out.back() != idx) out.push_back(idx);  // siblings are often adjacent
             }
-        }, 4096);
-        std::vector<std::uint64_t>& out = splitBits_[std::size_t(j)];
-        out.resize(words);
-        for (std::size_t w = 0; w < words; ++w) out[w] = bits[w].load(std::memory_order_relaxed);
+        }));
+        splitCells_[std::size_t(j)].dropKeys();  // only looked up
     }
 }
 
@@ -76,10 +65,9 @@ bool TreeQuery::isSplit(int j, const std::array<int, 3>& lo) const {
         for (int a = 0; a < 3; ++a) t[a] = std::min(lo[a] + ext(a, j) / 2, last_[a]);
         return isNode(t);
     }
-    const std::vector<std::uint64_t>& bits = splitBits_[std::size_t(j)];
     const std::int64_t nx = cellCount(g, 0, j), ny = cellCount(g, 1, j);
     const std::int64_t idx = lo[0] / g.stride(0, j) + nx * (lo[1] / g.stride(1, j) + ny * std::int64_t(lo[2] / g.stride(2, j)));
-    return (bits[std::size_t(idx >> 6)] >> (idx & 63)) & 1;
+    return splitCells_[std::size_t(j)].contains(std::uint64_t(idx));
 }
 
 void TreeQuery::segmentNodes(std::array<int, 3> p, int a, int u0, int u1, bool scan, std::vector<int>& out) const {

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "wavamr/amr/key_index.h"
 #include "wavamr/amr/nodes.h"
 #include "wavamr/amr/tree.h"
 
@@ -37,12 +38,11 @@ public:
 
     bool isNode(int x, int y, int z) const {
         if (x < 0 || y < 0 || z < 0 || x > last_[0] || y > last_[1] || z > last_[2]) return false;
-        const std::uint64_t k = nodes_.key(x, y, z);
-        return (present_[std::size_t(k >> 6)] >> (k & 63)) & 1;
+        return nodes_.find(nodes_.key(x, y, z)) >= 0;
     }
     bool isNode(const std::array<int, 3>& p) const { return isNode(p[0], p[1], p[2]); }
     /// Membership of a key known to lie in the node index space.
-    bool isNodeKey(std::uint64_t k) const { return (present_[std::size_t(k >> 6)] >> (k & 63)) & 1; }
+    bool isNodeKey(std::uint64_t k) const { return nodes_.find(k) >= 0; }
     /// Id of a point known to be a node.
     std::int64_t nodeId(const std::array<int, 3>& p) const { return nodes_.indexOf(nodes_.key(p[0], p[1], p[2])); }
 
@@ -66,13 +66,11 @@ private:
     std::array<int, 3> cellLimit_{1, 1, 1};  ///< cells with lower corner >= this are outside (cropped)
     std::vector<std::array<int, 3>> ext_;
     std::vector<char> refinesAll_;
-    /// One bit per point of the node index space (membership only: cheaper
-    /// than AmrNodes::find, which also ranks).
-    std::vector<std::uint64_t> present_;
-    /// For levels j whose next level does not refine every axis: bitmap of the
-    /// split level-j cells (cell index x fastest). Empty for the others, where
-    /// a split shows as a node at the cell's (clamped) centre.
-    std::vector<std::vector<std::uint64_t>> splitBits_;
+    /// For levels j whose next level does not refine every axis: the split
+    /// level-j cells (cell index x fastest), one key per cell that has finer
+    /// leaves. Empty for the others, where a split shows as a node at the
+    /// cell's (clamped) centre. Node membership is the node set's own lookup.
+    std::vector<KeyIndex> splitCells_;
 };
 
 }  // namespace wavamr::tetra_detail

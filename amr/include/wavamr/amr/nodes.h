@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "wavamr/amr/key_index.h"
 #include "wavamr/amr/tree.h"
 
 namespace wavamr {
@@ -38,42 +39,52 @@ bool croppedLeafBox(const AmrTree& tree, std::int64_t t, CellBox& box);
 /// Indices of the leaves that survive cropping, in tree order.
 std::vector<std::int64_t> croppedLeaves(const AmrTree& tree);
 
-/// The node set: sorted unique keys with O(1) rank lookup (a bitmap over the
-/// node index space plus per-word prefix counts: 2 bits per fine point).
+/// The node set: sorted unique keys with expected O(1) rank lookup.
+///
+/// Storage (KeyIndex, key_index.h): the sorted keys and a hash table of the
+/// occupied blocks of 64 consecutive keys (a run along x) with their masks and
+/// ranks: 8 bytes per node plus 36 per block, so 9 to 44 bytes per node
+/// whatever the extent of the node index space (bytes()); nothing is sized by
+/// the fine grid.
 class AmrNodes {
 public:
     AmrNodes() = default;
     /// Node extents per axis (see the file comment).
     std::array<int, 3> dims() const { return dims_; }
-    std::int64_t count() const { return std::int64_t(key_.size()); }
+    std::int64_t count() const { return index_.size(); }
     /// Nodes that are distinct grid points: count() less the periodic duplicates.
     std::int64_t distinctCount() const { return distinct_; }
     /// Sorted linear node keys (x fastest over dims()).
-    const std::vector<std::uint64_t>& keys() const { return key_; }
+    const std::vector<std::uint64_t>& keys() const { return index_.keys(); }
     std::uint64_t key(int x, int y, int z) const {
         return std::uint64_t(x) + std::uint64_t(dims_[0]) * (std::uint64_t(y) + std::uint64_t(dims_[1]) * std::uint64_t(z));
     }
+    /// Fine coordinates of node @p n. @pre 0 <= n < count().
     std::array<int, 3> coord(std::int64_t n) const;
-    /// Index of the node with key @p k, or -1 if it is not a node.
-    std::int64_t find(std::uint64_t k) const;
+    /// Index of the node with key @p k, or -1 if it is not a node (any @p k,
+    /// also past the node index space).
+    std::int64_t find(std::uint64_t k) const { return index_.find(k); }
     /// Index of a node known to exist. @pre find(k) >= 0.
-    std::int64_t indexOf(std::uint64_t k) const {
-        const std::uint64_t w = k >> 6, b = k & 63;
-        return std::int64_t(rank_[w] + std::uint64_t(__builtin_popcountll(bits_[w] & ((std::uint64_t(1) << b) - 1))));
-    }
+    std::int64_t indexOf(std::uint64_t k) const { return index_.find(k); }
     /// Bytes held.
-    std::int64_t bytes() const { return std::int64_t((key_.size() + bits_.size() + rank_.size()) * 8); }
+    std::int64_t bytes() const { return index_.bytes(); }
 
     friend AmrNodes amrNodes(const AmrTree& tree);
 
 private:
     std::array<int, 3> dims_{1, 1, 1};
-    std::vector<std::uint64_t> key_, bits_, rank_;
+    KeyIndex index_;
     std::int64_t distinct_ = 0;
 };
 
-/// The corners of the cropped leaves of @p tree.
+/// The corners of the cropped leaves of @p tree. Built from the leaves alone:
+/// corner keys are collected per chunk of leaves, sorted, deduplicated and
+/// merged (collectKeys), then indexed; deterministic.
 AmrNodes amrNodes(const AmrTree& tree);
+
+/// Peak bytes amrNodes(tree) allocates, the result included: estimated from
+/// the leaves per level (the node count is not known before the build).
+std::int64_t amrNodesWorkBytes(const AmrTree& tree);
 
 /// Level of each node (GridHierarchy::pointLevel of its fine point; the
 /// periodic duplicate plane has the level of plane 0).

@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "wavamr/amr/key_index.h"
 #include "wavamr/amr/nodes.h"
 #include "wavamr/amr/tree.h"
 #include "wavamr/parallel.h"
@@ -93,18 +94,6 @@ private:
         std::uint8_t level;
         std::uint8_t hanging;     ///< 1 if hanging nodes lie on the boundary (and conforming)
     };
-    /// Bitmap with per-word ranks (rank stored as 32-bit counts).
-    struct RankedBits {
-        std::vector<std::uint64_t> bits;
-        std::vector<std::uint32_t> rank;
-        bool test(std::uint64_t k) const { return (bits[k >> 6] >> (k & 63)) & 1; }
-        std::int64_t rankOf(std::uint64_t k) const {
-            const std::uint64_t w = k >> 6, b = k & 63;
-            return std::int64_t(rank[w]) + __builtin_popcountll(bits[w] & ((std::uint64_t(1) << b) - 1));
-        }
-        void finish();
-    };
-
     std::int64_t locate(const double u[3], SampleCounters* counters) const;
     double evaluate(const Leaf& leaf, const double u[3], SampleCounters* counters) const;
     std::int64_t nodeIndex(std::int64_t x, std::int64_t y, std::int64_t z) const;  ///< -1 if not a node
@@ -119,11 +108,13 @@ private:
     std::vector<std::array<int, 3>> cells_;       ///< level-j cells per axis
     std::vector<std::array<bool, 3>> refines_;    ///< per level
     std::vector<double> levelStep_;               ///< world step per level
-    std::vector<std::vector<std::uint64_t>> split_;  ///< per level < J: cell has finer leaves
-    std::vector<RankedBits> leafBits_;            ///< per level: cell is a leaf
+    /// Per level < J: the cells that have finer leaves (cell index x fastest over cells_).
+    std::vector<KeyIndex> split_;
+    /// Per level: the cells that are leaves; a cell's rank is its leaf's index within the level.
+    std::vector<KeyIndex> leafCells_;
     std::vector<std::int64_t> levelOffset_;
     std::vector<Leaf> leaves_;
-    RankedBits nodeBits_;                         ///< over the padded fine grid (periodic wrapped)
+    KeyIndex nodeIndex_;                          ///< leaf corners, padded fine index (periodic wrapped)
     std::vector<double> nodeValue_, surplus_;
     std::int64_t hangingLeaves_ = 0, extraNodes_ = 0;
 };
