@@ -468,6 +468,9 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         job.figures["isotropic_level"] = isotropicLevel(g);
         job.figures["max_memory_bytes"] = job.maxMemory;
 
+        // The block/octree exports evaluate the field at their own points: the
+        // node set (kept for its figures above) is freed before they run.
+        if (std::string(format.name) != "vtu" && std::string(format.name) != "vtk") job.nodes = AmrNodes();
         format.write(job);
 
         job.figures["bytes"] = fileBytes(a->output);

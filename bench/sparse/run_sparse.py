@@ -4,7 +4,8 @@ against the number of WABBIT blocks and against the effective resolution at a
 fixed number of kept coefficients, with WABBIT's own converter beside it.
 
 Part 1, blocks: synthetic WABBIT files (`wavamr sample wabbit-shell --level J
---bs 16`: blocks refined to level J around a spherical shell, 2:1 graded), J in
+--bs 16 --radius 0.1 --width 0.002`: blocks refined to level J around a thin
+spherical shell, 2:1 graded), J in
 --levels; each converted to every --formats output. Beside it, on the same file
 in the same run: WABBIT's `hdf2vtkhdf.py --vtkhdf` (adaptive-cfd/python-tools,
 h5py + numpy under /usr/bin/python3) when --peer points at a checkout of it.
@@ -69,7 +70,8 @@ def convert_case(wavamr: str, src: str, fmt: str, tmp: str, extra: list) -> dict
     case = {"format": fmt, "command": " ".join(cmd[1:]), "exit": r["exit"], "wall_seconds": r["wall_seconds"],
             "kernel_peak_rss_bytes": r["kernel_peak_rss_bytes"]}
     j = r.get("json") or {}
-    for k in ("seconds", "peak_rss_bytes", "predicted_peak_bytes", "predicted_peak_stage", "bytes", "amr_nodes", "leaf_cells",
+    for k in ("seconds", "seconds_read", "seconds_encode", "seconds_tree", "seconds_nodes", "seconds_values", "seconds_mesh",
+              "seconds_write", "peak_rss_bytes", "predicted_peak_bytes", "predicted_peak_stage", "bytes", "amr_nodes", "leaf_cells",
               "cells", "mesh_bytes", "predicted_load_bytes"):
         if k in j:
             case[k] = j[k]
@@ -142,7 +144,9 @@ def main() -> None:
     p.add_argument("--levels", default="4,5,6,7")
     p.add_argument("--sizes", default="512,1024,2048,4096,8192,16384")
     p.add_argument("--formats", default="vtu,hdf5,vdb,htg")
-    p.add_argument("--gaussian-eps", type=float, default=1e-3)
+    p.add_argument("--gaussian-eps", type=float, default=3e-3)
+    p.add_argument("--radius", type=float, default=0.1, help="wabbit-shell sphere radius (default 0.1: ~10^4 blocks at J = 7)")
+    p.add_argument("--width", type=float, default=0.002, help="wabbit-shell shell width (default 0.002)")
     p.add_argument("--peer", default="", help="checkout of adaptive-cfd/python-tools (runs bin/hdf2vtkhdf.py beside us)")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "sparse.json"))
@@ -160,7 +164,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory(dir=os.environ.get("WAVAMR_BENCH_TMP")) as tmp:
         for J in [int(x) for x in a.levels.split(",") if x]:
             src = os.path.join(tmp, "shell_%d.h5" % J)
-            g = timed([wavamr, "sample", "wabbit-shell", "--level", str(J), "--bs", "16", "-o", src, "--json"])
+            g = timed([wavamr, "sample", "wabbit-shell", "--level", str(J), "--bs", "16", "--radius", str(a.radius), "--width", str(a.width),
+                       "-o", src, "--json"])
             if g["exit"] != 0:
                 res["blocks"].append({"level": J, "error": g.get("stderr")})
                 continue

@@ -1,6 +1,7 @@
 #include "wavamr/pipeline/load.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 
 #include "wavamr/error.h"
@@ -18,6 +19,12 @@ const char* inputKindName(InputKind k) {
 }
 
 InputKind inputKind(const std::string& path) {
+    // "FILE.h5:/dataset" names a dataset inside FILE.h5.
+    std::string file = path;
+    for (const char* sep : {".h5:", ".hdf5:"})
+        if (const auto at = path.find(sep); at != std::string::npos) file = path.substr(0, at + std::string(sep).size() - 1);
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) throw InputError(fileMessage(path, "no such file"));
     if (isWaveletFile(path)) return InputKind::Wavelet;
     if (isWabbitFile(path)) return InputKind::Wabbit;
     if (isVolumePath(path)) return InputKind::Volume;

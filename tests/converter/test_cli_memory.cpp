@@ -87,3 +87,54 @@ TEST_F(MemoryFixture, PredictionAgreesWithTheMeasuredPeak) {
         fs::remove(p(out));
     }
 }
+
+// Effective resolution is not what a conversion costs: a field of ~1300 kept
+// details at 2049^3 and at 16384^3 (sampled top down, never dense) converts to
+// every format within 512 MB; the outputs open in VTK with the expected counts.
+TEST_F(MemoryFixture, SparseFieldsAtHugeResolutionConvertToEveryFormatIn512M) {
+    for (const std::string n : {"2049", "16384"}) {
+        SCOPED_TRACE(n);
+        const std::string field = p("g" + n + ".wlt.h5");
+        const RunResult s = runWavamr("sample gaussian --n " + n + " --eps 3e-3 -o " + field + " --json");
+        ASSERT_EQ(s.status, 0) << s.err;
+        const json sj = json::parse(s.out);
+        EXPECT_GT(sj["details_kept"].get<long long>(), 500);
+        EXPECT_LT(sj["details_kept"].get<long long>(), 5000);
+        for (const std::string out : {"out.vtu", "out.vtk", "out.hdf5", "out.vdb", "out.htg"}) {
+            SCOPED_TRACE(out);
+            const RunResult r = runWavamr("convert " + field + " -o " + p(out) + " --max-memory 512M --json");
+            ASSERT_EQ(r.status, 0) << r.err;
+            const json j = json::parse(r.out);
+            EXPECT_LT(j["peak_rss_bytes"].get<long long>(), 512LL << 20);
+            EXPECT_LT(j["predicted_peak_bytes"].get<long long>(), 512LL << 20);
+            EXPECT_TRUE(fs::exists(p(out)));
+            if (out == "out.vtu") {
+                // VTK's own reader: the cell count the tool reports, and values within the field's range.
+                const std::string py = "/usr/bin/python3 -c \"from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader as R\n"
+                                       "r=R(); r.SetFileName('" + p(out) + "'); r.Update(); g=r.GetOutput()\n"
+                                       "assert g.GetNumberOfCells()==" + std::to_string(j["cells"].get<long long>()) + ", g.GetNumberOfCells()\n"
+                                       "lo,hi=g.GetPointData().GetArray(0).GetRange(); assert -0.01<=lo and hi<=1.01, (lo,hi)\"";
+                EXPECT_EQ(std::system(py.c_str()), 0) << py;
+            }
+            fs::remove(p(out));
+        }
+    }
+}
+
+// Solver output at level 7 (2048^3 effective) around a small sphere converts to
+// the block/octree formats within 1 GB.
+TEST_F(MemoryFixture, SyntheticWabbitLevel7ConvertsToChomboVdbAndHtgIn1G) {
+    const std::string src = p("shell.h5");
+    const RunResult g = runWavamr("sample wabbit-shell --level 7 --bs 16 --radius 0.02 --width 0.002 -o " + src + " --json");
+    ASSERT_EQ(g.status, 0) << g.err;
+    EXPECT_GT(json::parse(g.out)["blocks"].get<long long>(), 100);
+    for (const std::string out : {"out.hdf5", "out.vdb", "out.htg"}) {
+        SCOPED_TRACE(out);
+        const RunResult r = runWavamr("convert " + src + " -o " + p(out) + " --max-memory 1G --json");
+        ASSERT_EQ(r.status, 0) << r.err;
+        const json j = json::parse(r.out);
+        EXPECT_EQ(j["input_kind"], "wabbit");
+        EXPECT_LT(j["peak_rss_bytes"].get<long long>(), 1LL << 30);
+        fs::remove(p(out));
+    }
+}
