@@ -50,7 +50,7 @@ struct ConvertArgs {
     std::string norm = "max", periodic = "none", dims, dtype, endian = "little";
     std::string format, centering = "cell", vdb = "levels";
     double eps = 0.0, boxEfficiency = 0.7, vdbThreshold = -1;
-    int order = 4, levels = -1, compressionLevel = 1, maxBoxSize = 0, vdbResolution = 256;
+    int order = 4, levels = -1, compressionLevel = 1, maxBoxSize = 0, vdbResolution = 256, maxLevel = -1;
     bool check = false;
 };
 
@@ -414,6 +414,7 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         lo.encode.maxLevels = a->levels;
         lo.encode.progress = [&](double p) { job.progress(0, 15, p); return false; };
         lo.eps = a->eps;
+        lo.maxLevel = a->maxLevel;
         lo.maxMemory = job.maxMemory;
         StageLog log(&job.figures);
         lo.log = &log;
@@ -424,6 +425,7 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         job.wabbit = std::move(loaded.blocks);
         const InputKind kind = loaded.kind;
         if (loaded.figures.contains("solver")) job.figures["solver"] = loaded.figures["solver"];
+        if (loaded.figures.contains("max_level")) job.figures["max_level"] = loaded.figures["max_level"];
         job.figures["predicted_load_bytes"] = loaded.predictedLoadBytes;
 
         if (job.tree.corner.empty()) {
@@ -497,6 +499,8 @@ void addConvertCommand(CLI::App& app) {
                                        "conforming (crack-free VTK_TETRA, hanging nodes shared) or delaunay (CGAL Delaunay of the AMR nodes) (default tetra)");
     cmd->add_option("--eps", a->eps, "Threshold: a wavelet file is re-thresholded when this is larger than its own; "
                                      "a volume is encoded with it (default: the file's own; 1e-2 for a volume)");
+    cmd->add_option("--max-level", a->maxLevel, "Keep no detail finer than this level: the finest cells are of this level "
+                                                "(memory and time follow the levels a view can show) (default: all)")->check(CLI::Range(0, 30));
     cmd->add_option("--compression", a->compression, ".vtu block compression: zlib, lz4 or none (default zlib)");
     cmd->add_option("--compression-level", a->compressionLevel, "1 (fast) .. 9 (small); 0: VTK's default (default 1)")->check(CLI::Range(0, 9));
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) a conversion predicted to need more, e.g. 8G (default: available memory)");

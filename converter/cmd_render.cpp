@@ -35,7 +35,7 @@ struct RenderArgs {
                 background = "0,0,0", dims, dtype, endian = "little";
     double azimuth = 0, elevation = 0, zoom = 1, viewAngle = 30, density = 10, step = 0.5, minTransmittance = 1e-3;
     double scalingCutoff = 0, waveletCutoff = 0, screenSpacePixels = 1;
-    int coarse = 64, coarseLevel = -1;
+    int coarse = 64, coarseLevel = -1, maxLevel = -1;
     bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false;
 };
 
@@ -98,6 +98,7 @@ void addRenderCommand(CLI::App& app) {
     cmd->add_option("--background", a->background, "Background colour R,G,B in [0,1] (or 0..255) (default 0,0,0)");
     cmd->add_flag("--alpha", a->alpha, "Write RGBA (straight alpha, no background) instead of RGB");
     cmd->add_option("--coarse", a->coarse, "wavelet: coarse mesh of the level closest to N points per axis (default 64)");
+    cmd->add_option("--max-level", a->maxLevel, "wavelet/amr: keep no detail finer than this level (default: all)")->check(CLI::Range(0, 30));
     cmd->add_option("--coarse-level", a->coarseLevel, "wavelet: use this level as the coarse mesh instead of --coarse");
     cmd->add_option("--scaling-cutoff", a->scalingCutoff, "wavelet: support cutoff of the scaling functions in level spacings; 0 exact (default 0; the paper used 1)");
     cmd->add_option("--wavelet-cutoff", a->waveletCutoff, "wavelet: support cutoff of the wavelets; 0 exact (default 0; the paper used 2)");
@@ -152,6 +153,7 @@ void addRenderCommand(CLI::App& app) {
         if (isField) {
             LoadOptions lo;
             lo.keepBlocks = method == "amr";
+            lo.maxLevel = a->maxLevel;
             loaded = loadField(a->input, lo);
             field = std::move(loaded.field);
         } else {

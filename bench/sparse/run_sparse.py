@@ -152,6 +152,7 @@ def main() -> None:
     p.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "sparse.json"))
     p.add_argument("--chart", action="store_true")
     p.add_argument("--from-json", action="store_true", help="only redraw the chart from --out")
+    p.add_argument("--parts", default="blocks,resolution", help="which parts to run; the others are kept from --out")
     a = p.parse_args()
     if a.from_json:
         chart(json.load(open(a.out)), os.path.join(ROOT, "docs", "sparse_memory.png"))
@@ -161,8 +162,15 @@ def main() -> None:
     res = {"machine": machine(), "command": " ".join(["bench/sparse/run_sparse.py"] + sys.argv[1:]),
            "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "threads": a.threads, "blocks": [], "resolution": []}
     extra = ["--threads", str(a.threads)]
+    parts = a.parts.split(",")
+    if os.path.exists(a.out):
+        old = json.load(open(a.out))
+        for part in ("blocks", "resolution"):
+            if part not in parts:
+                res[part] = old.get(part, [])
+                res.setdefault("kept_from", {})[part] = old.get("date")
     with tempfile.TemporaryDirectory(dir=os.environ.get("WAVAMR_BENCH_TMP")) as tmp:
-        for J in [int(x) for x in a.levels.split(",") if x]:
+        for J in [int(x) for x in a.levels.split(",") if x] if "blocks" in parts else []:
             src = os.path.join(tmp, "shell_%d.h5" % J)
             g = timed([wavamr, "sample", "wabbit-shell", "--level", str(J), "--bs", "16", "--radius", str(a.radius), "--width", str(a.width),
                        "-o", src, "--json"])
@@ -180,14 +188,14 @@ def main() -> None:
                 print(J, "peer", row["runs"][-1].get("wall_seconds"), row["runs"][-1].get("kernel_peak_rss_bytes"), file=sys.stderr)
             os.remove(src)
             res["blocks"].append(row)
-        for n in [int(x) for x in a.sizes.split(",") if x]:
+        for n in [int(x) for x in a.sizes.split(",") if x] if "resolution" in parts else []:
             src = os.path.join(tmp, "g_%d.wlt.h5" % n)
             g = timed([wavamr, "sample", "gaussian", "--n", str(n), "--sparse", "--eps", str(a.gaussian_eps), "-o", src, "--json"])
             if g["exit"] != 0:
                 res["resolution"].append({"effective_n": n, "error": g.get("stderr")})
                 continue
             info = g["json"] or {}
-            row = {"effective_n": n, "kept": info.get("kept"), "details": info.get("details"), "input_bytes": os.path.getsize(src),
+            row = {"effective_n": n, "details_kept": info.get("details_kept"), "input_bytes": os.path.getsize(src),
                    "sample_seconds": g["wall_seconds"], "sample_peak_rss_bytes": g["kernel_peak_rss_bytes"], "runs": []}
             for fmt in fmts:
                 row["runs"].append(convert_case(wavamr, src, fmt, tmp, extra))

@@ -72,7 +72,8 @@ std::int64_t loadFieldWorkBytes(const std::string& path, const LoadOptions& o) {
     return 0;
 }
 
-LoadedField loadField(const std::string& path, const LoadOptions& o) {
+namespace {
+LoadedField loadAllLevels(const std::string& path, const LoadOptions& o) {
     LoadedField out;
     out.kind = inputKind(path);
     out.figures["input_kind"] = inputKindName(out.kind);
@@ -128,17 +129,35 @@ LoadedField loadField(const std::string& path, const LoadOptions& o) {
     out.figures["solver"] = {{"format", "wabbit"}, {"blocks", w->blocks.size()}, {"block_size", w->bs},
                              {"levels", {w->minLevel, w->maxLevel}}, {"time", w->time}, {"iteration", w->iteration},
                              {"pruned", w->pruned}, {"shared_node_mismatch", w->sharedNodeMismatch}};
-    if (o.eps > 0) {
+    const bool truncated = o.maxLevel >= 0 && o.maxLevel < out.field.grid.maxLevel();
+    if (o.eps > 0 || truncated) {
+        // The grid re-adapts: the tree is completed from the field (loadField
+        // truncates it), the blocks' values are not the node values.
         w.reset();
-        stage(o.log, true);
-        out.field = rethreshold(out.field, o.eps);
-        stage(o.log, false, "rethreshold");
+        if (o.eps > 0) {
+            stage(o.log, true);
+            out.field = rethreshold(out.field, o.eps);
+            stage(o.log, false, "rethreshold");
+        }
         return out;
     }
     stage(o.log, true);
     out.tree = wabbitTree(*w, out.field.grid);
     stage(o.log, false, "tree");
     if (o.keepBlocks) out.blocks = std::move(w);
+    return out;
+}
+
+}  // namespace
+
+LoadedField loadField(const std::string& path, const LoadOptions& o) {
+    LoadedField out = loadAllLevels(path, o);
+    if (o.maxLevel >= 0 && o.maxLevel < out.field.grid.maxLevel()) {
+        out.field = truncateLevels(out.field, o.maxLevel);
+        out.tree = AmrTree();
+        out.blocks.reset();
+    }
+    if (o.maxLevel >= 0) out.figures["max_level"] = std::min(o.maxLevel, out.field.grid.maxLevel());
     return out;
 }
 

@@ -1,5 +1,6 @@
 #include "wavamr/pipeline/memory.h"
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -76,7 +77,16 @@ std::string megabytesText(long long b) {
     return buf;
 }
 
-MemoryPlan::MemoryPlan(std::int64_t held) : held_(held < 0 ? currentRssBytes() : held) {}
+namespace {
+/// Resident bytes that are live: freed heap that the allocator keeps is handed
+/// back first (malloc_trim), since later stages reuse it rather than grow.
+std::int64_t liveRssBytes() {
+    malloc_trim(0);
+    return currentRssBytes();
+}
+}  // namespace
+
+MemoryPlan::MemoryPlan(std::int64_t held) : held_(held < 0 ? liveRssBytes() : held) {}
 
 void MemoryPlan::add(const std::string& name, std::int64_t bytes, std::int64_t kept) {
     bytes = std::max<std::int64_t>(bytes, 0);

@@ -138,3 +138,38 @@ TEST_F(MemoryFixture, SyntheticWabbitLevel7ConvertsToChomboVdbAndHtgIn1G) {
         fs::remove(p(out));
     }
 }
+
+// --max-level: no leaf finer than the level, node values those of the partial
+// inverse (decode --level L) at the nodes; WABBIT blocks finer than it re-adapt.
+TEST_F(MemoryFixture, MaxLevelKeepsTheCoarseLevelsExactly) {
+    ASSERT_EQ(runWavamr("sample hydrogen --n 65 -o " + p("c.wlt.h5") + " --eps 1e-4").status, 0);
+    const RunResult full = runWavamr("convert " + p("c.wlt.h5") + " -o " + p("full.vtu") + " --json");
+    ASSERT_EQ(full.status, 0) << full.err;
+    const int L = 3;
+    const RunResult r = runWavamr("convert " + p("c.wlt.h5") + " -o " + p("l.vtu") + " --max-level " + std::to_string(L) + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json jf = json::parse(full.out), j = json::parse(r.out);
+    EXPECT_EQ(j["max_level"], L);
+    const auto perLevel = j["leaf_cells_per_level"].get<std::vector<long long>>();
+    for (std::size_t l = std::size_t(L) + 1; l < perLevel.size(); ++l) EXPECT_EQ(perLevel[l], 0) << "level " << l;
+    EXPECT_LT(j["amr_nodes"].get<long long>(), jf["amr_nodes"].get<long long>());
+    ASSERT_EQ(runWavamr("decode " + p("c.wlt.h5") + " --level " + std::to_string(L) + " -o " + p("l.npy")).status, 0);
+    // Every node lies on the level-L grid and carries decode --level L's value there.
+    const std::string py = "/usr/bin/python3 -c \"import numpy as np\n"
+                           "from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader as R\n"
+                           "from vtkmodules.util.numpy_support import vtk_to_numpy as v2n\n"
+                           "r=R(); r.SetFileName('" + p("l.vtu") + "'); r.Update(); g=r.GetOutput()\n"
+                           "P=v2n(g.GetPoints().GetData()); V=v2n(g.GetPointData().GetArray(0)); D=np.load('" + p("l.npy") + "')\n"
+                           "lo=P.min(0); s=(P.max(0)-lo)/(np.array(D.shape[::-1])-1); I=np.rint((P-lo)/s).astype(int)\n"
+                           "assert np.abs(lo+I*s-P).max()<1e-9*np.abs(P).max()\n"
+                           "err=np.abs(D[I[:,2],I[:,1],I[:,0]]-V).max(); assert err<1e-12, err; print('max-level ok', len(V), err)\"";
+    EXPECT_EQ(std::system(py.c_str()), 0) << py;
+    // WABBIT input: blocks finer than the level re-adapt (the tree is completed).
+    const std::string w = p("w.h5");
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + wavamr::test::sourceDir() + "/tests/io/make_wabbit.py " + w + " 3 new 0 full").c_str()), 0);
+    const RunResult rw = runWavamr("convert " + w + " -o " + p("w.vtu") + " --max-level 2 --json");
+    ASSERT_EQ(rw.status, 0) << rw.err;
+    const auto wl = json::parse(rw.out)["leaf_cells_per_level"].get<std::vector<long long>>();
+    for (std::size_t l = 3; l < wl.size(); ++l) EXPECT_EQ(wl[l], 0) << "level " << l;
+    EXPECT_EQ(runWavamr("convert " + p("c.wlt.h5") + " -o " + p("x.vtu") + " --max-level -1").status, 2);
+}

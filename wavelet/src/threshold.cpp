@@ -222,4 +222,17 @@ WaveletField rethreshold(const WaveletField& field, double eps) {
     return f;
 }
 
+WaveletField truncateLevels(const WaveletField& field, int maxLevel) {
+    if (maxLevel < 0) throw InputError("--max-level must be 0 or more (got " + std::to_string(maxLevel) + ")");
+    if (maxLevel >= field.grid.maxLevel()) return field;
+    WaveletField f = field;
+    const std::int64_t end = f.groupOffset[std::size_t(maxLevel * 8 + 8)];
+    f.index.resize(std::size_t(end));
+    f.index.shrink_to_fit();
+    f.value.resize(std::size_t(end));
+    f.value.shrink_to_fit();
+    for (std::size_t k = std::size_t(maxLevel * 8 + 8); k < f.groupOffset.size(); ++k) f.groupOffset[k] = end;
+    return f;
+}
+
 }  // namespace wavamr

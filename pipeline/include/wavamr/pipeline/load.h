@@ -39,6 +39,10 @@ struct LoadOptions {
     /// Re-threshold to this eps when it is larger than the field's own (0: as
     /// stored; a volume is encoded at it when > 0). Default 0.
     double eps = 0.0;
+    /// Keep no detail of a level finer than this (truncateLevels): the tree's
+    /// finest cells are then of this level; WABBIT blocks finer than it are
+    /// re-adapted (the tree is completed from the field). Negative: all levels. Default -1.
+    int maxLevel = -1;
     /// Refuse (InputError, exit 2) when the load is predicted to need more
     /// resident bytes than this; <= 0: no check. Default 0.
     long long maxMemory = 0;

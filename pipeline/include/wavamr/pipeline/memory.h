@@ -41,7 +41,8 @@ public:
         std::int64_t bytes = 0;  ///< peak allocation of the stage, freed or not
         std::int64_t kept = 0;   ///< of which still held when the stage ends
     };
-    /// @param held bytes resident when the plan is made (default: currentRssBytes()).
+    /// @param held bytes resident when the plan is made (default: the resident
+    ///        bytes after freed heap is handed back to the system, malloc_trim).
     explicit MemoryPlan(std::int64_t held = -1);
     /// Adds a stage. @pre 0 <= kept <= bytes (kept is clamped to bytes).
     void add(const std::string& name, std::int64_t bytes, std::int64_t kept = 0);

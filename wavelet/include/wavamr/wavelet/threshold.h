@@ -47,6 +47,14 @@ WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeO
 /// Encodes a volume, carrying its geometry, name and sample type into the field.
 WaveletField encode(const Volume& volume, const EncodeOptions& options);
 
+/// The field without the details of levels finer than @p maxLevel: what a view
+/// that cannot show cells finer than that level needs. The kept set stays closed
+/// (every remaining point's stencils lie on coarser levels), so the result's
+/// inverse transform on the level-maxLevel grid equals decode(field, maxLevel).
+/// @param maxLevel 0..grid.maxLevel(); at or past the finest level the field is returned unchanged.
+/// @throws InputError for a negative maxLevel.
+WaveletField truncateLevels(const WaveletField& field, int maxLevel);
+
 /// Re-thresholds a field with a larger eps (relative to the same ||u||): drops
 /// details with |d| <= eps*||u|| unless a kept point's stencil needs them.
 /// An eps at or below the field's own returns it unchanged. Works on the
