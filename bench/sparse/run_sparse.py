@@ -120,15 +120,21 @@ def chart(res: dict, path: str) -> None:
             if xs:
                 ax[0][col].plot(xs, ts, marker=markers.get(fmt, "."), label=fmt)
                 ax[1][col].plot(xs, ms, marker=markers.get(fmt, "."), label=fmt)
+        xs = [r[xkey] for r in cases]
         if part == "blocks":
-            xs = [r[xkey] for r in cases]
             ax[1][col].plot(xs, [r["input_bytes"] * 2 / 2**20 for r in cases], "k--", label="2 x input file")
+        else:
+            # What one dense float64 array of the fine grid would take (the old exporters decoded into one).
+            ax[1][col].plot(xs, [8.0 * (n + 1) ** 3 / 2**20 for n in xs], "k--", label="one dense float64 fine grid")
         for row in (0, 1):
             ax[row][col].set_xscale("log", base=2)
             ax[row][col].set_yscale("log")
             ax[row][col].set_xlabel(xlabel)
             ax[row][col].grid(True, which="both", alpha=0.3)
             ax[row][col].legend(fontsize=8)
+        if part == "resolution":
+            ax[0][col].set_yscale("linear")
+            ax[0][col].set_ylim(0, max([c["wall_seconds"] for r in cases for c in r["runs"]] + [0.1]) * 1.6)
         ax[0][col].set_ylabel("wall seconds")
         ax[1][col].set_ylabel("peak RSS (MiB, kernel)")
     ax[0][0].set_title("against blocks (J = %s)" % ",".join(str(r["level"]) for r in res.get("blocks", [])))
@@ -136,6 +142,32 @@ def chart(res: dict, path: str) -> None:
     fig.suptitle("wavamr convert: time and memory follow the data (%s, %d cores)" % (res["machine"]["cpu"], res["machine"]["cores"]), fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+
+
+def table(res: dict) -> str:
+    """Markdown tables of the recorded results (docs/results.md)."""
+    out = ["| J | blocks | file MB | output | seconds | peak RSS MB (kernel) | peak / file | predicted / peak |",
+           "|---|---|---|---|---|---|---|---|"]
+    for r in res.get("blocks", []):
+        peer = [c for c in r["runs"] if c["format"].startswith("vtkhdf")]
+        for c in r["runs"]:
+            if c["exit"] != 0:
+                out.append("| %d | %d | %.1f | %s | failed (exit %d) | | | |" % (r["level"], r["blocks"], r["input_bytes"] / 1e6, c["format"], c["exit"]))
+                continue
+            ratio = ("%.2f" % (c["predicted_peak_bytes"] / c["kernel_peak_rss_bytes"])) if c.get("predicted_peak_bytes") else "-"
+            speed = ""
+            if peer and not c["format"].startswith("vtkhdf") and peer[0]["exit"] == 0:
+                speed = " (%.2fx the peer's time)" % (c["wall_seconds"] / peer[0]["wall_seconds"])
+            out.append("| %d | %d | %.1f | %s | %.2f%s | %.0f | %.2f | %s |" % (
+                r["level"], r["blocks"], r["input_bytes"] / 1e6, c["format"], c["wall_seconds"], speed,
+                c["kernel_peak_rss_bytes"] / 1e6, c["kernel_peak_rss_bytes"] / r["input_bytes"], ratio))
+    out += ["", "| N (N^3 points) | kept details | output | seconds | peak RSS MB (kernel) | predicted / peak |", "|---|---|---|---|---|---|"]
+    for r in res.get("resolution", []):
+        for c in r["runs"]:
+            ratio = ("%.2f" % (c["predicted_peak_bytes"] / c["kernel_peak_rss_bytes"])) if c.get("predicted_peak_bytes") else "-"
+            out.append("| %d | %s | %s | %.2f | %.1f | %s |" % (r["effective_n"], r.get("details_kept", "?"), c["format"], c["wall_seconds"],
+                                                                 c["kernel_peak_rss_bytes"] / 1e6, ratio))
+    return "\n".join(out)
 
 
 def main() -> None:
@@ -156,6 +188,7 @@ def main() -> None:
     a = p.parse_args()
     if a.from_json:
         chart(json.load(open(a.out)), os.path.join(ROOT, "docs", "sparse_memory.png"))
+        print(table(json.load(open(a.out))))
         return
     wavamr = os.path.join(a.build, "converter", "wavamr")
     fmts = [f for f in a.formats.split(",") if f]
