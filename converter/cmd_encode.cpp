@@ -27,6 +27,20 @@ struct EncodeArgs {
 };
 
 bool isIntegerType(const std::string& t) { return t.find("int") != std::string::npos; }
+
+/// max_error, rms_error and error_over_eps_norm (the bound the threshold
+/// promises: max |u - u_eps| <= C eps ||u||, so this is C) of @p got against @p want.
+void addErrorFigures(nlohmann::json& j, const double* got, const double* want, std::size_t n, double epsNorm) {
+    double maxErr = 0, sumSq = 0;
+    for (std::size_t t = 0; t < n; ++t) {
+        const double e = std::abs(got[t] - want[t]);
+        maxErr = std::max(maxErr, e);
+        sumSq += e * e;
+    }
+    j["max_error"] = maxErr;
+    j["rms_error"] = n == 0 ? 0.0 : std::sqrt(sumSq / double(n));
+    j["error_over_eps_norm"] = epsNorm > 0 ? maxErr / epsNorm : 0.0;
+}
 }  // namespace
 
 void addEncodeCommand(CLI::App& app) {
@@ -87,15 +101,7 @@ void addEncodeCommand(CLI::App& app) {
                 const AmrNodes nodes = amrNodes(tree);
                 const std::vector<double> got = nodeValues(nodes, f);
                 const std::vector<double> want = wabbitNodeValues(w, nodes);
-                double maxErr = 0, sumSq = 0;
-                for (std::size_t t = 0; t < got.size(); ++t) {
-                    const double e = std::abs(got[t] - want[t]);
-                    maxErr = std::max(maxErr, e);
-                    sumSq += e * e;
-                }
-                j["max_error"] = maxErr;
-                j["rms_error"] = got.empty() ? 0.0 : std::sqrt(sumSq / double(got.size()));
-                j["error_over_eps_norm"] = f.normValue > 0 ? maxErr / (a->eps * f.normValue) : 0.0;
+                addErrorFigures(j, got.data(), want.data(), got.size(), a->eps * f.normValue);
                 j["check_points"] = got.size();
                 j["seconds_check"] = checkTime.seconds();
             }
@@ -140,16 +146,7 @@ void addEncodeCommand(CLI::App& app) {
         if (a->check) {
             Stopwatch checkTime;
             const std::vector<double> back = decode(f);
-            double maxErr = 0, sumSq = 0;
-            for (std::size_t t = 0; t < back.size(); ++t) {
-                const double e = std::abs(back[t] - vol.values[t]);
-                maxErr = std::max(maxErr, e);
-                sumSq += e * e;
-            }
-            j["max_error"] = maxErr;
-            j["rms_error"] = std::sqrt(sumSq / double(back.size()));
-            // The bound the threshold promises: max |u - u_eps| <= C eps ||u||.
-            j["error_over_eps_norm"] = f.normValue > 0 ? maxErr / (a->eps * f.normValue) : 0.0;
+            addErrorFigures(j, back.data(), vol.values.data(), back.size(), a->eps * f.normValue);
             j["seconds_check"] = checkTime.seconds();
         }
         emit(a->common, j);

@@ -56,6 +56,23 @@ samples::HydrogenOptions parseQuantumNumbers(const std::string& s) {
     return o;
 }
 
+/// The hydrogen and convection options the flags give (dense and top-down alike).
+samples::HydrogenOptions hydrogenOptions(const SampleArgs& a) {
+    samples::HydrogenOptions o = parseQuantumNumbers(a.qn);
+    o.real = a.real;
+    o.box = a.box;
+    return o;
+}
+
+samples::ConvectionOptions convectionOptions(const SampleArgs& a) {
+    samples::ConvectionOptions o;
+    o.seed = a.seed;
+    o.periodic = !a.bounded;
+    o.edgeWidth = a.edgeWidth;
+    o.plumeDensity = a.plumes;
+    return o;
+}
+
 /// Above this many points a .wlt.h5 sample is made top-down (the dense path
 /// would hold several arrays of this size).
 constexpr std::int64_t kTopDownPoints = std::int64_t(1) << 24;
@@ -176,17 +193,9 @@ void addSampleCommand(CLI::App& app) {
             if (parseNorm(a->norm) != NormKind::Max) throw InputError("--norm l2: top-down sampling measures ||u|| by the max norm only");
             samples::AnalyticSample s;
             if (a->name == "hydrogen") {
-                samples::HydrogenOptions o = parseQuantumNumbers(a->qn);
-                o.real = a->real;
-                o.box = a->box;
-                s = samples::hydrogenSample(dims, o);
+                s = samples::hydrogenSample(dims, hydrogenOptions(*a));
             } else if (a->name == "convection") {
-                samples::ConvectionOptions o;
-                o.seed = a->seed;
-                o.periodic = !a->bounded;
-                o.edgeWidth = a->edgeWidth;
-                o.plumeDensity = a->plumes;
-                s = samples::convectionSample(dims, o);
+                s = samples::convectionSample(dims, convectionOptions(*a));
             } else if (a->name == "gaussian") {
                 s = samples::gaussianSample(dims, a->width);
             } else {
@@ -233,16 +242,9 @@ void addSampleCommand(CLI::App& app) {
         Volume v;
         std::array<bool, 3> periodic{false, false, false};
         if (a->name == "hydrogen") {
-            samples::HydrogenOptions o = parseQuantumNumbers(a->qn);
-            o.real = a->real;
-            o.box = a->box;
-            v = samples::hydrogen(dims, o);
+            v = samples::hydrogen(dims, hydrogenOptions(*a));
         } else if (a->name == "convection") {
-            samples::ConvectionOptions o;
-            o.seed = a->seed;
-            o.periodic = !a->bounded;
-            o.edgeWidth = a->edgeWidth;
-            o.plumeDensity = a->plumes;
+            const samples::ConvectionOptions o = convectionOptions(*a);
             v = samples::convection(dims, o);
             for (int ax = 0; ax < 2; ++ax) periodic[ax] = o.periodic && dims[ax] > 1;
         } else if (a->name == "gaussian") {
