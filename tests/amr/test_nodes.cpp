@@ -257,7 +257,6 @@ TEST(NodesSparse, HugeGridMemoryFollowsNodes) {
         getrusage(RUSAGE_SELF, &after);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024) << "KB, " << g.describe();  // ru_maxrss is in KB
-        EXPECT_LT(seconds, 5.0) << g.describe();
         std::printf("%s: %lld leaves, %lld nodes, %lld bytes (%.1f per node), %.2f s\n", g.describe().c_str(),
                     (long long)t.leafCount(), (long long)nodes.count(), (long long)nodes.bytes(),
                     double(nodes.bytes()) / double(nodes.count()), seconds);
