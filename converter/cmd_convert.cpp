@@ -5,8 +5,10 @@
 //                [--max-memory BYTES] [--check]
 // INPUT is a *.wlt.h5, or a uniform volume that is encoded first.
 //
-// Pipeline: read (or encode) -> re-threshold -> complete by bisection -> node
-// set -> predict the memory -> node values -> mesh -> write. Output formats
+// Pipeline: load (pipeline/load.h: a volume encoded, a wavelet file, WABBIT
+// blocks; re-thresholded, truncated to --max-level) -> complete by bisection
+// (unless the input gives its leaves) -> node set -> memory preflight
+// (pipeline/memory.h) -> node values -> mesh -> write. Output formats
 // and cell kinds are rows of two tables below: a later format (.hdf5, .vdb,
 // .htg) or cell kind (conforming, delaunay) adds a row and its function.
 #include <cctype>
