@@ -173,3 +173,22 @@ TEST_F(MemoryFixture, MaxLevelKeepsTheCoarseLevelsExactly) {
     for (std::size_t l = 3; l < wl.size(); ++l) EXPECT_EQ(wl[l], 0) << "level " << l;
     EXPECT_EQ(runWavamr("convert " + p("c.wlt.h5") + " -o " + p("x.vtu") + " --max-level -1").status, 2);
 }
+
+// render --max-level: the AMR method renders the truncated field: the tree
+// convert --max-level builds (as many leaves), fewer leaves than the full one,
+// and another image.
+TEST_F(MemoryFixture, RenderMaxLevelRendersTheTruncatedField) {
+    ASSERT_EQ(runWavamr("sample hydrogen --n 65 -o " + p("c.wlt.h5") + " --eps 1e-4").status, 0);
+    const RunResult full = runWavamr("render " + p("c.wlt.h5") + " --method amr --size 64x64 -o " + p("full.png") + " --json");
+    ASSERT_EQ(full.status, 0) << full.err;
+    const RunResult cut = runWavamr("render " + p("c.wlt.h5") + " --method amr --max-level 2 --size 64x64 -o " + p("cut.png") + " --json");
+    ASSERT_EQ(cut.status, 0) << cut.err;
+    EXPECT_LT(json::parse(cut.out)["leaves"].get<long long>(), json::parse(full.out)["leaves"].get<long long>());
+    // The same truncation through convert: its tree has as many leaves as the renderer's.
+    const RunResult conv = runWavamr("convert " + p("c.wlt.h5") + " --max-level 2 -o " + p("cut.vtu") + " --json");
+    ASSERT_EQ(conv.status, 0) << conv.err;
+    EXPECT_EQ(json::parse(conv.out)["tree_leaf_cells"], json::parse(cut.out)["leaves"]);
+    const RunResult cmp = runWavamr("compare " + p("full.png") + " " + p("cut.png") + " --json");
+    ASSERT_EQ(cmp.status, 0) << cmp.err;
+    EXPECT_FALSE(json::parse(cmp.out)["identical"].get<bool>()) << "a coarser field gives another image";
+}
