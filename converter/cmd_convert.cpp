@@ -212,8 +212,6 @@ int nodesPerCellOf(CellType t) {
 /// now plus the export's own work bytes (its *ExportWorkBytes function).
 void checkExportMemory(ConvertJob& job, const char* format, std::int64_t workBytes);
 
-std::string megabytes(long long b) { return megabytesText(b); }
-
 void writeVtkFormat(ConvertJob& job) {
     const ConvertArgs& a = job.args;
     const CellKind& kind = findCellKind(a.cells);
