@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +16,11 @@ using namespace wavamr;
 namespace fs = std::filesystem;
 
 namespace {
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 double f(double x, double y, double z) { return std::sin(2 * M_PI * x) * std::cos(2 * M_PI * y) + z * z + 0.25 * x; }
 
 struct Wabbit : ::testing::Test {
@@ -263,13 +269,9 @@ TEST_F(Wabbit, EncodeAndConvertAgreeOnTheField) {
     ASSERT_EQ(std::system((bin + " encode " + path + " --eps 1e-3 --check --json -o " + wlt + " > " + (dir / "e.json").string()).c_str()), 0);
     ASSERT_EQ(std::system((bin + " convert " + wlt + " -o " + a + " > /dev/null").c_str()), 0);
     ASSERT_EQ(std::system((bin + " convert " + path + " --eps 1e-3 -o " + b + " > /dev/null").c_str()), 0);
-    auto bytes = [](const std::string& p) {
-        std::ifstream f(p, std::ios::binary);
-        return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    };
-    EXPECT_FALSE(bytes(a).empty());
-    EXPECT_EQ(bytes(a), bytes(b));
-    const std::string j = bytes((dir / "e.json").string());
+    EXPECT_FALSE(slurp(a).empty());
+    EXPECT_EQ(slurp(a), slurp(b));
+    const std::string j = slurp((dir / "e.json").string());
     const auto at = j.find("\"error_over_eps_norm\":");
     ASSERT_NE(at, std::string::npos) << j;
     const double c = std::atof(j.c_str() + at + 22);
@@ -287,11 +289,11 @@ TEST_F(Wabbit, RendersSolverOutputByBothFieldMethods) {
     ASSERT_EQ(std::system((bin + " render " + path + " --method wavelet -o " + wav + " --size 96x96 > /dev/null").c_str()), 0);
     const std::string json = (dir / "c.json").string();
     ASSERT_EQ(std::system((bin + " compare " + amr + " " + wav + " --json > " + json).c_str()), 0);
-    std::ifstream f(json);
-    const std::string j((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::string j = slurp(json);
     const auto at = j.find("\"psnr_db\":");
     ASSERT_NE(at, std::string::npos) << j;
     EXPECT_GT(std::atof(j.c_str() + at + 10), 30.0) << j;
     // A missing input is refused (exit 2), not taken for some other kind.
-    EXPECT_NE(std::system((bin + " render " + (dir / "none.h5").string() + " -o " + (dir / "x.png").string() + " 2> /dev/null").c_str()), 0);
+    const int status = std::system((bin + " render " + (dir / "none.h5").string() + " -o " + (dir / "x.png").string() + " 2> /dev/null").c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << status;
 }
