@@ -28,6 +28,21 @@ struct EncodeArgs {
 
 bool isIntegerType(const std::string& t) { return t.find("int") != std::string::npos; }
 
+/// Writes the field to the output and adds the figures every encode reports.
+void writeField(const EncodeArgs& a, const WaveletField& f, double tRead, double tEncode, const Stopwatch& total, nlohmann::json& j) {
+    Stopwatch writeTime;
+    writeWaveletFile(a.output, f);
+    j["input"] = a.input;
+    j["output"] = a.output;
+    j["bytes"] = fileBytes(a.output);
+    j["input_bytes_float32"] = f.grid.inputCount() * 4;
+    j["seconds_read"] = tRead;
+    j["seconds_encode"] = tEncode;
+    j["seconds_write"] = writeTime.seconds();
+    j["seconds"] = total.seconds();
+    j["peak_rss_bytes"] = peakRssBytes();
+}
+
 /// max_error, rms_error and error_over_eps_norm (the bound the threshold
 /// promises: max |u - u_eps| <= C eps ||u||, so this is C) of @p got against @p want.
 void addErrorFigures(nlohmann::json& j, const double* got, const double* want, std::size_t n, double epsNorm) {
@@ -106,17 +121,7 @@ void addEncodeCommand(CLI::App& app) {
                 j["seconds_check"] = checkTime.seconds();
             }
             WabbitData().values.swap(w.values);
-            Stopwatch writeTime;
-            writeWaveletFile(a->output, f);
-            j["input"] = a->input;
-            j["output"] = a->output;
-            j["bytes"] = fileBytes(a->output);
-            j["input_bytes_float32"] = f.grid.inputCount() * 4;
-            j["seconds_read"] = tRead;
-            j["seconds_encode"] = tEncode;
-            j["seconds_write"] = writeTime.seconds();
-            j["seconds"] = total.seconds();
-            j["peak_rss_bytes"] = peakRssBytes();
+            writeField(*a, f, tRead, tEncode, total, j);
             emit(a->common, j);
             return;
         }
@@ -131,18 +136,8 @@ void addEncodeCommand(CLI::App& app) {
             std::cerr << "wavamr: warning: " << a->input << " holds integers (" << vol.dtype << ") and eps*||u|| = "
                       << a->eps * f.normValue << " is below the quantisation step 1: the details kept are mostly "
                       << "quantisation noise (raise --eps above " << 1.0 / std::max(f.normValue, 1e-300) << ")\n";
-        Stopwatch writeTime;
-        writeWaveletFile(a->output, f);
         nlohmann::json j = fieldFigures(f);
-        j["input"] = a->input;
-        j["output"] = a->output;
-        j["bytes"] = fileBytes(a->output);
-        j["input_bytes_float32"] = f.grid.inputCount() * 4;
-        j["seconds_read"] = tRead;
-        j["seconds_encode"] = tEncode;
-        j["seconds_write"] = writeTime.seconds();
-        j["seconds"] = total.seconds();
-        j["peak_rss_bytes"] = peakRssBytes();
+        writeField(*a, f, tRead, tEncode, total, j);
         if (a->check) {
             Stopwatch checkTime;
             const std::vector<double> back = decode(f);

@@ -73,6 +73,15 @@ samples::ConvectionOptions convectionOptions(const SampleArgs& a) {
     return o;
 }
 
+/// The figures every sample reports: output size, generate/write/total seconds, peak.
+void addRunFigures(nlohmann::json& j, const std::string& output, double tGenerate, const Stopwatch& writeTime, const Stopwatch& total) {
+    j["bytes"] = fileBytes(output);
+    j["seconds_generate"] = tGenerate;
+    j["seconds_write"] = writeTime.seconds();
+    j["seconds"] = total.seconds();
+    j["peak_rss_bytes"] = peakRssBytes();
+}
+
 /// Above this many points a .wlt.h5 sample is made top-down (the dense path
 /// would hold several arrays of this size).
 constexpr std::int64_t kTopDownPoints = std::int64_t(1) << 24;
@@ -229,11 +238,7 @@ void addSampleCommand(CLI::App& app) {
             j["work_bytes"] = st.workBytes;
             j["margin"] = a->margin;
             j["refine_factor"] = a->refineFactor;
-            j["bytes"] = fileBytes(a->output);
-            j["seconds_generate"] = tGenerate;
-            j["seconds_write"] = writeTime.seconds();
-            j["seconds"] = total.seconds();
-            j["peak_rss_bytes"] = peakRssBytes();
+            addRunFigures(j, a->output, tGenerate, writeTime, total);
             emit(a->common, j);
             return;
         }
@@ -292,11 +297,7 @@ void addSampleCommand(CLI::App& app) {
         j["dtype"] = v.dtype;
         j["field"] = v.name;
         j["range"] = {*mm.first, *mm.second};
-        j["bytes"] = fileBytes(a->output);
-        j["seconds_generate"] = tGenerate;
-        j["seconds_write"] = writeTime.seconds();
-        j["seconds"] = total.seconds();
-        j["peak_rss_bytes"] = peakRssBytes();
+        addRunFigures(j, a->output, tGenerate, writeTime, total);
         emit(a->common, j);
     });
 }

@@ -22,19 +22,8 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-
-def machine() -> dict:
-    cpu = "?"
-    for line in open("/proc/cpuinfo"):
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
-    mem = 0
-    for line in open("/proc/meminfo"):
-        if line.startswith("MemTotal:"):
-            mem = int(line.split()[1]) * 1024
-    return {"cpu": cpu, "cores": os.cpu_count(), "memory_bytes": mem, "load_before": open("/proc/loadavg").read().split()[:3]}
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+from bench_machine import machine  # noqa: E402
 
 
 def run(cmd: list) -> dict:

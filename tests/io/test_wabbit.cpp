@@ -21,6 +21,14 @@ std::string slurp(const std::string& path) {
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+/// Appends the shared solver files (../shared/data/wabbit), when that folder is there.
+void addSharedSolverFiles(std::vector<std::string>& files) {
+    const fs::path folder = fs::path(wavamr::test::sharedData()) / "wabbit";
+    if (fs::is_directory(folder))
+        for (const auto& e : fs::directory_iterator(folder))
+            if (e.path().extension() == ".h5") files.push_back(e.path().string());
+}
+
 double f(double x, double y, double z) { return std::sin(2 * M_PI * x) * std::cos(2 * M_PI * y) + z * z + 0.25 * x; }
 
 struct Wabbit : ::testing::Test {
@@ -164,10 +172,7 @@ TEST_F(Wabbit, RealSolverFilesReadWithConsistentSharedNodes) {
 // values are the blocks' data, exactly (library and real VTK reader).
 TEST_F(Wabbit, ConvertedMeshesCarryTheBlockValuesExactly) {
     std::vector<std::string> files = {make(3, "new", 0, "full"), make(2, "old", 2, "full"), make(3, "new", 0, "pruned")};
-    const fs::path folder = fs::path(wavamr::test::sharedData()) / "wabbit";
-    if (fs::is_directory(folder))
-        for (const auto& e : fs::directory_iterator(folder))
-            if (e.path().extension() == ".h5") files.push_back(e.path().string());
+    addSharedSolverFiles(files);
     for (const std::string& path : files) {
         SCOPED_TRACE(path);
         const WabbitData d = readWabbit({path});
@@ -224,10 +229,7 @@ TEST_F(Wabbit, SparseFieldEqualsTheDenseOracleBitForBit) {
     for (int dim : {2, 3})
         for (const std::string mode : {"full", "pruned", "mismatch", "periodic", "ungraded"}) files.push_back(make(dim, "new", 0, mode));
     files.push_back(make(3, "old", 2, "full"));
-    const fs::path folder = fs::path(wavamr::test::sharedData()) / "wabbit";
-    if (fs::is_directory(folder))
-        for (const auto& e : fs::directory_iterator(folder))
-            if (e.path().extension() == ".h5") files.push_back(e.path().string());
+    addSharedSolverFiles(files);
     for (const std::string& path : files) {
         SCOPED_TRACE(path);
         const WabbitData d = readWabbit({path});
