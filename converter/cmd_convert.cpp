@@ -35,6 +35,7 @@
 #include "wavamr/io/volume.h"
 #include "wavamr/io/vtk_mesh.h"
 #include "wavamr/io/wabbit.h"
+#include "wavamr/io/wabbit_export.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/pipeline/load.h"
 #include "wavamr/pipeline/memory.h"
@@ -50,7 +51,7 @@ struct ConvertArgs {
     std::vector<std::string> inputs;  ///< one field, or the steps of a time series
     std::string input, output, cells = "tetra", compression = "zlib", maxMemory;
     std::string norm = "max", periodic = "none", dims, dtype, endian = "little";
-    std::string format, centering = "cell", vdb = "levels";
+    std::string format, centering = "cell", vdb = "levels", via = "auto";
     double eps = 0.0, boxEfficiency = 0.7, vdbThreshold = -1;
     int order = 4, levels = -1, compressionLevel = 1, maxBoxSize = 0, vdbResolution = 256, maxLevel = -1;
     bool check = false;
@@ -386,6 +387,87 @@ void writePvd(const std::string& path, const std::vector<SeriesStep>& steps) {
     writePvdCollection(path, entries);
 }
 
+/// WABBIT to Chombo or OpenVDB (level grids) straight from the blocks
+/// (io/wabbit_export.h): no field, tree or node set, so memory is the blocks'
+/// values and the output's own structures. False (nothing written, the blocks
+/// freed) when the file needs the general path; --via blocks then refuses it
+/// (exit 2).
+bool convertWabbitBlocks(ConvertJob& job, const std::string& format, const Stopwatch& total) {
+    const ConvertArgs& a = job.args;
+    const bool chombo = format == "chombo";
+    const char* stageName = chombo ? "export (Chombo from the blocks)" : "export (OpenVDB from the blocks)";
+    const WabbitShape shape = wabbitShape(a.input);
+    {
+        MemoryPlan plan;
+        plan.add("read", shape.valueBytes() + std::min<std::int64_t>(shape.valueBytes(), std::int64_t(32) << 20));
+        plan.add(stageName, 24 * shape.blocks + chomboStreamWorkBytes());
+        job.figures["predicted_load_bytes"] = plan.peak() - plan.held();
+        plan.require(job.maxMemory, a.input, "reading the blocks", "allow more memory (the blocks must be read)");
+    }
+    job.begin();
+    WabbitData w = readWabbit({a.input});
+    if (const std::string warn = sharedNodeWarning(w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
+    job.end("read");
+    if (const std::string why = chombo ? wabbitChomboUnsupported(w) : wabbitVdbUnsupported(w); !why.empty()) {
+        if (a.via == "blocks") throw InputError(fileMessage(a.input, "--via blocks: " + why + "; use --via field"));
+        job.figures["via_blocks_refused"] = why;
+        return false;
+    }
+    MemoryPlan plan;
+    ChomboExportOptions co;
+    co.nodeCentred = a.centering == "node";
+    co.progress = [&job](double p) { job.progress(10, 100, p); return false; };
+    VdbExportOptions vo;
+    vo.progress = co.progress;
+    plan.add(stageName, chombo ? wabbitChomboWorkBytes(w, co) : wabbitVdbWorkBytes(w));
+    job.figures["predicted_peak_bytes"] = plan.peak();
+    job.figures["predicted_peak_stage"] = plan.peakStage();
+    plan.require(job.maxMemory, a.output, chombo ? "the Chombo export" : "the OpenVDB export", "allow more memory");
+    job.begin();
+    if (chombo) {
+        const ChomboExportFigures f = exportWabbitChombo(w, a.output, co);
+        nlohmann::json levels = nlohmann::json::array();
+        for (const ChomboLevelFigures& l : f.levels)
+            levels.push_back({{"tree_level", l.treeLevel}, {"dx", l.dx}, {"boxes", l.boxes.size()}, {"tree_cells", l.treeCells},
+                              {"box_cells", l.boxCells}, {"efficiency", l.efficiency}});
+        job.figures["chombo_levels"] = levels;
+        job.figures["centering"] = a.centering;
+        job.figures["box_efficiency"] = 1.0;
+        job.figures["embedded"] = f.embedded;
+        job.figures["values"] = f.values;
+    } else {
+        const VdbExportFigures f = exportWabbitVdb(w, a.output, vo);
+        nlohmann::json grids = nlohmann::json::array();
+        std::int64_t active = 0;
+        for (const VdbGridFigures& g : f.grids) {
+            grids.push_back({{"name", g.name}, {"tree_level", g.treeLevel}, {"voxel_size", g.voxelSize}, {"active_voxels", g.activeVoxels}});
+            active += g.activeVoxels;
+        }
+        job.figures["vdb_mode"] = "levels";
+        job.figures["vdb_grids"] = grids;
+        job.figures["active_voxels"] = active;
+    }
+    job.end("write");
+    const GridHierarchy g = wabbitGrid(w);
+    job.figures["input"] = a.input;
+    job.figures["input_kind"] = "wabbit";
+    job.figures["output"] = a.output;
+    job.figures["format"] = format;
+    job.figures["via"] = "blocks";
+    job.figures["dims"] = {g.axis(0).size, g.axis(1).size, g.axis(2).size};
+    job.figures["levels"] = g.maxLevel();
+    job.figures["field"] = w.fieldNames.front();
+    job.figures["solver"] = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs}, {"levels", {w.minLevel, w.maxLevel}},
+                             {"time", w.time}, {"iteration", w.iteration}, {"pruned", w.pruned}, {"shared_node_mismatch", w.sharedNodeMismatch}};
+    job.figures["leaf_cells"] = std::int64_t(w.blocks.size()) * w.bs[0] * (w.dim > 1 ? w.bs[1] : 1) * (w.dim > 2 ? w.bs[2] : 1);
+    job.figures["isotropic_level"] = isotropicLevel(g);
+    job.figures["max_memory_bytes"] = job.maxMemory;
+    job.figures["bytes"] = fileBytes(a.output);
+    job.figures["seconds"] = total.seconds();
+    job.figures["peak_rss_bytes"] = std::max(job.maxPeak, peakRssBytes());
+    return true;
+}
+
 /// Converts one input into one output (a->input, a->output) and returns the figures.
 nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         ThreadScope threads(a->common.threads);
@@ -400,6 +482,17 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
 
         Progress bar(a->common, "convert");
         job.progress = [&bar](double lo, double hi, double pct) { bar.update(lo + (hi - lo) * pct / 100.0); };
+
+        // WABBIT to Chombo or OpenVDB levels without re-adaptation: straight from the blocks.
+        const std::string fmt = format.name;
+        const bool blockFormat = fmt == "chombo" || (fmt == "vdb" && a->vdb == "levels");
+        if (a->via == "blocks" && !(blockFormat && inputKind(a->input) == InputKind::Wabbit))
+            throw InputError("--via blocks: only a WABBIT input converted to Chombo (.hdf5) or OpenVDB level grids (.vdb) goes straight from the blocks");
+        if (a->via == "blocks" && (a->eps > 0 || a->maxLevel >= 0))
+            throw InputError("--via blocks: --eps and --max-level re-adapt the grid, which needs the wavelet field (--via field)");
+        if (a->via != "field" && blockFormat && a->eps == 0 && a->maxLevel < 0 && inputKind(a->input) == InputKind::Wabbit) {
+            if (convertWabbitBlocks(job, fmt, total)) return job.figures;
+        }
 
         // Any input: a volume (encoded), a wavelet file, WABBIT blocks
         // (pipeline/load.h); refused here when the load alone would not fit.
@@ -491,6 +584,10 @@ void addConvertCommand(CLI::App& app) {
     cmd->add_option("--format", a->format, "Output format whatever the extension: vtu, vtk, chombo, vdb, htg (default: from the extension)");
     cmd->add_option("--centering", a->centering, "Chombo: cell (values at cell centres) or node (data_centering 7) (default cell)");
     cmd->add_option("--box-efficiency", a->boxEfficiency, "Chombo: box clustering efficiency, tagged/box cells (default 0.7)");
+    cmd->add_option("--via", a->via, "WABBIT to Chombo or OpenVDB levels: blocks (values read from the blocks, the blocks are the boxes: "
+                                     "memory is the file's values), field (through the wavelet field), "
+                                     "or auto (blocks where the tree allows: no holes; Chombo also 2:1 graded) (default auto)")
+        ->check(CLI::IsMember({"auto", "blocks", "field"}));
     cmd->add_option("--max-box-size", a->maxBoxSize, "Chombo: largest box side in cells, 0 for no limit (default 0)");
     cmd->add_option("--vdb", a->vdb, "OpenVDB: levels (one grid per AMR level) or single (one resampled grid) (default levels)");
     cmd->add_option("--vdb-resolution", a->vdbResolution, "OpenVDB single: voxels along the longest axis (default 256)");

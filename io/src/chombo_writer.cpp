@@ -89,7 +89,67 @@ bool nestedIn(const Box& b, const std::vector<Box>& coarse, int r, int dim) {
 
 }  // namespace
 
-void writeChombo(const std::string& path, const ChomboFile& f, bool checkNesting) {
+namespace {
+
+/// The level's data dataset, with writeDataset's layout (hdf5_util.cpp): chunks
+/// of 2^16 values, shuffle and deflate 4 from 4096 values on.
+constexpr hsize_t kChunk = hsize_t(1) << 16;
+
+void writeLevelData(const std::string& path, hid_t group, std::size_t level, const ChomboLevel& L, int D, bool nodeCentred, int nc,
+                    const ChomboFill* fill, std::int64_t batch) {
+    if (!fill) {
+        h5::writeDataset(group, "data:datatype=0", L.data, {hsize_t(L.data.size())});
+        return;
+    }
+    std::int64_t total = 0;
+    for (const Box& b : L.boxes) total += chomboBoxValues(b, D, nodeCentred) * nc;
+    const hsize_t n = hsize_t(total);
+    h5::Handle space(H5Screate_simple(1, &n, nullptr), h5::Handle::DataspaceK);
+    h5::Handle plist(H5Pcreate(H5P_DATASET_CREATE), h5::Handle::PlistK);
+    H5Pset_obj_track_times(plist.id(), 0);
+    if (n >= 4096) {
+        const hsize_t chunk = std::min<hsize_t>(n, kChunk);
+        H5Pset_chunk(plist.id(), 1, &chunk);
+        H5Pset_shuffle(plist.id());
+        H5Pset_deflate(plist.id(), 4);
+    }
+    h5::Handle ds(H5Dcreate2(group, "data:datatype=0", H5T_NATIVE_DOUBLE, space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT), h5::Handle::DatasetK);
+    if (!ds.valid()) throw RuntimeError(fileMessage(path, "cannot create the data of Chombo level " + std::to_string(level)));
+    if (n == 0) return;
+    // Whole chunks per write (the last excepted); the values of a box that
+    // cross the batch's end are carried to the next one.
+    const std::int64_t step = std::max<std::int64_t>(std::int64_t(kChunk), batch / std::int64_t(kChunk) * std::int64_t(kChunk));
+    std::vector<double> buf;
+    std::int64_t written = 0;
+    auto flush = [&](bool last) {
+        const std::int64_t m = last ? std::int64_t(buf.size()) : std::int64_t(buf.size()) / step * step;
+        if (m == 0) return;
+        const hsize_t start = hsize_t(written), count = hsize_t(m);
+        h5::Handle file(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
+        H5Sselect_hyperslab(file.id(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
+        h5::Handle mem(H5Screate_simple(1, &count, nullptr), h5::Handle::DataspaceK);
+        if (H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mem.id(), file.id(), H5P_DEFAULT, buf.data()) < 0)
+            throw RuntimeError(fileMessage(path, "cannot write the data of Chombo level " + std::to_string(level)));
+        written += m;
+        buf.erase(buf.begin(), buf.begin() + m);
+    };
+    std::size_t first = 0;
+    while (first < L.boxes.size()) {
+        std::size_t end = first;
+        std::int64_t values = 0;
+        while (end < L.boxes.size() && (end == first || values < step)) values += chomboBoxValues(L.boxes[end++], D, nodeCentred) * nc;
+        const std::size_t at = buf.size();
+        buf.resize(at + std::size_t(values));
+        (*fill)(level, first, end, buf.data() + at);
+        first = end;
+        flush(false);
+    }
+    flush(true);
+    if (written != total) throw RuntimeError(fileMessage(path, "internal error: Chombo level " + std::to_string(level) + " wrote " +
+                                                                 std::to_string(written) + " of " + std::to_string(total) + " values"));
+}
+
+void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNesting, const ChomboFill* fill, std::int64_t batch) {
     const int D = f.spaceDim;
     if (D != 2 && D != 3) throw InputError(fileMessage(path, "Chombo output needs a 2-D or 3-D field"));
     if (f.levels.empty() || f.components.empty()) throw InputError(fileMessage(path, "Chombo output needs at least one level and one component"));
@@ -102,7 +162,7 @@ void writeChombo(const std::string& path, const ChomboFile& f, bool checkNesting
                 throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + ": a box lies outside the level's domain"));
             expect += chomboBoxValues(b, D, f.nodeCentred) * nc;
         }
-        if (std::int64_t(L.data.size()) != expect)
+        if (!fill && std::int64_t(L.data.size()) != expect)
             throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + ": " + std::to_string(L.data.size()) +
                                                    " values for boxes that hold " + std::to_string(expect)));
         if (checkNesting && l > 0)
@@ -158,7 +218,7 @@ void writeChombo(const std::string& path, const ChomboFile& f, bool checkNesting
                 if (!ds.valid() || (n && H5Dwrite(ds.id(), boxType.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, boxes.data()) < 0))
                     throw RuntimeError(fileMessage(path, "cannot write boxes"));
             }
-            h5::writeDataset(g.id(), "data:datatype=0", L.data, {hsize_t(L.data.size())});
+            writeLevelData(path, g.id(), l, L, D, f.nodeCentred, nc, fill, batch);
             std::vector<std::int64_t> offsets(1, 0);
             for (const Box& b : L.boxes) offsets.push_back(offsets.back() + chomboBoxValues(b, D, f.nodeCentred) * nc);
             h5::writeDataset(g.id(), "data:offsets=0", offsets, {hsize_t(offsets.size())});
@@ -173,6 +233,20 @@ void writeChombo(const std::string& path, const ChomboFile& f, bool checkNesting
         file.close();
     }
     out.commit();
+}
+
+}  // namespace
+
+void writeChombo(const std::string& path, const ChomboFile& f, bool checkNesting) { writeChomboImpl(path, f, checkNesting, nullptr, 0); }
+
+void writeChombo(const std::string& path, const ChomboFile& f, const ChomboFill& fill, bool checkNesting, std::int64_t batchValues) {
+    writeChomboImpl(path, f, checkNesting, &fill, batchValues);
+}
+
+std::int64_t chomboStreamWorkBytes(std::int64_t batchValues) {
+    // The batch, its carry (under one step more) and the erase; HDF5's chunk
+    // cache (1 MB a dataset) and deflate buffers of a 512 kB chunk.
+    return 8 * 2 * std::max<std::int64_t>(batchValues, std::int64_t(1) << 16) + (std::int64_t(4) << 20);
 }
 
 }  // namespace wavamr

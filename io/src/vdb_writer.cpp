@@ -7,30 +7,29 @@
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/vdb.h"
+#include "wavamr/parallel.h"
 
 namespace wavamr {
 
-void writeVdb(const std::string& path, const std::vector<VdbGrid>& grids, const VdbOptions& options) {
+namespace {
+
+void initialiseVdb() {
     static std::once_flag once;
     std::call_once(once, [] { openvdb::initialize(); });
-    if (grids.empty()) throw InputError(fileMessage(path, "no grid to write"));
-    openvdb::GridPtrVec out;
-    for (const VdbGrid& g : grids) {
-        if (g.coords.size() != g.values.size()) throw InputError(fileMessage(path, "grid " + g.name + ": coordinates and values differ in number"));
-        if (!(g.voxelSize > 0)) throw InputError(fileMessage(path, "grid " + g.name + ": voxel size must be positive"));
-        openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(g.background);
-        grid->setName(g.name);
-        grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-        openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(g.voxelSize);
-        xf->postTranslate(openvdb::Vec3d(g.origin[0], g.origin[1], g.origin[2]));
-        grid->setTransform(xf);
-        auto acc = grid->getAccessor();
-        for (std::size_t i = 0; i < g.coords.size(); ++i)
-            acc.setValueOn(openvdb::Coord(g.coords[i][0], g.coords[i][1], g.coords[i][2]), g.values[i]);
-        for (const auto& m : g.intMeta) grid->insertMeta(m.first, openvdb::Int64Metadata(m.second));
-        for (const auto& m : g.stringMeta) grid->insertMeta(m.first, openvdb::StringMetadata(m.second));
-        out.push_back(grid);
-    }
+}
+
+openvdb::FloatGrid::Ptr makeGrid(const std::string& path, const std::string& name, double voxelSize, const std::array<double, 3>& origin, float background) {
+    if (!(voxelSize > 0)) throw InputError(fileMessage(path, "grid " + name + ": voxel size must be positive"));
+    openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(background);
+    grid->setName(name);
+    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(voxelSize);
+    xf->postTranslate(openvdb::Vec3d(origin[0], origin[1], origin[2]));
+    grid->setTransform(xf);
+    return grid;
+}
+
+void writeGrids(const std::string& path, const openvdb::GridPtrVec& out, const VdbOptions& options) {
     AtomicOutput tmp(path);
     try {
         openvdb::io::File file(tmp.tempPath());
@@ -41,6 +40,61 @@ void writeVdb(const std::string& path, const std::vector<VdbGrid>& grids, const 
         throw RuntimeError(fileMessage(path, std::string("OpenVDB: ") + e.what()));
     }
     tmp.commit();
+}
+
+}  // namespace
+
+std::vector<std::int64_t> writeVdb(const std::string& path, const std::vector<VdbGridSource>& grids, const VdbOptions& options) {
+    initialiseVdb();
+    if (grids.empty()) throw InputError(fileMessage(path, "no grid to write"));
+    openvdb::GridPtrVec out;
+    std::vector<std::int64_t> active;
+    constexpr std::int64_t kBatch = 256;  // parts computed at once
+    for (const VdbGridSource& g : grids) {
+        openvdb::FloatGrid::Ptr grid = makeGrid(path, g.name, g.voxelSize, g.origin, g.background);
+        auto acc = grid->getAccessor();
+        std::vector<std::vector<std::array<int, 3>>> coords(std::size_t(std::min(kBatch, std::max<std::int64_t>(g.parts, 1))));
+        std::vector<std::vector<float>> values(coords.size());
+        for (std::int64_t first = 0; first < g.parts; first += kBatch) {
+            const std::int64_t end = std::min(g.parts, first + kBatch);
+            parallelFor(first, end, [&](std::int64_t p) {
+                auto& c = coords[std::size_t(p - first)];
+                auto& v = values[std::size_t(p - first)];
+                c.clear();
+                v.clear();
+                g.voxels(p, c, v);
+                if (c.size() != v.size()) throw RuntimeError(fileMessage(path, "grid " + g.name + ": coordinates and values differ in number"));
+            });
+            for (std::int64_t p = first; p < end; ++p) {
+                const auto& c = coords[std::size_t(p - first)];
+                const auto& v = values[std::size_t(p - first)];
+                for (std::size_t i = 0; i < c.size(); ++i) acc.setValueOn(openvdb::Coord(c[i][0], c[i][1], c[i][2]), v[i]);
+            }
+        }
+        for (const auto& m : g.intMeta) grid->insertMeta(m.first, openvdb::Int64Metadata(m.second));
+        for (const auto& m : g.stringMeta) grid->insertMeta(m.first, openvdb::StringMetadata(m.second));
+        active.push_back(std::int64_t(grid->activeVoxelCount()));
+        out.push_back(grid);
+    }
+    writeGrids(path, out, options);
+    return active;
+}
+
+void writeVdb(const std::string& path, const std::vector<VdbGrid>& grids, const VdbOptions& options) {
+    initialiseVdb();
+    if (grids.empty()) throw InputError(fileMessage(path, "no grid to write"));
+    openvdb::GridPtrVec out;
+    for (const VdbGrid& g : grids) {
+        if (g.coords.size() != g.values.size()) throw InputError(fileMessage(path, "grid " + g.name + ": coordinates and values differ in number"));
+        openvdb::FloatGrid::Ptr grid = makeGrid(path, g.name, g.voxelSize, g.origin, g.background);
+        auto acc = grid->getAccessor();
+        for (std::size_t i = 0; i < g.coords.size(); ++i)
+            acc.setValueOn(openvdb::Coord(g.coords[i][0], g.coords[i][1], g.coords[i][2]), g.values[i]);
+        for (const auto& m : g.intMeta) grid->insertMeta(m.first, openvdb::Int64Metadata(m.second));
+        for (const auto& m : g.stringMeta) grid->insertMeta(m.first, openvdb::StringMetadata(m.second));
+        out.push_back(grid);
+    }
+    writeGrids(path, out, options);
 }
 
 std::int64_t vdbTreeBytes(std::int64_t leaves, std::int64_t lower, std::int64_t upper) {

@@ -88,6 +88,21 @@ TEST_F(MemoryFixture, PredictionAgreesWithTheMeasuredPeak) {
     }
 }
 
+// WABBIT to Chombo straight from the blocks: the prediction (the blocks'
+// values, their hash, the boxes and a write batch) against the kernel's peak
+// of the read and write stages, on a file of ~3000 blocks (120 MB).
+TEST_F(MemoryFixture, BlocksToChomboPredictionAgreesWithTheMeasuredPeak) {
+    const std::string src = p("shell.h5");
+    ASSERT_EQ(runWavamr("sample wabbit-shell --level 5 --bs 16 --radius 0.2 --width 0.01 -o " + src).status, 0);
+    const RunResult r = runWavamr("convert " + src + " -o " + p("out.hdf5") + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json j = json::parse(r.out);
+    EXPECT_EQ(j["via"], "blocks");
+    const double predicted = j["predicted_peak_bytes"].get<double>();
+    const double measured = std::max(j["peak_rss_bytes_read"].get<double>(), j["peak_rss_bytes_write"].get<double>());
+    EXPECT_NEAR(predicted / measured, 1.0, 0.25) << "predicted " << predicted << " measured " << measured;
+}
+
 // Effective resolution is not what a conversion costs: a field of ~1300 kept
 // details at 2049^3 and at 16384^3 (sampled top down, never dense) converts to
 // every format within 512 MB; the outputs open in VTK with the expected counts.

@@ -5,6 +5,8 @@
 /// boxes from an AMR tree is amr's and the converter's job.
 
 #include <array>
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,5 +46,21 @@ std::int64_t chomboBoxValues(const Box& b, int spaceDim, bool nodeCentred);
 /// sizes, boxes outside the level's domain, a level not nested in the one
 /// below when @p checkNesting).
 void writeChombo(const std::string& path, const ChomboFile& file, bool checkNesting = true);
+
+/// Writes the values of boxes [first, end) of level @p level to @p out, box
+/// after box in the file's order (ChomboLevel::data's layout).
+using ChomboFill = std::function<void(std::size_t level, std::size_t first, std::size_t end, double* out)>;
+
+/// writeChombo() with each level's values made by @p fill (ChomboLevel::data
+/// left empty) and written in batches of about @p batchValues: the data of a
+/// level is never held whole. Batches end on the dataset's chunk boundaries,
+/// so the file is byte-identical to writeChombo() of the same values.
+/// @throws as writeChombo(); whatever @p fill throws (no file is left).
+void writeChombo(const std::string& path, const ChomboFile& file, const ChomboFill& fill, bool checkNesting = true,
+                 std::int64_t batchValues = std::int64_t(1) << 22);
+
+/// Bytes writeChombo(path, file, fill, ..., batchValues) holds beside @p file:
+/// the batch and its carry, and HDF5's chunk cache and compression buffers.
+std::int64_t chomboStreamWorkBytes(std::int64_t batchValues = std::int64_t(1) << 22);
 
 }  // namespace wavamr

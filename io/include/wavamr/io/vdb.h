@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,28 @@ struct VdbOptions {
 
 /// Writes the grids (class fog volume) atomically.
 void writeVdb(const std::string& path, const std::vector<VdbGrid>& grids, const VdbOptions& options = {});
+
+/// A grid whose active voxels are produced in parts, never listed whole
+/// (writeVdb below): the metadata of VdbGrid and a function of the part.
+struct VdbGridSource {
+    std::string name;
+    double voxelSize = 1.0;
+    std::array<double, 3> origin{0, 0, 0};
+    float background = 0.0f;
+    std::vector<std::pair<std::string, std::int64_t>> intMeta;
+    std::vector<std::pair<std::string, std::string>> stringMeta;
+    std::int64_t parts = 0;  ///< number of parts
+    /// Appends the voxels of part @p part and their values (a voxel that several
+    /// parts give must have one value). Called from several threads at once.
+    std::function<void(std::int64_t part, std::vector<std::array<int, 3>>& coords, std::vector<float>& values)> voxels;
+};
+
+/// Writes the grids atomically, each tree built from its parts: the parts of a
+/// batch are computed in parallel and inserted in part order, so the file is
+/// the same whatever the thread count, and the same as writeVdb() of the grids
+/// listed whole.
+/// @return active voxels per grid.
+std::vector<std::int64_t> writeVdb(const std::string& path, const std::vector<VdbGridSource>& grids, const VdbOptions& options = {});
 
 /// Bytes of an OpenVDB FloatTree (5-4-3) with @p leaves leaf nodes (8^3
 /// voxels), @p lower lower internal nodes (16^3 leaves) and @p upper upper

@@ -1,0 +1,88 @@
+#pragma once
+/// @file wabbit_export.h
+/// AMR files straight from WABBIT blocks: no wavelet field, no AMR tree of
+/// cells, no node set. The blocks are the boxes; the values are those the
+/// general path (wabbitField, then exportChombo) writes, to round-off
+/// (docs/formats.md, "Chombo straight from the blocks"):
+///
+/// - a block node: the blocks' own value (the finest block that has the node,
+///   as wabbitField and the dense lay-out take it); the general path writes the
+///   inverse transform there, prediction plus detail, which is that value to
+///   round-off;
+/// - a point between a block's nodes: the interpolating prediction from the
+///   nodes of the block's level, with the stencils and in the order of the
+///   inverse transform (neighbours' values across the block's faces);
+/// - a cell centre of the finest level: the trilinear mean of its corners.
+///
+/// Memory: the blocks, their hash, the box lists and one write batch
+/// (wabbitChomboWorkBytes): for a file of B blocks of (Bs+1)^3 float64 nodes
+/// the peak is about the values read, 8 (Bs+1)^3 B bytes, plus tens of MB.
+
+#include <cstdint>
+#include <string>
+
+#include "wavamr/io/chombo_export.h"
+#include "wavamr/io/vdb_export.h"
+#include "wavamr/io/wabbit.h"
+
+namespace wavamr {
+
+/// Why exportWabbitChombo() cannot write @p data ("" when it can): a pruned
+/// tree (holes), blocks not 2:1 graded (a neighbour more than one level
+/// coarser: wabbitField adds prolongated stencil points there, which this path
+/// does not reproduce), blocks coarser than Chombo's level 0, odd or small
+/// block sizes (fewer than 4 cells), or non-cubic cells. The general path
+/// (wabbitField, exportChombo) takes those files.
+std::string wabbitChomboUnsupported(const WabbitData& data);
+
+/// Bytes exportWabbitChombo() allocates beside @p data: the block hash, the
+/// boxes of every level and the write batch (chomboStreamWorkBytes).
+/// @throws InputError as exportWabbitChombo().
+std::int64_t wabbitChomboWorkBytes(const WabbitData& data, const ChomboExportOptions& options = {});
+
+/// The file exportWabbitChombo() writes, data included, without writing it
+/// (tests and small files: the data is held whole).
+/// @param figures [out] if not null, levels and boxes.
+ChomboFile buildWabbitChombo(const WabbitData& data, const ChomboExportOptions& options = {}, ChomboExportFigures* figures = nullptr,
+                             int component = 0);
+
+/// Writes component @p component of @p data as a Chombo file at @p path
+/// (atomically): level b is tree level isotropicLevel + b of wabbitGrid(data);
+/// its boxes are the blocks of that level (Bs cells a side) and the regions of
+/// the level that finer blocks refine (one box per block-sized tile, the
+/// parents of WABBIT's tree), sorted by their lower corner (z, y, x). Box
+/// efficiency is 1. options.boxes is not used; nodeCentred and progress are.
+/// @throws InputError naming @p path when wabbitChomboUnsupported() is not
+///         empty; RuntimeError if the progress callback asks to stop.
+ChomboExportFigures exportWabbitChombo(const WabbitData& data, const std::string& path, const ChomboExportOptions& options = {},
+                                       int component = 0);
+
+// ---- OpenVDB ------------------------------------------------------------------
+// Levels mode only (VdbMode::Levels): grid n = J - t holds, as active voxels,
+// the nodes of the blocks of tree level t (the corners of that level's leaves,
+// as the general path has them) with the blocks' own values (float). A node
+// is a block node, so no prediction is involved and any tree without holes
+// whose blocks lie on levels >= Chombo's level 0 can be written (2:1 grading
+// is not needed).
+
+/// Why exportWabbitVdb() cannot write @p data ("" when it can): holes (a
+/// pruned tree), blocks coarser than isotropicLevel, non-cubic cells.
+std::string wabbitVdbUnsupported(const WabbitData& data);
+
+/// Bytes exportWabbitVdb() allocates beside @p data: the block hash, the
+/// OpenVDB trees of every level (from the VDB nodes the blocks touch) and a
+/// batch of 256 blocks' voxels.
+/// @throws InputError as exportWabbitVdb().
+std::int64_t wabbitVdbWorkBytes(const WabbitData& data);
+
+/// The grids exportWabbitVdb() writes, listed whole (tests): voxels sorted
+/// (z, y, x) and unique, as vdbLevelGrids() lists them.
+std::vector<VdbGrid> wabbitVdbLevelGrids(const WabbitData& data, int component = 0);
+
+/// Writes the level grids of component @p component to @p path atomically,
+/// each tree built from the blocks directly (writeVdb of VdbGridSource).
+/// options.mode must be Levels; blosc and progress are used.
+/// @throws InputError naming @p path when wabbitVdbUnsupported() is not empty.
+VdbExportFigures exportWabbitVdb(const WabbitData& data, const std::string& path, const VdbExportOptions& options = {}, int component = 0);
+
+}  // namespace wavamr

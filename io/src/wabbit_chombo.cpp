@@ -1,0 +1,466 @@
+// Chombo straight from WABBIT blocks (wabbit_export.h).
+//
+// The general path builds the wavelet field of the blocks (every block node
+// kept), completes nothing (the blocks' cells are the leaves), clusters the
+// cells of each level into boxes and evaluates the field at the boxes' cell
+// centres by the sparse inverse. Here the boxes are the blocks themselves and
+// the tiles of each level that finer blocks refine, and each value is read or
+// predicted from the blocks:
+//   V(p)  at a block node: the owning block's value (wabbit_source.h);
+//   P(p)  at a point between the nodes of the finest block around it (level l):
+//         the inverse transform's tensor prediction from level l - 1, summed in
+//         its order (predict), the stencil points' values found the same way;
+//   trilinearAt at a cell centre of the finest level (decoded_grid.h).
+// On a 2:1-graded tree without holes the field's inverse has no other kept
+// point, so these are its values up to the round-off of prediction + detail.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include <tbb/task_arena.h>
+
+#include "decoded_grid.h"
+#include "export_util.h"
+#include "wabbit_source.h"
+#include "wavamr/amr/levels.h"
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+#include "wavamr/io/wabbit_export.h"
+#include "wavamr/parallel.h"
+
+namespace wavamr {
+
+namespace {
+
+using detail::AxisTerms;
+using detail::BlockSource;
+using detail::NodeRef;
+using detail::predict;
+using detail::stencilOf;
+
+/// Block cells of halo beyond each face: the order-4 stencils of the block's own level.
+constexpr int kHalo = 2;
+
+struct LevelPlan {
+    int treeLevel = 0;
+    int stride = 1;          ///< fine cells a cell of the level spans
+    Box domain;              ///< the level's cells
+    std::vector<Box> boxes;  ///< cell indices of the level (x, y[, z]: WABBIT's axes are Chombo's)
+    std::vector<int> block;  ///< per box: the block it is, or -1 for a refined tile
+};
+
+struct Plan {
+    GridHierarchy grid;
+    std::array<double, 3> spacing{1, 1, 1};
+    int R = 0;
+    std::vector<LevelPlan> levels;  ///< tree levels R .. J
+};
+
+std::string levelName(int t) { return "tree level " + std::to_string(t); }
+
+/// The plan, or why there is none.
+std::string makePlan(const WabbitData& d, Plan& plan) {
+    if (d.pruned) return "the blocks do not cover the domain (a pruned tree): Chombo level 0 must";
+    if (d.dim != 2 && d.dim != 3) return "a " + std::to_string(d.dim) + "-D file";
+    if (d.values.empty()) return "no field in the file";
+    for (int a = 0; a < d.dim; ++a)
+        if (d.bs[std::size_t(a)] < 4 || d.bs[std::size_t(a)] % 2 != 0)
+            return "block size " + std::to_string(d.bs[std::size_t(a)]) + " (the blocks are boxes only for even sizes of 4 cells or more)";
+    plan.grid = wabbitGrid(d);
+    const GridHierarchy& g = plan.grid;
+    const int D = d.dim, J = g.maxLevel();
+    for (int a = 0; a < D; ++a) plan.spacing[std::size_t(a)] = d.domain[std::size_t(a)] / d.fineCells[std::size_t(a)];
+    if (!cubicCells(g, plan.spacing)) return "the cells are not cubes: a Chombo level has one dx";
+    if (detail::usedAxes(g) != std::array<int, 3>{0, 1, 2}) return "unused axes before used ones";
+    plan.R = isotropicLevel(g);
+    const int R = plan.R;
+    std::vector<std::vector<int>> byLevel(std::size_t(J + 1));
+    for (std::size_t b = 0; b < d.blocks.size(); ++b) {
+        const int t = J - (d.maxLevel - d.blocks[b].level);
+        if (t < R) return "blocks of " + levelName(t) + ", coarser than Chombo's level 0 (" + levelName(R) + ")";
+        byLevel[std::size_t(t)].push_back(int(b));
+    }
+
+    // 2:1 grading: every block-sized region next to a block (it lies in the
+    // region's blocks whole or not at all, all being aligned tiles) is covered
+    // by blocks at most one level coarser. Then no stencil point of a block
+    // node is outside every block's nodes, and the field keeps nothing else.
+    const BlockSource src(d, g, 0);
+    std::string jump;
+    for (std::size_t b = 0; b < d.blocks.size() && jump.empty(); ++b) {
+        const WabbitBlock& blk = d.blocks[b];
+        const int reach[3] = {1, D > 1 ? 1 : 0, D > 2 ? 1 : 0};
+        for (int oz = -reach[2]; oz <= reach[2] && jump.empty(); ++oz)
+            for (int oy = -reach[1]; oy <= reach[1] && jump.empty(); ++oy)
+                for (int ox = -reach[0]; ox <= reach[0] && jump.empty(); ++ox) {
+                    if (ox == 0 && oy == 0 && oz == 0) continue;
+                    const int o[3] = {ox, oy, oz};
+                    std::array<int, 3> p{0, 0, 0};
+                    bool inside = true;
+                    for (int a = 0; a < D; ++a) {
+                        const int w = d.bs[std::size_t(a)] * blk.stride;
+                        int c = blk.lower[std::size_t(a)] + o[a] * w + w / 2;
+                        const int n = d.fineCells[std::size_t(a)];
+                        if (d.periodic[std::size_t(a)]) c = ((c % n) + n) % n;
+                        else if (c < 0 || c > n) inside = false;
+                        p[std::size_t(a)] = c;
+                    }
+                    if (!inside) continue;
+                    const int c = src.covering(p);
+                    if (c < 0) jump = "a hole next to block " + std::to_string(b);
+                    else if (d.blocks[std::size_t(c)].level < blk.level - 1)
+                        jump = "block " + std::to_string(b) + " (level " + std::to_string(blk.level) + ") touches block " + std::to_string(c) +
+                               " of level " + std::to_string(d.blocks[std::size_t(c)].level) + ": the tree is not 2:1 graded";
+                }
+    }
+    if (!jump.empty()) return jump;
+
+    // Levels from the finest down: the blocks of the level, then the tiles
+    // (Bs cells a side, cut at the domain) that the next finer level refines.
+    std::vector<LevelPlan> down;
+    for (int t = J; t >= R; --t) {
+        LevelPlan L;
+        L.treeLevel = t;
+        L.stride = g.stride(0, t);
+        const std::array<int, 3> cells = croppedCellDims(g, R, t);
+        for (int a = 0; a < 3; ++a) L.domain.lo[std::size_t(a)] = 0, L.domain.hi[std::size_t(a)] = a < D ? cells[std::size_t(a)] - 1 : 0;
+        struct Item {
+            Box box;
+            int block;
+        };
+        std::vector<Item> items;
+        for (const int b : byLevel[std::size_t(t)]) {
+            const WabbitBlock& blk = d.blocks[std::size_t(b)];
+            Box box;
+            for (int a = 0; a < 3; ++a) {
+                const int s = a < D ? g.stride(a, t) : 1;
+                if (a < D && blk.lower[std::size_t(a)] % s != 0) return "block " + std::to_string(b) + " is not on the cells of its level";
+                box.lo[std::size_t(a)] = a < D ? blk.lower[std::size_t(a)] / s : 0;
+                box.hi[std::size_t(a)] = a < D ? box.lo[std::size_t(a)] + d.bs[std::size_t(a)] - 1 : 0;
+            }
+            items.push_back({box, b});
+        }
+        if (!down.empty()) {
+            std::map<std::array<int, 3>, std::int64_t> tiles;  // (z, y, x) tile -> cells refined
+            for (const Box& f : down.back().boxes) {
+                Box c = f;
+                std::array<int, 3> key{0, 0, 0};
+                for (int a = 0; a < D; ++a) {
+                    const std::size_t A = std::size_t(a);
+                    if (f.lo[A] % 2 != 0 || (f.hi[A] + 1) % 2 != 0) return levelName(t + 1) + " has a box of odd cells";
+                    c.lo[A] = f.lo[A] / 2;
+                    c.hi[A] = (f.hi[A] + 1) / 2 - 1;
+                    key[std::size_t(2 - a)] = c.lo[A] / d.bs[A];
+                    if (c.hi[A] / d.bs[A] != c.lo[A] / d.bs[A]) return levelName(t + 1) + " has a box across block tiles";
+                }
+                tiles[key] += c.cells();
+            }
+            for (const auto& [key, n] : tiles) {
+                Box tile;
+                for (int a = 0; a < 3; ++a) {
+                    const std::size_t A = std::size_t(a);
+                    tile.lo[A] = a < D ? key[std::size_t(2 - a)] * d.bs[A] : 0;
+                    tile.hi[A] = a < D ? std::min(tile.lo[A] + d.bs[A], cells[A]) - 1 : 0;
+                }
+                if (n != tile.cells()) return levelName(t) + " is refined in part of a block tile (not a WABBIT octree)";
+                items.push_back({tile, -1});
+            }
+        }
+        std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) {
+            return std::make_tuple(x.box.lo[2], x.box.lo[1], x.box.lo[0]) < std::make_tuple(y.box.lo[2], y.box.lo[1], y.box.lo[0]);
+        });
+        for (const Item& it : items) {
+            L.boxes.push_back(it.box);
+            L.block.push_back(it.block);
+        }
+        down.push_back(std::move(L));
+    }
+    std::int64_t rootCells = 0;
+    for (const Box& b : down.back().boxes) rootCells += b.cells();
+    if (rootCells != down.back().domain.cells()) return "the blocks do not cover Chombo's level 0";
+    plan.levels.assign(down.rbegin(), down.rend());
+    return "";
+}
+
+/// The values of the boxes.
+class BoxValues {
+public:
+    BoxValues(const WabbitData& d, const Plan& plan, int component, bool nodeCentred)
+        : d_(d), g_(plan.grid), plan_(plan), src_(d, plan.grid, component), node_(nodeCentred), component_(component) {}
+
+    /// Values of box @p n of level @p b, Fortran order (x fastest), to @p out.
+    void fill(std::size_t b, std::size_t n, double* out) const {
+        const LevelPlan& L = plan_.levels[b];
+        const Box& box = L.boxes[n];
+        const int D = d_.dim, S = L.stride, extra = node_ ? 1 : 0;
+        const int hi[3] = {box.hi[0] + extra, D > 1 ? box.hi[1] + extra : 0, D > 2 ? box.hi[2] + extra : 0};
+        const int blockId = L.block[n];
+        if (blockId < 0) {
+            // A refined tile: its nodes and cell centres are nodes of finer blocks.
+            const int half = node_ ? 0 : S / 2;
+            for (int k = box.lo[2]; k <= hi[2]; ++k)
+                for (int j = box.lo[1]; j <= hi[1]; ++j)
+                    for (int i = box.lo[0]; i <= hi[0]; ++i) {
+                        const std::array<int, 3> p = {i * S + half, D > 1 ? j * S + half : 0, D > 2 ? k * S + half : 0};
+                        if (!value(p, *out++, 0)) missing(p);
+                    }
+            return;
+        }
+        // A block: its nodes with a halo where the prediction reaches.
+        const WabbitBlock& blk = d_.blocks[std::size_t(blockId)];
+        const bool predicted = !node_ && L.treeLevel < g_.maxLevel();
+        int nn[3], h[3], e[3];
+        for (int a = 0; a < 3; ++a) {
+            nn[a] = a < D ? d_.bs[std::size_t(a)] + 1 : 1;
+            h[a] = a < D && predicted ? kHalo : 0;
+            e[a] = nn[a] + 2 * h[a];
+        }
+        const int s = blk.stride;
+        const double nan = std::nan("");
+        std::vector<double> A(std::size_t(e[0]) * e[1] * e[2], nan);
+        const std::vector<double>& data = d_.values[std::size_t(component())];
+        const std::int64_t base = std::int64_t(blockId) * d_.nodesPerBlock();
+        for (int z = 0; z < e[2]; ++z)
+            for (int y = 0; y < e[1]; ++y)
+                for (int x = 0; x < e[0]; ++x) {
+                    const int l[3] = {x - h[0], y - h[1], z - h[2]};
+                    bool interior = true;
+                    for (int a = 0; a < D; ++a) interior &= l[a] > 0 && l[a] < nn[a] - 1;
+                    double& v = A[std::size_t(x + std::int64_t(e[0]) * (y + std::int64_t(e[1]) * z))];
+                    if (interior) {  // no other block has an interior node
+                        v = data[std::size_t(base + l[0] + std::int64_t(nn[0]) * (l[1] + std::int64_t(nn[1]) * l[2]))];
+                        continue;
+                    }
+                    const std::array<int, 3> p = {blk.lower[0] + l[0] * s, blk.lower[1] + l[1] * s, blk.lower[2] + l[2] * s};
+                    double w;
+                    if (value(p, w, 0)) v = w;
+                }
+        auto at = [&](int x, int y, int z) { return A[std::size_t((x + h[0]) + std::int64_t(e[0]) * ((y + h[1]) + std::int64_t(e[1]) * (z + h[2])))]; };
+        auto local = [&](int x, int y, int z, double& v) {
+            const int c[3] = {x, y, z};
+            std::int64_t idx = 0, mul = 1;
+            for (int a = 0; a < 3; ++a) {
+                int o = c[a] - blk.lower[std::size_t(a)];
+                if (a < D && g_.axis(a).periodic) {
+                    const int P = g_.axis(a).paddedSize;
+                    if (o < -h[a] * s) o += P;
+                    else if (o > (nn[a] - 1 + h[a]) * s) o -= P;
+                }
+                if (o % s != 0) return false;
+                const int q = o / s + h[a];
+                if (q < 0 || q >= e[a]) return false;
+                idx += q * mul;
+                mul *= e[a];
+            }
+            v = A[std::size_t(idx)];
+            return !std::isnan(v);
+        };
+        const int nc[3] = {d_.bs[0] + extra, D > 1 ? d_.bs[1] + extra : 1, D > 2 ? d_.bs[2] + extra : 1};
+        for (int k = 0; k < nc[2]; ++k)
+            for (int j = 0; j < nc[1]; ++j)
+                for (int i = 0; i < nc[0]; ++i) {
+                    double& v = *out++;
+                    if (node_) {
+                        v = at(i, j, k);
+                        if (std::isnan(v)) missing({blk.lower[0] + i * s, blk.lower[1] + j * s, blk.lower[2] + k * s});
+                    } else if (!predicted) {
+                        // Finest level: the trilinear mean of the cell's corners.
+                        const double c[3] = {blk.lower[0] + i + 0.5, D > 1 ? blk.lower[1] + j + 0.5 : 0.0, D > 2 ? blk.lower[2] + k + 0.5 : 0.0};
+                        v = detail::trilinearAt(g_, c[0], c[1], c[2], [&](int x, int y, int z) {
+                            return at((x - blk.lower[0]) / s, D > 1 ? (y - blk.lower[1]) / s : 0, D > 2 ? (z - blk.lower[2]) / s : 0);
+                        });
+                    } else {
+                        const std::array<int, 3> p = {blk.lower[0] + i * s + s / 2, D > 1 ? blk.lower[1] + j * s + s / 2 : 0,
+                                                      D > 2 ? blk.lower[2] + k * s + s / 2 : 0};
+                        AxisTerms t[3];
+                        stencilOf(g_, L.treeLevel + 1, p, t);
+                        if (!predict(t, local, v) && !predict(t, [&](int x, int y, int z, double& w) { return value({x, y, z}, w, 1); }, v))
+                            missing(p);
+                    }
+                }
+    }
+
+private:
+    int component() const { return component_; }
+
+    /// The field's value at fine point p: a node's own value, else the
+    /// prediction from the level below (recursively). False outside the domain
+    /// or where a stencil point has no value.
+    bool value(std::array<int, 3> p, double& v, int depth) const {
+        for (int a = 0; a < d_.dim; ++a) {
+            const AxisLayout& ax = g_.axis(a);
+            int& c = p[std::size_t(a)];
+            if (ax.periodic) c = ((c % ax.paddedSize) + ax.paddedSize) % ax.paddedSize;
+            else if (c < 0 || c >= ax.paddedSize) return false;
+        }
+        const NodeRef r = src_.owner(p);
+        if (r.block >= 0) {
+            v = src_.nodeValue(r);
+            return true;
+        }
+        const int l = g_.pointLevel(p[0], p[1], p[2]);
+        if (l == 0 || depth > 2 * g_.maxLevel() + 2) return false;
+        AxisTerms t[3];
+        stencilOf(g_, l, p, t);
+        return predict(t, [&](int x, int y, int z, double& w) { return value({x, y, z}, w, depth + 1); }, v);
+    }
+
+    [[noreturn]] void missing(const std::array<int, 3>& p) const {
+        throw RuntimeError(fileMessage(d_.path, "internal error: no value at fine point (" + std::to_string(p[0]) + ", " + std::to_string(p[1]) +
+                                                    ", " + std::to_string(p[2]) + ") for the Chombo export"));
+    }
+
+    const WabbitData& d_;
+    const GridHierarchy& g_;
+    const Plan& plan_;
+    const BlockSource src_;
+    const bool node_;
+    const int component_;
+};
+
+Plan requirePlan(const WabbitData& d, const std::string& path) {
+    Plan plan;
+    const std::string why = makePlan(d, plan);
+    if (!why.empty()) throw InputError(fileMessage(path, "Chombo straight from the blocks: " + why));
+    return plan;
+}
+
+}  // namespace
+
+std::string wabbitChomboUnsupported(const WabbitData& d) {
+    Plan plan;
+    return makePlan(d, plan);
+}
+
+std::int64_t wabbitChomboWorkBytes(const WabbitData& d, const ChomboExportOptions&) {
+    const Plan plan = requirePlan(d, d.path);
+    std::int64_t boxes = 0;
+    for (const LevelPlan& L : plan.levels) boxes += std::int64_t(L.boxes.size());
+    // The block hash (two slots a block, 12 bytes a slot), the boxes (a Box and
+    // a block id, twice: the plan and the file's levels), a block array with
+    // its halo per thread, and the write batch.
+    const std::int64_t perThread = 8 * std::int64_t(d.bs[0] + 1 + 2 * kHalo) * (d.bs[1] + 1 + 2 * kHalo) * (d.dim > 2 ? d.bs[2] + 1 + 2 * kHalo : 1);
+    return 24 * std::int64_t(d.blocks.size()) + boxes * (2 * std::int64_t(sizeof(Box)) + 4) +
+           perThread * std::int64_t(tbb::this_task_arena::max_concurrency()) + chomboStreamWorkBytes();
+}
+
+namespace {
+
+/// The file without its data, the figures and the plan.
+struct Prepared {
+    Plan plan;
+    ChomboFile file;
+    ChomboExportFigures figures;
+};
+
+Prepared prepare(const WabbitData& d, const std::string& path, const ChomboExportOptions& options, int component) {
+    if (component < 0 || component >= int(d.values.size())) throw InputError(fileMessage(d.path, "no component " + std::to_string(component)));
+    Prepared out;
+    out.plan = requirePlan(d, path);
+    const Plan& plan = out.plan;
+    const GridHierarchy& g = plan.grid;
+    const int D = d.dim, R = plan.R;
+    ChomboFile& cf = out.file;
+    cf.spaceDim = D;
+    cf.components = {d.fieldNames[std::size_t(component)]};
+    cf.nodeCentred = options.nodeCentred;
+    cf.time = d.time;
+    cf.iteration = d.iteration;
+    for (int a = 0; a < D; ++a) cf.periodic[std::size_t(a)] = g.axis(a).periodic;
+    ChomboExportFigures& fig = out.figures;
+    fig.axes = {0, 1, 2};
+    for (const LevelPlan& L : plan.levels) {
+        ChomboLevel lv;
+        lv.dx = plan.spacing[0] * L.stride;
+        lv.probDomain = L.domain;
+        lv.boxes = L.boxes;
+        ChomboLevelFigures lf;
+        lf.treeLevel = L.treeLevel;
+        lf.dx = lv.dx;
+        lf.boxes = L.boxes;
+        for (const Box& b : L.boxes) {
+            lf.treeCells += b.cells();
+            fig.values += chomboBoxValues(b, D, options.nodeCentred);
+        }
+        lf.boxCells = lf.treeCells;
+        lf.efficiency = 1;
+        fig.levels.push_back(std::move(lf));
+        cf.levels.push_back(std::move(lv));
+    }
+    const std::array<int, 3> rootCells = croppedCellDims(g, R, R);
+    for (int q = 0; q < 3; ++q) fig.domainCells[std::size_t(q)] = q < D ? rootCells[std::size_t(q)] : 1;
+    const std::string embedding = detail::embeddingNote(g, R);
+    fig.embedded = embedding != "none";
+
+    // Scale as wabbitField gives it: the largest |value| of the blocks' nodes.
+    const std::vector<double>& data = d.values[std::size_t(component)];
+    const std::int64_t chunks = std::max<std::int64_t>(1, std::int64_t(data.size()) >> 20);
+    std::vector<double> part(std::size_t(chunks), 0.0);
+    parallelFor(0, chunks, [&](std::int64_t c) {
+        const std::size_t step = data.size() / std::size_t(chunks);
+        const std::size_t lo = std::size_t(c) * step, hi = c + 1 == chunks ? data.size() : lo + step;
+        double m = 0;
+        for (std::size_t i = lo; i < hi; ++i) m = std::max(m, std::abs(data[i]));
+        part[std::size_t(c)] = m;
+    });
+    const double normValue = *std::max_element(part.begin(), part.end());
+    cf.notes = {{"wavamr_axes", D == 3 ? "xyz" : "xy"},
+                {"wavamr_origin", detail::triple(std::array<double, 3>{0, 0, 0}, " ")},
+                {"wavamr_spacing", detail::triple(plan.spacing, " ")},
+                {"wavamr_input_dims", detail::triple(g.dims(), " ")},
+                {"wavamr_padded_dims", detail::triple(g.paddedDims(), " ")},
+                {"wavamr_root_tree_level", std::to_string(R)},
+                {"wavamr_embedding", embedding},
+                {"wavamr_centering", options.nodeCentred ? "node" : "cell"},
+                {"wavamr_eps", detail::number(0.0)},
+                {"wavamr_norm", std::string(normName(NormKind::Max)) + " " + detail::number(normValue)},
+                {"wavamr_source", "wabbit blocks"}};
+    return out;
+}
+
+/// Fills boxes [first, end) of level @p level, in parallel, one after another to @p out.
+void fillBoxes(const BoxValues& values, const Plan& plan, int D, bool node, std::size_t level, std::size_t first, std::size_t end, double* out) {
+    const LevelPlan& L = plan.levels[level];
+    std::vector<std::int64_t> offset(end - first + 1, 0);
+    for (std::size_t n = first; n < end; ++n) offset[n - first + 1] = offset[n - first] + chomboBoxValues(L.boxes[n], D, node);
+    parallelFor(std::int64_t(first), std::int64_t(end), [&](std::int64_t n) { values.fill(level, std::size_t(n), out + offset[std::size_t(n) - first]); });
+}
+
+}  // namespace
+
+ChomboFile buildWabbitChombo(const WabbitData& d, const ChomboExportOptions& options, ChomboExportFigures* figures, int component) {
+    const detail::Reporter report(options.progress);
+    Prepared p = prepare(d, d.path, options, component);
+    const BoxValues values(d, p.plan, component, options.nodeCentred);
+    for (std::size_t b = 0; b < p.file.levels.size(); ++b) {
+        ChomboLevel& L = p.file.levels[b];
+        std::int64_t n = 0;
+        for (const Box& box : L.boxes) n += chomboBoxValues(box, d.dim, options.nodeCentred);
+        L.data.resize(std::size_t(n));
+        fillBoxes(values, p.plan, d.dim, options.nodeCentred, b, 0, L.boxes.size(), L.data.data());
+        report(100.0 * double(b + 1) / double(p.file.levels.size()));
+    }
+    if (figures) *figures = p.figures;
+    return std::move(p.file);
+}
+
+ChomboExportFigures exportWabbitChombo(const WabbitData& d, const std::string& path, const ChomboExportOptions& options, int component) {
+    checkOutputPath(path);
+    const detail::Reporter report(options.progress);
+    report(0);
+    const Prepared p = prepare(d, path, options, component);
+    const BoxValues values(d, p.plan, component, options.nodeCentred);
+    std::int64_t done = 0;
+    const ChomboFill fill = [&](std::size_t level, std::size_t first, std::size_t end, double* out) {
+        fillBoxes(values, p.plan, d.dim, options.nodeCentred, level, first, end, out);
+        for (std::size_t n = first; n < end; ++n) done += chomboBoxValues(p.plan.levels[level].boxes[n], d.dim, options.nodeCentred);
+        report(100.0 * double(done) / double(std::max<std::int64_t>(1, p.figures.values)));
+    };
+    writeChombo(path, p.file, fill, true);
+    ChomboExportFigures fig = p.figures;
+    fig.bytes = fileBytes(path);
+    return fig;
+}
+
+}  // namespace wavamr
