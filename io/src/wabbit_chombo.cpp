@@ -257,6 +257,87 @@ public:
             return !std::isnan(v);
         };
         const int nc[3] = {d_.bs[0] + extra, D > 1 ? d_.bs[1] + extra : 1, D > 2 ? d_.bs[2] + extra : 1};
+        auto centre = [&](int i, int j, int k) {
+            return std::array<int, 3>{blk.lower[0] + i * s + s / 2, D > 1 ? blk.lower[1] + j * s + s / 2 : 0, D > 2 ? blk.lower[2] + k * s + s / 2 : 0};
+        };
+        auto global = [&](int i, int j, int k, double& v) {
+            const std::array<int, 3> p = centre(i, j, k);
+            AxisTerms t[3];
+            stencilOf(g_, L.treeLevel + 1, p, t);
+            if (!predict(t, local, v) && !predict(t, [&](int x, int y, int z, double& w) { return value({x, y, z}, w, 1); }, v)) missing(p);
+        };
+        if (predicted) {
+            // The tensor prediction of every centre, axis by axis: the sums
+            // predict() forms (sx over x for each (y, z), then sy, then sz, each
+            // from 0 in stencil order) are formed once and shared between the
+            // centres that use them, so the doubles are predict()'s own.
+            struct Axis1 {
+                int len = 1;
+                int idx[6] = {0, 0, 0, 0, 0, 0};  // A index along the axis
+                const double* w = &detail::kOne;
+                bool ok = true;  // every stencil point inside A
+            };
+            std::vector<Axis1> ax[3];
+            for (int a = 0; a < 3; ++a) {
+                ax[a].resize(std::size_t(nc[a]));
+                if (a >= D) continue;
+                for (int i = 0; i < nc[a]; ++i) {
+                    std::array<int, 3> p = centre(0, 0, 0);
+                    p[std::size_t(a)] = blk.lower[std::size_t(a)] + i * s + s / 2;
+                    AxisTerms t[3];
+                    stencilOf(g_, L.treeLevel + 1, p, t);
+                    Axis1& x = ax[a][std::size_t(i)];
+                    x.len = t[a].len;
+                    x.w = t[a].w;
+                    for (int q = 0; q < x.len; ++q) {
+                        int o = t[a].coord[q] - blk.lower[std::size_t(a)];
+                        if (g_.axis(a).periodic) {
+                            const int P = g_.axis(a).paddedSize;
+                            if (o < -h[a] * s) o += P;
+                            else if (o > (nn[a] - 1 + h[a]) * s) o -= P;
+                        }
+                        const int c = o / s + h[a];
+                        x.ok &= o % s == 0 && c >= 0 && c < e[a];
+                        x.idx[q] = x.ok ? c : 0;
+                    }
+                }
+            }
+            const std::int64_t e0 = e[0], e1 = e[1];
+            std::vector<double> X(std::size_t(nc[0]) * e[1] * e[2]), Y(std::size_t(nc[0]) * nc[1] * e[2]);
+            for (int z = 0; z < e[2]; ++z)
+                for (int y = 0; y < e[1]; ++y)
+                    for (int i = 0; i < nc[0]; ++i) {
+                        const Axis1& x = ax[0][std::size_t(i)];
+                        double sx = 0.0;
+                        for (int q = 0; q < x.len; ++q) sx += x.w[q] * A[std::size_t(x.idx[q] + e0 * (y + e1 * z))];
+                        X[std::size_t(i + nc[0] * (y + e1 * z))] = sx;
+                    }
+            for (int z = 0; z < e[2]; ++z)
+                for (int j = 0; j < nc[1]; ++j) {
+                    const Axis1& yq = ax[1][std::size_t(j)];
+                    for (int i = 0; i < nc[0]; ++i) {
+                        double sy = 0.0;
+                        for (int q = 0; q < yq.len; ++q) sy += yq.w[q] * X[std::size_t(i + nc[0] * (yq.idx[q] + e1 * z))];
+                        Y[std::size_t(i + nc[0] * (j + std::int64_t(nc[1]) * z))] = sy;
+                    }
+                }
+            for (int k = 0; k < nc[2]; ++k) {
+                const Axis1& zq = ax[2][std::size_t(k)];
+                for (int j = 0; j < nc[1]; ++j)
+                    for (int i = 0; i < nc[0]; ++i) {
+                        double& v = *out++;
+                        if (!(ax[0][std::size_t(i)].ok && ax[1][std::size_t(j)].ok && zq.ok)) {
+                            global(i, j, k, v);
+                            continue;
+                        }
+                        double sz = 0.0;
+                        for (int q = 0; q < zq.len; ++q) sz += zq.w[q] * Y[std::size_t(i + nc[0] * (j + std::int64_t(nc[1]) * zq.idx[q]))];
+                        if (std::isnan(sz)) global(i, j, k, sz);  // a stencil point no block has as a node
+                        v = sz;
+                    }
+            }
+            return;
+        }
         for (int k = 0; k < nc[2]; ++k)
             for (int j = 0; j < nc[1]; ++j)
                 for (int i = 0; i < nc[0]; ++i) {
@@ -264,19 +345,12 @@ public:
                     if (node_) {
                         v = at(i, j, k);
                         if (std::isnan(v)) missing({blk.lower[0] + i * s, blk.lower[1] + j * s, blk.lower[2] + k * s});
-                    } else if (!predicted) {
+                    } else {
                         // Finest level: the trilinear mean of the cell's corners.
                         const double c[3] = {blk.lower[0] + i + 0.5, D > 1 ? blk.lower[1] + j + 0.5 : 0.0, D > 2 ? blk.lower[2] + k + 0.5 : 0.0};
                         v = detail::trilinearAt(g_, c[0], c[1], c[2], [&](int x, int y, int z) {
                             return at((x - blk.lower[0]) / s, D > 1 ? (y - blk.lower[1]) / s : 0, D > 2 ? (z - blk.lower[2]) / s : 0);
                         });
-                    } else {
-                        const std::array<int, 3> p = {blk.lower[0] + i * s + s / 2, D > 1 ? blk.lower[1] + j * s + s / 2 : 0,
-                                                      D > 2 ? blk.lower[2] + k * s + s / 2 : 0};
-                        AxisTerms t[3];
-                        stencilOf(g_, L.treeLevel + 1, p, t);
-                        if (!predict(t, local, v) && !predict(t, [&](int x, int y, int z, double& w) { return value({x, y, z}, w, 1); }, v))
-                            missing(p);
                     }
                 }
     }
