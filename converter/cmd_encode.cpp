@@ -5,7 +5,7 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "field_figures.h"
+#include "wavamr/pipeline/figures.h"
 #include "wavamr/amr/evaluate.h"
 #include "wavamr/amr/nodes.h"
 #include "wavamr/error.h"

@@ -8,7 +8,7 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "field_figures.h"
+#include "wavamr/pipeline/figures.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/volume.h"

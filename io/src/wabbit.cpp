@@ -177,25 +177,6 @@ double wabbitTime(const std::string& path) {
     return h5::hasAttr(ds.id(), "time") ? h5::readAttr<double>(path, ds.id(), "time") : 0.0;
 }
 
-WabbitShape wabbitShape(const std::string& path) {
-    h5::Silence quiet;
-    h5::File f = h5::File::openChecked(path);
-    if (!h5::hasLink(f.id(), "blocks")) throw InputError(fileMessage(path, "not a WABBIT file (no 'blocks' dataset)"));
-    h5::Handle ds(H5Dopen2(f.id(), "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
-    if (!ds.valid()) throw InputError(fileMessage(path, "'blocks' is not a readable dataset"));
-    h5::Handle space(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
-    const int rank = H5Sget_simple_extent_ndims(space.id());
-    if (rank != 3 && rank != 4) throw InputError(fileMessage(path, "dataset 'blocks' has rank " + std::to_string(rank) + " (expected 3 for 2-D, 4 for 3-D)"));
-    std::vector<hsize_t> dims(static_cast<std::size_t>(rank), 0);
-    H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
-    WabbitShape s;
-    s.dim = rank - 1;
-    s.blocks = std::int64_t(dims[0]);
-    s.storedPerBlock = 1;
-    for (int a = 1; a < rank; ++a) s.storedPerBlock *= std::int64_t(dims[std::size_t(a)]);
-    return s;
-}
-
 bool isWabbitFile(const std::string& path) {
     h5::Silence quiet;
     if (H5Fis_hdf5(path.c_str()) <= 0) return false;
@@ -210,11 +191,20 @@ bool isWabbitFile(const std::string& path) {
 }
 
 namespace {
-WabbitData readOne(const std::string& path) {
+/// The layout of a file: blocks placed, checked, no values read.
+struct Layout {
     WabbitData d;
+    RawFile r;
+    std::array<int, 3> stored{1, 1, 1};
+};
+
+Layout readLayout(const std::string& path) {
+    Layout out;
+    WabbitData& d = out.d;
     d.path = path;
     d.fieldNames.push_back(fieldNameFromPath(path));
-    const RawFile r = readRaw(path);
+    out.r = readRaw(path);
+    const RawFile& r = out.r;
     const int D = r.dim;
     const std::size_t N = std::size_t(r.shape[0]);
     d.dim = D;
@@ -227,7 +217,7 @@ WabbitData readOne(const std::string& path) {
         if (!(r.domain[std::size_t(a)] > 0)) throw InputError(fileMessage(path, "attribute 'domain-size' is not positive"));
     }
     // Stored points per axis (x, y, z): the dataset is (N, [z,] y, x).
-    std::array<int, 3> stored{1, 1, 1};
+    std::array<int, 3>& stored = out.stored;
     for (int a = 0; a < D; ++a) stored[std::size_t(a)] = int(r.shape[std::size_t(D - a)]);
 
     // Cells per block and ghosts from spacing and origin, checked on every block.
@@ -311,8 +301,76 @@ WabbitData readOne(const std::string& path) {
         b.treecode = r.treecode[k];
         for (int a = 0; a < D; ++a) b.lower[std::size_t(a)] = b.index[std::size_t(a)] * cells[std::size_t(a)] * b.stride;
     }
-    // Values without ghosts, read a chunk of blocks at a time (hyperslabs), so
-    // the stored dataset with its ghost layers is never held whole.
+    d.fileBlocks = std::int64_t(N);
+    return out;
+}
+
+/// True if the closed intervals [a0, a1] and [b0, b1] meet, on a periodic axis
+/// of period @p period (> 0) also after a shift by one period either way.
+bool intervalsMeet(double a0, double a1, double b0, double b1, double period) {
+    for (int k = period > 0 ? -1 : 0; k <= (period > 0 ? 1 : 0); ++k)
+        if (a0 + k * period <= b1 && a1 + k * period >= b0) return true;
+    return false;
+}
+
+/// Indices of the blocks of @p d that a region needs (WabbitRegion), ascending.
+std::vector<std::size_t> regionBlocks(const WabbitData& d, const WabbitRegion& region) {
+    std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0}, period{0, 0, 0};
+    for (int a = 0; a < d.dim; ++a) {
+        const double perFine = double(d.fineCells[std::size_t(a)]) / d.domain[std::size_t(a)];
+        lo[std::size_t(a)] = region.lo[std::size_t(a)] * perFine;
+        hi[std::size_t(a)] = region.hi[std::size_t(a)] * perFine;
+        if (d.periodic[std::size_t(a)]) period[std::size_t(a)] = d.fineCells[std::size_t(a)];
+    }
+    auto meets = [&](const WabbitBlock& b, double margin) {
+        for (int a = 0; a < d.dim; ++a) {
+            const double b0 = b.lower[std::size_t(a)], b1 = b0 + double(d.bs[std::size_t(a)]) * b.stride;
+            if (!intervalsMeet(b0, b1, lo[std::size_t(a)] - margin, hi[std::size_t(a)] + margin, period[std::size_t(a)])) return false;
+        }
+        return true;
+    };
+    // The halo: 16 cells of the finest block that meets the region. A value
+    // depends on the blocks within about 9 cells of the coarsest level it is
+    // predicted from (three order-4 stencils of half-widths 1.5 cells, down a
+    // graded level jump); 16 cells leave room for a jump of two levels.
+    int finest = -1;
+    for (const WabbitBlock& b : d.blocks)
+        if (meets(b, 0.0)) finest = std::max(finest, b.level);
+    if (finest < 0) return {};
+    const double margin = 16.0 * double(1 << (d.maxLevel - finest));
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < d.blocks.size(); ++k)
+        if (meets(d.blocks[k], margin)) out.push_back(k);
+    return out;
+}
+
+WabbitData readOne(const std::string& path, const WabbitRegion* region) {
+    Layout layout = readLayout(path);
+    WabbitData& d = layout.d;
+    const RawFile& r = layout.r;
+    const std::array<int, 3>& stored = layout.stored;
+    const int D = d.dim;
+    const int ghosts = d.ghosts;
+    // The blocks to read, in file order (all, or the region's).
+    std::vector<std::size_t> pick;
+    if (region) {
+        pick = regionBlocks(d, *region);
+        if (pick.empty())
+            throw InputError(fileMessage(path, "--region: no block of the file meets the region (the tree is pruned there, or the region is outside the domain)"));
+    } else {
+        pick.resize(d.blocks.size());
+        for (std::size_t k = 0; k < pick.size(); ++k) pick[k] = k;
+    }
+    const std::size_t N = pick.size();
+    if (N != d.blocks.size()) {
+        std::vector<WabbitBlock> kept;
+        kept.reserve(N);
+        for (std::size_t k : pick) kept.push_back(d.blocks[k]);
+        d.blocks = std::move(kept);
+    }
+    // Values without ghosts, read a chunk of blocks at a time (hyperslabs over
+    // runs of consecutive picked blocks), so the stored dataset with its ghost
+    // layers is never held whole.
     const std::int64_t npb = d.nodesPerBlock();
     const std::int64_t sx = stored[0], sy = stored[1], sz = stored[2];
     const std::int64_t stride = sx * sy * sz;
@@ -326,10 +384,12 @@ WabbitData readOne(const std::string& path) {
         std::vector<double> v(std::size_t(npb) * N);
         const std::size_t chunkBlocks = std::max<std::size_t>(1, std::size_t((std::int64_t(32) << 20) / (8 * stride)));
         std::vector<double> buf;
-        for (std::size_t k0 = 0; k0 < N; k0 += chunkBlocks) {
-            const std::size_t kn = std::min(chunkBlocks, N - k0);
+        for (std::size_t k0 = 0; k0 < N;) {
+            // A run of picked blocks consecutive in the file, at most a chunk.
+            std::size_t kn = 1;
+            while (k0 + kn < N && kn < chunkBlocks && pick[k0 + kn] == pick[k0] + kn) ++kn;
             std::vector<hsize_t> start(r.shape.size(), 0), count = r.shape;
-            start[0] = hsize_t(k0);
+            start[0] = hsize_t(pick[k0]);
             count[0] = hsize_t(kn);
             H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
             h5::Handle mem(H5Screate_simple(int(count.size()), count.data(), nullptr), h5::Handle::DataspaceK);
@@ -343,10 +403,11 @@ WabbitData readOne(const std::string& path) {
                         for (int x = 0; x < nx; ++x) {
                             const double val = buf[std::size_t(std::int64_t(q) * stride + (x + g) + sx * ((y + gy) + sy * (z + gz)))];
                             if (!std::isfinite(val))
-                                throw InputError(fileMessage(path, "dataset 'blocks': " + blockName(int(k)) + " holds a non-finite value"));
+                                throw InputError(fileMessage(path, "dataset 'blocks': " + blockName(int(pick[k])) + " holds a non-finite value"));
                             v[std::size_t(std::int64_t(k) * npb + x + nx * (y + std::int64_t(ny) * z))] = val;
                         }
             }
+            k0 += kn;
         }
         d.values.push_back(std::move(v));
     }
@@ -401,11 +462,31 @@ WabbitData readOne(const std::string& path) {
 }
 }  // namespace
 
-WabbitData readWabbit(const std::vector<std::string>& paths) {
+WabbitShape wabbitShape(const std::string& path, const WabbitRegion* region) {
+    h5::Silence quiet;
+    h5::File f = h5::File::openChecked(path);
+    if (!h5::hasLink(f.id(), "blocks")) throw InputError(fileMessage(path, "not a WABBIT file (no 'blocks' dataset)"));
+    h5::Handle ds(H5Dopen2(f.id(), "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
+    if (!ds.valid()) throw InputError(fileMessage(path, "'blocks' is not a readable dataset"));
+    h5::Handle space(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
+    const int rank = H5Sget_simple_extent_ndims(space.id());
+    if (rank != 3 && rank != 4) throw InputError(fileMessage(path, "dataset 'blocks' has rank " + std::to_string(rank) + " (expected 3 for 2-D, 4 for 3-D)"));
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank), 0);
+    H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+    WabbitShape s;
+    s.dim = rank - 1;
+    s.blocks = std::int64_t(dims[0]);
+    s.storedPerBlock = 1;
+    for (int a = 1; a < rank; ++a) s.storedPerBlock *= std::int64_t(dims[std::size_t(a)]);
+    if (region) s.blocks = std::int64_t(regionBlocks(readLayout(path).d, *region).size());
+    return s;
+}
+
+WabbitData readWabbit(const std::vector<std::string>& paths, const WabbitRegion* region) {
     if (paths.empty()) throw InputError("no WABBIT file given");
-    WabbitData d = readOne(paths.front());
+    WabbitData d = readOne(paths.front(), region);
     for (std::size_t f = 1; f < paths.size(); ++f) {
-        WabbitData o = readOne(paths[f]);
+        WabbitData o = readOne(paths[f], region);
         bool same = o.dim == d.dim && o.bs == d.bs && o.blocks.size() == d.blocks.size();
         for (std::size_t k = 0; same && k < d.blocks.size(); ++k)
             same = o.blocks[k].level == d.blocks[k].level && o.blocks[k].index == d.blocks[k].index;

@@ -52,6 +52,16 @@ void stage(StageLog* log, bool begin, const char* name = "") {
 
 }  // namespace
 
+namespace {
+std::optional<WabbitRegion> wabbitRegion(const LoadOptions& o) {
+    if (!o.region) return std::nullopt;
+    WabbitRegion w;
+    w.lo = o.region->lo;
+    w.hi = o.region->hi;
+    return w;
+}
+}  // namespace
+
 std::int64_t loadFieldWorkBytes(const std::string& path, const LoadOptions& o) {
     switch (inputKind(path)) {
         case InputKind::Wavelet: {
@@ -59,7 +69,8 @@ std::int64_t loadFieldWorkBytes(const std::string& path, const LoadOptions& o) {
             return s.fieldBytes() + (o.eps > 0 ? rethresholdBytes(s.details) : 0);
         }
         case InputKind::Wabbit: {
-            const WabbitShape s = wabbitShape(path);
+            const std::optional<WabbitRegion> region = wabbitRegion(o);
+            const WabbitShape s = wabbitShape(path, region ? &*region : nullptr);
             // The blocks' values, the chunk being read (32 MB), the field (32
             // bytes a block node at its peak, see wabbitFieldWorkBytes) and the
             // tree (8 bytes a leaf, about one per node).
@@ -120,7 +131,8 @@ LoadedField loadAllLevels(const std::string& path, const LoadOptions& o) {
     // WABBIT: blocks -> field block by block; their cells are the leaves unless
     // a larger eps re-adapts the grid.
     stage(o.log, true);
-    auto w = std::make_unique<WabbitData>(readWabbit({path}));
+    const std::optional<WabbitRegion> region = wabbitRegion(o);
+    auto w = std::make_unique<WabbitData>(readWabbit({path}, region ? &*region : nullptr));
     if (const std::string warn = sharedNodeWarning(*w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
     stage(o.log, false, "read");
     stage(o.log, true);
@@ -129,6 +141,10 @@ LoadedField loadAllLevels(const std::string& path, const LoadOptions& o) {
     out.figures["solver"] = {{"format", "wabbit"}, {"blocks", w->blocks.size()}, {"block_size", w->bs},
                              {"levels", {w->minLevel, w->maxLevel}}, {"time", w->time}, {"iteration", w->iteration},
                              {"pruned", w->pruned}, {"shared_node_mismatch", w->sharedNodeMismatch}};
+    if (region) {
+        out.figures["solver"]["blocks_read"] = w->blocks.size();
+        out.figures["solver"]["file_blocks"] = w->fileBlocks;
+    }
     const bool truncated = o.maxLevel >= 0 && o.maxLevel < out.field.grid.maxLevel();
     if (o.eps > 0 || truncated) {
         // The grid re-adapts: the tree is completed from the field (loadField
@@ -158,6 +174,11 @@ LoadedField loadField(const std::string& path, const LoadOptions& o) {
         out.blocks.reset();
     }
     if (o.maxLevel >= 0) out.figures["max_level"] = std::min(o.maxLevel, out.field.grid.maxLevel());
+    if (o.region) {
+        fineRegion(*o.region, out.field);  // refuses a region outside the domain
+        out.region = o.region;
+        out.figures["region"] = regionText(*o.region);
+    }
     return out;
 }
 

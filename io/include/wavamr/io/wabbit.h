@@ -48,6 +48,9 @@ struct WabbitData {
     /// values[c][b * nodesPerBlock + i + (Bs+1)*(j + (Bs+1)*k)]: component c, block b, x fastest.
     std::vector<std::vector<double>> values;
     bool pruned = false;                   ///< blocks do not cover the domain (mask fields)
+    /// Blocks in the file; more than blocks.size() when a region was read
+    /// (readWabbit with a WabbitRegion: the other blocks are not loaded).
+    std::int64_t fileBlocks = 0;
     double sharedNodeMismatch = 0.0;       ///< largest difference of a node shared by two blocks
     std::string sharedNodeMismatchAt;      ///< where (blocks and fine index), if nonzero
 
@@ -63,6 +66,19 @@ double wabbitTime(const std::string& path);
 /// the file, the largest difference and where it is.
 std::string sharedNodeWarning(const WabbitData& data);
 
+/// A part of a WABBIT domain to read, in the file's world coordinates (origin
+/// 0, extent domain-size per axis; the unused axis of a 2-D file is ignored).
+/// The blocks read are those whose closed box meets the box [lo, hi] widened by
+/// a halo of 16 cells of the finest such block on every side (periodic axes
+/// wrap): every point of the region then has, in the blocks read, all the
+/// blocks its value depends on (its owner, the blocks of its prediction
+/// stencils and theirs), so wabbitField and wabbitNodeValues give there the
+/// values the whole file gives.
+struct WabbitRegion {
+    std::array<double, 3> lo{0, 0, 0};
+    std::array<double, 3> hi{0, 0, 0};
+};
+
 /// Sizes of a WABBIT file from its header (no block data read).
 struct WabbitShape {
     int dim = 3;                 ///< 2 or 3
@@ -72,8 +88,10 @@ struct WabbitShape {
     /// the blocks' values in memory take at most this much).
     std::int64_t valueBytes() const { return 8 * blocks * storedPerBlock; }
 };
+/// @param region [in] if given, `blocks` counts only the blocks readWabbit
+///        would read for it (the tree codes and block coordinates are read).
 /// @throws InputError if @p path has no readable `blocks` dataset of rank 3 or 4.
-WabbitShape wabbitShape(const std::string& path);
+WabbitShape wabbitShape(const std::string& path, const WabbitRegion* region = nullptr);
 
 /// True if @p path is an HDF5 file with WABBIT's `blocks` dataset and its attributes.
 bool isWabbitFile(const std::string& path);
@@ -81,8 +99,13 @@ bool isWabbitFile(const std::string& path);
 /// Reads one file, or several files of the same grid as components of one field.
 /// Checks: dataset shapes agree, every block lies inside the domain, no two blocks
 /// overlap, spacing matches level and block size, all files share the grid.
-/// @throws InputError naming the file, the dataset and the block.
-WabbitData readWabbit(const std::vector<std::string>& paths);
+/// @param region [in] if given, only the blocks of the region and its halo
+///        (WabbitRegion) are read, by hyperslabs of runs of consecutive blocks,
+///        kept in file order; the grid (finest level, fine cells) is still the
+///        whole file's. The checks of the block layout cover every block.
+/// @throws InputError naming the file, the dataset and the block; or when the
+///         region holds no block.
+WabbitData readWabbit(const std::vector<std::string>& paths, const WabbitRegion* region = nullptr);
 
 /// The field on the uniform fine grid (component @p component): finer blocks as
 /// stored, coarser blocks prolongated by the order-4 interpolating subdivision

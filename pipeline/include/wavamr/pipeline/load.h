@@ -7,6 +7,7 @@
 /// every input.
 
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/pipeline/memory.h"
+#include "wavamr/pipeline/region.h"
 #include "wavamr/pipeline/stages.h"
 #include "wavamr/wavelet/field.h"
 #include "wavamr/wavelet/threshold.h"
@@ -43,6 +45,13 @@ struct LoadOptions {
     /// finest cells are then of this level; WABBIT blocks finer than it are
     /// re-adapted (the tree is completed from the field). Negative: all levels. Default -1.
     int maxLevel = -1;
+    /// Restrict the job to this box of the domain (world coordinates, region.h).
+    /// The field of a volume or wavelet file is loaded whole (it is what is kept);
+    /// of a WABBIT file only the blocks of the region and their halo are read
+    /// (WabbitRegion), and the leaves come from those blocks. The tree is
+    /// restricted by the consumer (convertField, render) before the node set.
+    /// Checked against the domain after the load (fineRegion). Default none.
+    std::optional<Region> region;
     /// Refuse (InputError, exit 2) when the load is predicted to need more
     /// resident bytes than this; <= 0: no check. Default 0.
     long long maxMemory = 0;
@@ -63,7 +72,10 @@ struct LoadedField {
     /// WABBIT blocks, kept when `tree` comes from them: the node values as the
     /// solver wrote them (wabbitNodeValues). Null otherwise.
     std::unique_ptr<WabbitData> blocks;
-    /// Figures of the input: "input_kind", and "solver" for WABBIT.
+    /// The region of LoadOptions::region, if any.
+    std::optional<Region> region;
+    /// Figures of the input: "input_kind", "region" (when given), and "solver"
+    /// for WABBIT (with "blocks_read" of "file_blocks" under a region).
     nlohmann::json figures;
     /// The plan of the load stages (their predicted bytes), for the report.
     std::int64_t predictedLoadBytes = 0;

@@ -4,7 +4,7 @@
 #include "wavamr/tetra/conforming.h"
 #include "wavamr/tetra/delaunay.h"
 
-namespace wavamr::cli {
+namespace wavamr {
 
 CellMesh buildConformingCells(const AmrTree& tree, const AmrNodes& nodes, std::vector<double> values, const WaveletField& field,
                               ProgressCallback progress, nlohmann::json& figures) {
@@ -42,4 +42,4 @@ std::int64_t conformingCellEstimate(std::int64_t leaves, int dim) {
     return dim >= 3 ? leaves * 6 : dim == 2 ? leaves * 2 : leaves;
 }
 
-}  // namespace wavamr::cli
+}  // namespace wavamr

@@ -1,6 +1,6 @@
-#include "field_figures.h"
+#include "wavamr/pipeline/figures.h"
 
-namespace wavamr::cli {
+namespace wavamr {
 
 nlohmann::json fieldFigures(const WaveletField& f) {
     const GridHierarchy& g = f.grid;
@@ -30,4 +30,4 @@ nlohmann::json fieldFigures(const WaveletField& f) {
     return j;
 }
 
-}  // namespace wavamr::cli
+}  // namespace wavamr

@@ -1,5 +1,5 @@
 #pragma once
-// The crack-free cell kinds of `wavamr convert` (--cells conforming|delaunay):
+// Internal to pipeline/: the crack-free cell kinds of convertField (--cells conforming|delaunay):
 // thin wrappers over tetra/ that also record their figures.
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -10,7 +10,7 @@
 #include "wavamr/amr/tree.h"
 #include "wavamr/wavelet/field.h"
 
-namespace wavamr::cli {
+namespace wavamr {
 
 /// buildConformingMesh(); figures gets "conforming": {five_split, corner_cone,
 /// centre_cone, extra_points, hanging_leaves}.
@@ -34,4 +34,4 @@ std::int64_t delaunayWorkBytes(std::int64_t nodes);
 /// fields; the exact count is known only after the split).
 std::int64_t conformingCellEstimate(std::int64_t leaves, int dim);
 
-}  // namespace wavamr::cli
+}  // namespace wavamr

@@ -1,0 +1,15 @@
+#pragma once
+/// @file figures.h
+/// Figures describing a wavelet field, shared by encode, info and convert.
+#include <nlohmann/json.hpp>
+
+#include "wavamr/wavelet/field.h"
+
+namespace wavamr {
+
+/// dims, padded_dims, periodic, axis_levels, origin, spacing, field,
+/// source_type, order, levels, coarse_dims, eps, norm, norm_value, range,
+/// points_total, points_kept, coarse_points, sigma, details_per_level.
+nlohmann::json fieldFigures(const WaveletField& f);
+
+}  // namespace wavamr
