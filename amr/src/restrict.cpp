@@ -16,18 +16,55 @@ bool leafMeetsRegion(const AmrTree& tree, std::int64_t t, const FineRegion& r) {
     return true;
 }
 
-AmrTree leavesInRegion(const AmrTree& tree, const FineRegion& region) {
+namespace {
+bool leafTouchesRegion(const AmrTree& tree, std::int64_t t, const FineRegion& r) {
+    CellBox box;
+    if (!croppedLeafBox(tree, t, box)) return false;
+    for (int a = 0; a < 3; ++a) {
+        if (tree.grid.axis(a).size <= 1) continue;
+        if (!(double(box.lo[std::size_t(a)]) <= r.hi[std::size_t(a)] && double(box.hi[std::size_t(a)]) >= r.lo[std::size_t(a)])) return false;
+    }
+    return true;
+}
+
+template <class Keep>
+AmrTree filterLeaves(const AmrTree& tree, Keep&& keep) {
     AmrTree out;
     out.grid = tree.grid;
     const int levels = int(tree.levelOffset.size()) - 1;
     out.levelOffset.assign(tree.levelOffset.size(), 0);
     for (int j = 0; j < levels; ++j) {
         for (std::int64_t t = tree.levelOffset[std::size_t(j)]; t < tree.levelOffset[std::size_t(j + 1)]; ++t)
-            if (leafMeetsRegion(tree, t, region)) out.corner.push_back(tree.corner[std::size_t(t)]);
+            if (keep(t)) out.corner.push_back(tree.corner[std::size_t(t)]);
         out.levelOffset[std::size_t(j + 1)] = out.leafCount();
     }
     out.corner.shrink_to_fit();
     return out;
+}
+}  // namespace
+
+AmrTree leavesInRegion(const AmrTree& tree, const FineRegion& region) {
+    return filterLeaves(tree, [&](std::int64_t t) { return leafMeetsRegion(tree, t, region); });
+}
+
+AmrTree leavesTouchingRegion(const AmrTree& tree, const FineRegion& region) {
+    return filterLeaves(tree, [&](std::int64_t t) { return leafTouchesRegion(tree, t, region); });
+}
+
+FineRegion regionLeafBounds(const AmrTree& part) {
+    FineRegion r;
+    bool any = false;
+    CellBox box;
+    for (std::int64_t t = 0; t < part.leafCount(); ++t) {
+        if (!croppedLeafBox(part, t, box)) continue;
+        for (int a = 0; a < 3; ++a) {
+            const std::size_t A = std::size_t(a);
+            r.lo[A] = any ? std::min(r.lo[A], double(box.lo[A])) : double(box.lo[A]);
+            r.hi[A] = any ? std::max(r.hi[A], double(box.hi[A])) : double(box.hi[A]);
+        }
+        any = true;
+    }
+    return r;
 }
 
 std::int64_t leavesInRegionWorkBytes(const AmrTree& tree) {

@@ -39,6 +39,9 @@ struct ConvertJob {
     AmrNodes nodes;
     /// Solver blocks, while they are the source of the node values (WABBIT input without --eps).
     std::unique_ptr<WabbitData> wabbit;
+    /// --cells conforming under a region: the leaves of `tree` to mesh (the
+    /// tree also holds their neighbours, which decide the split of their faces).
+    std::vector<std::int64_t> meshLeaves;
     long long maxMemory = 0;
     nlohmann::json figures;
     /// Stage timing and peak memory: seconds_<stage> and peak_rss_bytes_<stage>.
@@ -80,7 +83,7 @@ const std::vector<CellKind>& cellKinds() {
         // Crack-free kinds (tetra/, converter/tetra_cells.cpp).
         {"conforming", [](int d) { return leafCellType(LeafCells::SixTetra, d); }, conformingCellEstimate,
          [](ConvertJob& j, std::vector<double> v, ProgressCallback cb) {
-             return buildConformingCells(j.tree, j.nodes, std::move(v), j.field, std::move(cb), j.figures);
+             return buildConformingCells(j.tree, j.nodes, std::move(v), j.field, std::move(cb), j.figures, j.meshLeaves);
          }},
         {"delaunay", [](int d) { return leafCellType(LeafCells::SixTetra, d); },
          [](std::int64_t n, int d) { return conformingCellEstimate(n, d) * 13 / 10; },
@@ -358,12 +361,23 @@ nlohmann::json convertField(LoadedField loaded, const ConvertOptions& a, nlohman
         // the coarsest cells that hold none of those leaves.
         job.log.begin();
         const std::int64_t all = job.tree.leafCount();
-        job.tree = leavesInRegion(job.tree, fineRegion(*loaded.region, job.field));
-        if (job.tree.leafCount() == 0)
+        const FineRegion fr = fineRegion(*loaded.region, job.field);
+        AmrTree part = leavesInRegion(job.tree, fr);
+        if (part.leafCount() == 0)
             throw InputError(fileMessage(a.input, "--region: no AMR leaf meets the region '" + regionText(*loaded.region) + "'"));
         job.figures["region"] = regionText(*loaded.region);
-        job.figures["region_leaf_cells"] = job.tree.leafCount();
+        job.figures["region_leaf_cells"] = part.leafCount();
         job.figures["region_of_leaf_cells"] = all;
+        if (meshFormat && a.cells == "conforming") {
+            // The conforming split of a leaf follows the nodes on its faces,
+            // which its neighbours put there: the tree keeps every leaf that
+            // touches the region's leaves, and only the region's are meshed.
+            AmrTree context = leavesTouchingRegion(job.tree, regionLeafBounds(part));
+            for (std::int64_t t = 0; t < context.leafCount(); ++t)
+                if (leafMeetsRegion(context, t, fr)) job.meshLeaves.push_back(t);
+            part = std::move(context);
+        }
+        job.tree = std::move(part);
         if (!meshFormat) {
             job.tree = coarsestTiling(job.tree);
             job.figures["region_cover_cells"] = job.tree.leafCount() - job.figures["region_leaf_cells"].get<std::int64_t>();

@@ -7,9 +7,10 @@
 namespace wavamr {
 
 CellMesh buildConformingCells(const AmrTree& tree, const AmrNodes& nodes, std::vector<double> values, const WaveletField& field,
-                              ProgressCallback progress, nlohmann::json& figures) {
+                              ProgressCallback progress, nlohmann::json& figures, std::vector<std::int64_t> leaves) {
     ConformingOptions o;
     o.progress = std::move(progress);
+    o.leaves = std::move(leaves);
     ConformingStats st;
     CellMesh m = buildConformingMesh(tree, nodes, std::move(values), field, o, &st);
     figures["conforming"] = {{"five_split", st.fiveSplit},

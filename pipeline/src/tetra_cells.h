@@ -14,8 +14,9 @@ namespace wavamr {
 
 /// buildConformingMesh(); figures gets "conforming": {five_split, corner_cone,
 /// centre_cone, extra_points, hanging_leaves}.
+/// @param leaves the leaves to mesh (ConformingOptions::leaves; empty: all).
 CellMesh buildConformingCells(const AmrTree& tree, const AmrNodes& nodes, std::vector<double> values, const WaveletField& field,
-                              ProgressCallback progress, nlohmann::json& figures);
+                              ProgressCallback progress, nlohmann::json& figures, std::vector<std::int64_t> leaves = {});
 
 /// buildDelaunayMesh(); figures gets "delaunay": {flat_dropped}.
 /// @throws InputError when the build has no CGAL backend (the option is refused).

@@ -596,7 +596,7 @@ CellMesh buildConformingMesh(const AmrTree& tree, const AmrNodes& nodes, std::ve
         throw RuntimeError("buildConformingMesh: " + std::to_string(nodes.count()) + " nodes and " + std::to_string(tree.leafCount()) +
                            " leaves exceed the 2^31 points this split supports");
     const TreeQuery query(tree, nodes);
-    const std::vector<std::int64_t> leaves = croppedLeaves(tree);
+    const std::vector<std::int64_t> leaves = options.leaves.empty() ? croppedLeaves(tree) : options.leaves;
     const std::int64_t nLeaves = std::int64_t(leaves.size());
     const std::int64_t nChunks = (nLeaves + kLeavesPerChunk - 1) / kLeavesPerChunk;
     std::vector<ChunkOut> chunks(static_cast<std::size_t>(nChunks));

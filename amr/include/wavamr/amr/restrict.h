@@ -30,6 +30,16 @@ bool leafMeetsRegion(const AmrTree& tree, std::int64_t t, const FineRegion& regi
 /// leaves it keeps. O(leaves) time; memory: the result.
 AmrTree leavesInRegion(const AmrTree& tree, const FineRegion& region);
 
+/// The leaves of @p tree whose closed cropped box meets the closed box
+/// @p region (touching counts), in tree order: the leaves of a region with
+/// every neighbour across a face, edge or corner when @p region is the bounding
+/// box of the region's leaves (regionLeafBounds).
+AmrTree leavesTouchingRegion(const AmrTree& tree, const FineRegion& region);
+
+/// The bounding box of the cropped boxes of the leaves of @p part (an empty
+/// box at 0 when it has none).
+FineRegion regionLeafBounds(const AmrTree& part);
+
 /// Peak bytes leavesInRegion(tree, ...) allocates: at most 8 per leaf of @p tree
 /// (the result), plus the level offsets.
 std::int64_t leavesInRegionWorkBytes(const AmrTree& tree);

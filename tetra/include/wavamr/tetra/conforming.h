@@ -47,6 +47,12 @@ namespace wavamr {
 /// Options of buildConformingMesh().
 struct ConformingOptions {
     ProgressCallback progress;  ///< optional progress / interrupt. Default none.
+    /// Indices of the leaves to mesh (ascending, each surviving cropping); empty:
+    /// every cropped leaf. The tree and node set still decide how each leaf's
+    /// faces are split, so a part of a tree is meshed as the whole tree meshes it
+    /// when the tree holds every leaf that touches the part (convert --region).
+    /// Default empty.
+    std::vector<std::int64_t> leaves;
 };
 
 /// Figures of a conforming tetrahedralisation.
