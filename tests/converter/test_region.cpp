@@ -273,7 +273,7 @@ nlohmann::json runJson(const std::string& args) {
 }
 
 /// Every point of @p part is a point of @p full with the same value, bit for bit.
-void expectMeshSubset(const std::string& full, const std::string& part) {
+void expectMeshSubset(const std::string& full, const std::string& part, bool compareCells) {
     const CellMesh a = readVtkMesh(full), b = readVtkMesh(part);
     std::map<std::array<float, 3>, double> byPoint;
     for (std::int64_t n = 0; n < a.nodeCount(); ++n)
@@ -288,6 +288,30 @@ void expectMeshSubset(const std::string& full, const std::string& part) {
     EXPECT_LT(b.nodeCount(), a.nodeCount());
     EXPECT_EQ(missing, 0) << part;
     EXPECT_EQ(differ, 0) << part;
+    if (!compareCells) return;
+    // Every cell of the part is a cell of the full mesh (the same corners): the
+    // conforming part is the full crack-free mesh's cells of those leaves.
+    using Corner = std::array<float, 3>;
+    auto cellsOf = [](const CellMesh& m) {
+        std::vector<std::vector<Corner>> cells;
+        const int npc = m.nodesPerCell;
+        for (std::int64_t c = 0; c < m.cellCount(); ++c) {
+            std::vector<Corner> cell;
+            cell.reserve(std::size_t(npc));
+            for (int v = 0; v < npc; ++v) {
+                const std::int64_t id = m.conn32.empty() ? m.conn64[std::size_t(c * npc + v)] : m.conn32[std::size_t(c * npc + v)];
+                cell.push_back({m.points[std::size_t(3 * id)], m.points[std::size_t(3 * id + 1)], m.points[std::size_t(3 * id + 2)]});
+            }
+            std::sort(cell.begin(), cell.end());
+            cells.push_back(cell);
+        }
+        std::sort(cells.begin(), cells.end());
+        return cells;
+    };
+    const auto fullCells = cellsOf(a);
+    int foreign = 0;
+    for (const auto& c : cellsOf(b)) foreign += !std::binary_search(fullCells.begin(), fullCells.end(), c);
+    EXPECT_EQ(foreign, 0) << part;
 }
 }  // namespace
 
@@ -309,7 +333,7 @@ TEST(Region, ConvertCommand) {
             EXPECT_EQ(j.value("region", ""), region);
             EXPECT_LT(j["leaf_cells"].get<std::int64_t>(), j["region_of_leaf_cells"].get<std::int64_t>());
             if (isWab) EXPECT_LT(j["solver"]["blocks_read"].get<std::int64_t>(), j["solver"]["file_blocks"].get<std::int64_t>());
-            expectMeshSubset(full, part);
+            expectMeshSubset(full, part, std::string(cells) == "conforming");
         }
         for (const char* ext : {".hdf5", ".vdb", ".htg"}) {
             const nlohmann::json j = runJson("convert " + in + " -o " + (dir / (std::string("part") + ext)).string() + " --region " + region);
