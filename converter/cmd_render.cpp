@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "cli.h"
 #include "wavamr/pipeline/load.h"
@@ -18,8 +19,11 @@
 #include "wavamr/amr/complete.h"
 #include "wavamr/amr/evaluate.h"
 #include "wavamr/amr/nodes.h"
+#include "wavamr/amr/restrict.h"
+#include "wavamr/pipeline/region.h"
 #include "wavamr/render/amr_sampler.h"
 #include "wavamr/render/camera.h"
+#include "wavamr/render/clipped_sampler.h"
 #include "wavamr/render/png.h"
 #include "wavamr/render/raycast.h"
 #include "wavamr/render/transfer_function.h"
@@ -32,7 +36,7 @@ namespace {
 struct RenderArgs {
     Common common;
     std::string input, output, method, size = "500x500", projection = "perspective", tf = "viridis", range,
-                background = "0,0,0", dims, dtype, endian = "little";
+                background = "0,0,0", dims, dtype, endian = "little", region;
     double azimuth = 0, elevation = 0, zoom = 1, viewAngle = 30, density = 10, step = 0.5, minTransmittance = 1e-3;
     double scalingCutoff = 0, waveletCutoff = 0, screenSpacePixels = 1;
     int coarse = 64, coarseLevel = -1, maxLevel = -1;
@@ -99,6 +103,8 @@ void addRenderCommand(CLI::App& app) {
     cmd->add_flag("--alpha", a->alpha, "Write RGBA (straight alpha, no background) instead of RGB");
     cmd->add_option("--coarse", a->coarse, "wavelet: coarse mesh of the level closest to N points per axis (default 64)");
     cmd->add_option("--max-level", a->maxLevel, "wavelet/amr: keep no detail finer than this level (default: all)")->check(CLI::Range(0, 30));
+    cmd->add_option("--region", a->region, "Render only this box, X0,X1,Y0,Y1,Z0,Z1 in world coordinates (2-D: X0,X1,Y0,Y1): the camera frames it, "
+                                           "rays cross only it; amr builds the tree of its leaves, a WABBIT file is read only there (default: all)");
     cmd->add_option("--coarse-level", a->coarseLevel, "wavelet: use this level as the coarse mesh instead of --coarse");
     cmd->add_option("--scaling-cutoff", a->scalingCutoff, "wavelet: support cutoff of the scaling functions in level spacings; 0 exact (default 0; the paper used 1)");
     cmd->add_option("--wavelet-cutoff", a->waveletCutoff, "wavelet: support cutoff of the wavelets; 0 exact (default 0; the paper used 2)");
@@ -130,6 +136,8 @@ void addRenderCommand(CLI::App& app) {
         if (!(a->minTransmittance >= 0 && a->minTransmittance < 1)) throw InputError("--min-transmittance must be in [0, 1)");
         if (!(a->density >= 0) || !std::isfinite(a->density)) throw InputError("--density must be a number >= 0");
         if (a->screenSpace && !(a->screenSpacePixels > 0)) throw InputError("--screen-space-pixels must be positive");
+        std::optional<Region> region;
+        if (!a->region.empty()) region = parseRegion(a->region);
         const bool tfFile = extensionOf(a->tf) == ".json" || std::filesystem::is_regular_file(a->tf);
         TransferFunction tf;
         if (tfFile) tf = readTransferFunction(a->tf);
@@ -154,6 +162,7 @@ void addRenderCommand(CLI::App& app) {
             LoadOptions lo;
             lo.keepBlocks = method == "amr";
             lo.maxLevel = a->maxLevel;
+            lo.region = region;
             loaded = loadField(a->input, lo);
             field = std::move(loaded.field);
         } else {
@@ -195,7 +204,17 @@ void addRenderCommand(CLI::App& app) {
         } else if (method == "amr") {
             // As convert: complete by bisection, node set, exact node values.
             // WABBIT blocks give the tree (their cells) and the node values.
-            const AmrTree tree = loaded.tree.corner.empty() ? completeByBisection(field) : std::move(loaded.tree);
+            AmrTree tree = loaded.tree.corner.empty() ? completeByBisection(field) : std::move(loaded.tree);
+            if (region) {
+                // The region's leaves and every leaf that touches them: the
+                // hanging-node terms of a leaf come from its neighbours' nodes.
+                const AmrTree part = leavesInRegion(tree, fineRegion(*region, field));
+                if (part.leafCount() == 0) throw InputError(fileMessage(a->input, "--region: no AMR leaf meets the region"));
+                j["region_leaves"] = part.leafCount();
+                // The sampler walks a tree that tiles its grid: the rest is
+                // covered by the coarsest cells (never sampled: rays stay in the region).
+                tree = coarsestTiling(leavesTouchingRegion(tree, regionLeafBounds(part)));
+            }
             const AmrNodes nodes = amrNodes(tree);
             const std::vector<double> values = loaded.blocks ? wabbitNodeValues(*loaded.blocks, nodes) : nodeValues(nodes, field);
             loaded.blocks.reset();
@@ -228,9 +247,24 @@ void addRenderCommand(CLI::App& app) {
             }
             sampler = std::make_unique<VolumeSampler>(volume);
         }
-        const FieldSampler& s = wavelet ? static_cast<const FieldSampler&>(*wavelet)
-                                : amr   ? static_cast<const FieldSampler&>(*amr)
-                                        : *sampler;
+        const FieldSampler& whole = wavelet ? static_cast<const FieldSampler&>(*wavelet)
+                                    : amr   ? static_cast<const FieldSampler&>(*amr)
+                                            : *sampler;
+        // --region: the sampler's box clipped to it (the camera frames the clipped box).
+        std::unique_ptr<ClippedSampler> clipped;
+        if (region) {
+            if (!isField) {
+                // A volume's domain check (fields are checked by loadField).
+                const GridHierarchy g(volume.dims, {false, false, false}, 2, 0);
+                fineRegion(*region, g, volume.origin, volume.spacing);
+            }
+            Box r;
+            r.lo = {region->lo[0], region->lo[1], region->hasZ ? region->lo[2] : -INFINITY};
+            r.hi = {region->hi[0], region->hi[1], region->hasZ ? region->hi[2] : INFINITY};
+            clipped = std::make_unique<ClippedSampler>(whole, r);
+            j["region"] = regionText(*region);
+        }
+        const FieldSampler& s = clipped ? static_cast<const FieldSampler&>(*clipped) : whole;
         const double tSetup = setupTime.seconds();
         if (!a->range.empty()) parseRange(a->range, lo, hi);
         if (!(hi > lo)) {  // constant data: a range around it

@@ -1,0 +1,35 @@
+#pragma once
+/// @file clipped_sampler.h
+/// A sampler seen through a box: the same values, steps and counters, with its
+/// bounds clipped to the box, so that rays (and a camera framed on the bounds)
+/// cover only that part of the field (`render --region`).
+
+#include <algorithm>
+
+#include "wavamr/render/sampler.h"
+
+namespace wavamr {
+
+/// @p inner restricted to @p box (world coordinates).
+/// @pre the box meets inner.bounds() (else bounds() is an empty box: lo > hi
+///      on some axis, and every ray misses it); @p inner outlives this object.
+class ClippedSampler : public FieldSampler {
+public:
+    ClippedSampler(const FieldSampler& inner, const Box& box) : inner_(inner) {
+        const Box b = inner.bounds();
+        bounds_.lo = {std::max(b.lo.x, box.lo.x), std::max(b.lo.y, box.lo.y), std::max(b.lo.z, box.lo.z)};
+        bounds_.hi = {std::min(b.hi.x, box.hi.x), std::min(b.hi.y, box.hi.y), std::min(b.hi.z, box.hi.z)};
+    }
+    Box bounds() const override { return bounds_; }
+    double finestStep() const override { return inner_.finestStep(); }
+    Span span(const RayContext& ray, double t) const override { return inner_.span(ray, t); }
+    void sample(const RayContext& ray, double t0, double dt, int n, double* values, SampleCounters& counters) const override {
+        inner_.sample(ray, t0, dt, n, values, counters);
+    }
+
+private:
+    const FieldSampler& inner_;
+    Box bounds_;
+};
+
+}  // namespace wavamr
