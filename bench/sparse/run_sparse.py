@@ -53,15 +53,17 @@ def timed(cmd: list, cwd=None, timeout=1800) -> dict:
 
 
 def convert_case(wavamr: str, src: str, fmt: str, tmp: str, extra: list) -> dict:
-    out = os.path.join(tmp, "out." + fmt)
-    cmd = [wavamr, "convert", src, "-o", out, "--json"] + (["--cells", "voxel"] if fmt == "vtu" else []) + extra
+    # FORMAT or FORMAT:VIA (e.g. hdf5:field runs --via field beside the default)
+    ext, _, via = fmt.partition(":")
+    out = os.path.join(tmp, "out." + ext)
+    cmd = [wavamr, "convert", src, "-o", out, "--json"] + (["--cells", "voxel"] if ext == "vtu" else []) + (["--via", via] if via else []) + extra
     r = timed(cmd)
     case = {"format": fmt, "command": " ".join(cmd[1:]), "exit": r["exit"], "wall_seconds": r["wall_seconds"],
             "kernel_peak_rss_bytes": r["kernel_peak_rss_bytes"]}
     j = r.get("json") or {}
     for k in ("seconds", "seconds_read", "seconds_encode", "seconds_tree", "seconds_nodes", "seconds_values", "seconds_mesh",
               "seconds_write", "peak_rss_bytes", "predicted_peak_bytes", "predicted_peak_stage", "bytes", "amr_nodes", "leaf_cells",
-              "cells", "mesh_bytes", "predicted_load_bytes"):
+              "cells", "mesh_bytes", "predicted_load_bytes", "via", "via_blocks_refused"):
         if k in j:
             case[k] = j[k]
     if "stderr" in r:
@@ -148,7 +150,8 @@ def table(res: dict) -> str:
             if peer and not c["format"].startswith("vtkhdf") and peer[0]["exit"] == 0:
                 speed = " (%.2fx the peer's time)" % (c["wall_seconds"] / peer[0]["wall_seconds"])
             out.append("| %d | %d | %.1f | %s | %.2f%s | %.0f | %.2f | %s |" % (
-                r["level"], r["blocks"], r["input_bytes"] / 1e6, c["format"], c["wall_seconds"], speed,
+                r["level"], r["blocks"], r["input_bytes"] / 1e6, c["format"] + (" (from the blocks)" if c.get("via") == "blocks" else ""),
+                c["wall_seconds"], speed,
                 c["kernel_peak_rss_bytes"] / 1e6, c["kernel_peak_rss_bytes"] / r["input_bytes"], ratio))
     out += ["", "| N (N^3 points) | kept details | output | seconds | peak RSS MB (kernel) | predicted / peak |", "|---|---|---|---|---|---|"]
     for r in res.get("resolution", []):
@@ -164,7 +167,7 @@ def main() -> None:
     p.add_argument("--build", default=os.path.join(ROOT, "build"))
     p.add_argument("--levels", default="4,5,6,7")
     p.add_argument("--sizes", default="512,1024,2048,4096,8192,16384")
-    p.add_argument("--formats", default="vtu,hdf5,vdb,htg")
+    p.add_argument("--formats", default="vtu,hdf5,vdb,htg", help="outputs; FORMAT:VIA adds --via VIA (e.g. hdf5:field)")
     p.add_argument("--gaussian-eps", type=float, default=3e-3)
     p.add_argument("--radius", type=float, default=0.1, help="wabbit-shell sphere radius (default 0.1: ~10^4 blocks at J = 7)")
     p.add_argument("--width", type=float, default=0.002, help="wabbit-shell shell width (default 0.002)")

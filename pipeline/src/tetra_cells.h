@@ -1,5 +1,5 @@
 #pragma once
-// The crack-free cell kinds of `wavamr convert` (--cells conforming|delaunay):
+// Internal to pipeline/: the crack-free cell kinds of convertField (--cells conforming|delaunay):
 // thin wrappers over tetra/ that also record their figures.
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -10,12 +10,13 @@
 #include "wavamr/amr/tree.h"
 #include "wavamr/wavelet/field.h"
 
-namespace wavamr::cli {
+namespace wavamr {
 
 /// buildConformingMesh(); figures gets "conforming": {five_split, corner_cone,
 /// centre_cone, extra_points, hanging_leaves}.
+/// @param leaves the leaves to mesh (ConformingOptions::leaves; empty: all).
 CellMesh buildConformingCells(const AmrTree& tree, const AmrNodes& nodes, std::vector<double> values, const WaveletField& field,
-                              ProgressCallback progress, nlohmann::json& figures);
+                              ProgressCallback progress, nlohmann::json& figures, std::vector<std::int64_t> leaves = {});
 
 /// buildDelaunayMesh(); figures gets "delaunay": {flat_dropped}.
 /// @throws InputError when the build has no CGAL backend (the option is refused).
@@ -34,4 +35,4 @@ std::int64_t delaunayWorkBytes(std::int64_t nodes);
 /// fields; the exact count is known only after the split).
 std::int64_t conformingCellEstimate(std::int64_t leaves, int dim);
 
-}  // namespace wavamr::cli
+}  // namespace wavamr

@@ -4,12 +4,13 @@
 #include "wavamr/tetra/conforming.h"
 #include "wavamr/tetra/delaunay.h"
 
-namespace wavamr::cli {
+namespace wavamr {
 
 CellMesh buildConformingCells(const AmrTree& tree, const AmrNodes& nodes, std::vector<double> values, const WaveletField& field,
-                              ProgressCallback progress, nlohmann::json& figures) {
+                              ProgressCallback progress, nlohmann::json& figures, std::vector<std::int64_t> leaves) {
     ConformingOptions o;
     o.progress = std::move(progress);
+    o.leaves = std::move(leaves);
     ConformingStats st;
     CellMesh m = buildConformingMesh(tree, nodes, std::move(values), field, o, &st);
     figures["conforming"] = {{"five_split", st.fiveSplit},
@@ -42,4 +43,4 @@ std::int64_t conformingCellEstimate(std::int64_t leaves, int dim) {
     return dim >= 3 ? leaves * 6 : dim == 2 ? leaves * 2 : leaves;
 }
 
-}  // namespace wavamr::cli
+}  // namespace wavamr
