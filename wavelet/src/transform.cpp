@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pad_weights.h"
 #include "wavamr/wavelet/lifting.h"
 
 namespace wavamr {
@@ -207,21 +208,7 @@ std::vector<double> padVolume(const GridHierarchy& g, const double* input) {
         const int n = dims[a], np = pd[a];
         if (np == n) continue;
         const int p = std::min(g.order(), n);
-        std::vector<std::vector<double>> w(std::size_t(np - n));
-        for (int e = 0; e < np - n; ++e) {
-            // Lagrange weights through nodes 0..p-1 (the last p points) at p-1+e+1.
-            const double t = double(p - 1 + e + 1);
-            w[std::size_t(e)].resize(std::size_t(p));
-            for (int i = 0; i < p; ++i) {
-                double num = 1, den = 1;
-                for (int m = 0; m < p; ++m)
-                    if (m != i) {
-                        num *= t - m;
-                        den *= double(i - m);
-                    }
-                w[std::size_t(e)][std::size_t(i)] = num / den;
-            }
-        }
+        const std::vector<std::vector<double>> w = pad_detail::paddingWeights(p, np - n);
         const int b = (a + 1) % 3, c = (a + 2) % 3;
         const std::int64_t step = a == 0 ? 1 : a == 1 ? pd[0] : std::int64_t(pd[0]) * pd[1];
         parallelFor(0, std::int64_t(extent[b]) * extent[c], [&](std::int64_t t) {
