@@ -1,4 +1,11 @@
 // wavamr encode INPUT -o FIELD.wlt.h5 [--order 4] [--eps E] [--norm max|l2] [--periodic AXES]
+//               [--max-memory BYTES] [--in-memory] [--check]
+//
+// A volume whose format stores z-planes one after another (.npy in C order,
+// .raw, FILE.h5:/dataset) is encoded out of core (encodeStream: the planes
+// read twice, the level-(J-1) grid held); the others (.vti, .nrrd, Fortran
+// .npy), or any with --in-memory, are read whole and encoded densely. Both
+// give the same *.wlt.h5 bytes; --json says which ran ("encode_path").
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -13,6 +20,7 @@
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/io/wavelet_file.h"
+#include "wavamr/wavelet/stream_encode.h"
 #include "wavamr/wavelet/threshold.h"
 
 namespace wavamr::cli {
@@ -20,13 +28,41 @@ namespace wavamr::cli {
 namespace {
 struct EncodeArgs {
     Common common;
-    std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little", array;
+    std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little", array, maxMemory;
     int order = 4, levels = -1;
     double eps = 1e-2;
-    bool check = false;
+    bool check = false, inMemory = false;
 };
 
 bool isIntegerType(const std::string& t) { return t.find("int") != std::string::npos; }
+
+/// Times the reads of a plane source (seconds_read of a streamed encode).
+class TimedPlanes : public PlaneSource {
+public:
+    explicit TimedPlanes(PlaneSource& s) : s_(s) {}
+    const Volume& header() const override { return s_.header(); }
+    std::int64_t workBytes() const override { return s_.workBytes(); }
+    void readPlane(int z, double* out) override {
+        Stopwatch t;
+        s_.readPlane(z, out);
+        seconds += t.seconds();
+    }
+    double seconds = 0;
+
+private:
+    PlaneSource& s_;
+};
+
+const char* kMemoryRemedy = "raise --levels' cap, or allow more memory";
+
+/// Warns when an integer volume is thresholded below its quantisation step.
+void warnQuantisation(const EncodeArgs& a, const std::string& dtype, const WaveletField& f) {
+    if (isIntegerType(dtype) && a.eps * f.normValue < 1.0)
+        std::cerr << "wavamr: warning: " << a.input << " holds integers (" << dtype << ") and eps*||u|| = "
+                  << a.eps * f.normValue << " is below the quantisation step 1: the details kept are mostly "
+                  << "quantisation noise (raise --eps above " << 1.0 / std::max(f.normValue, 1e-300) << ")\n";
+}
+
 
 /// Writes the field to the output and adds the figures every encode reports.
 void writeField(const EncodeArgs& a, const WaveletField& f, double tRead, double tEncode, const Stopwatch& total, nlohmann::json& j) {
@@ -45,6 +81,12 @@ void writeField(const EncodeArgs& a, const WaveletField& f, double tRead, double
 
 /// max_error, rms_error and error_over_eps_norm (the bound the threshold
 /// promises: max |u - u_eps| <= C eps ||u||, so this is C) of @p got against @p want.
+void addErrorFigures(nlohmann::json& j, double maxErr, double sumSq, std::size_t n, double epsNorm) {
+    j["max_error"] = maxErr;
+    j["rms_error"] = n == 0 ? 0.0 : std::sqrt(sumSq / double(n));
+    j["error_over_eps_norm"] = epsNorm > 0 ? maxErr / epsNorm : 0.0;
+}
+
 void addErrorFigures(nlohmann::json& j, const double* got, const double* want, std::size_t n, double epsNorm) {
     double maxErr = 0, sumSq = 0;
     for (std::size_t t = 0; t < n; ++t) {
@@ -52,9 +94,7 @@ void addErrorFigures(nlohmann::json& j, const double* got, const double* want, s
         maxErr = std::max(maxErr, e);
         sumSq += e * e;
     }
-    j["max_error"] = maxErr;
-    j["rms_error"] = n == 0 ? 0.0 : std::sqrt(sumSq / double(n));
-    j["error_over_eps_norm"] = epsNorm > 0 ? maxErr / epsNorm : 0.0;
+    addErrorFigures(j, maxErr, sumSq, n, epsNorm);
 }
 }  // namespace
 
@@ -73,6 +113,8 @@ void addEncodeCommand(CLI::App& app) {
     cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
     cmd->add_flag("--check", a->check, "Also decode and report the max and RMS error against the input");
     cmd->add_option("--array", a->array, ".vti only: point-data array to read (default: the active scalars)");
+    cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) an encode predicted to need more, e.g. 4G (default: available memory)");
+    cmd->add_flag("--in-memory", a->inMemory, "Read the volume whole and encode it densely, even where it could be streamed by planes");
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         ThreadScope threads(a->common.threads);
@@ -125,24 +167,76 @@ void addEncodeCommand(CLI::App& app) {
             emit(a->common, j);
             return;
         }
+        const long long maxMemory = a->maxMemory.empty() ? availableMemoryBytes() : parseByteSize(a->maxMemory);
+        // Opening reads the header only; a format that is read whole gives null.
+        std::unique_ptr<PlaneSource> planes = openVolumePlanes(a->input, ro);
+        if (planes && !a->inMemory) {
+            // Out of core: the planes are read as the encoder asks for them.
+            TimedPlanes timed(*planes);
+            const GridHierarchy g(timed.header().dims, opt.periodic, opt.order, opt.maxLevels);
+            MemoryPlan plan;
+            plan.add("encode", encodeStreamWorkBytes(g) + timed.workBytes());
+            if (a->check) plan.add("check", streamErrorsWorkBytes(g) + timed.workBytes());
+            plan.require(maxMemory, a->output, "encoding", kMemoryRemedy);
+            Progress bar(a->common, "encode");
+            opt.progress = bar.callback();
+            Stopwatch encTime;
+            WaveletField f = encodeStream(timed, opt);
+            const double tRead = timed.seconds, tEncode = encTime.seconds() - tRead;
+            warnQuantisation(*a, timed.header().dtype, f);
+            nlohmann::json j = fieldFigures(f);
+            j["encode_path"] = "stream";
+            j["predicted_peak_bytes"] = plan.peak();
+            j["max_memory_bytes"] = maxMemory;
+            writeField(*a, f, tRead, tEncode, total, j);
+            if (a->check) {
+                Stopwatch checkTime;
+                const StreamErrors e = streamErrors(f, timed);
+                addErrorFigures(j, e.maxError, e.sumSquares, std::size_t(e.count), a->eps * f.normValue);
+                j["seconds_check"] = checkTime.seconds();
+                j["peak_rss_bytes"] = peakRssBytes();
+            }
+            emit(a->common, j);
+            return;
+        }
+        // In memory: the volume read whole (its samples as doubles and the
+        // file's bytes while they are converted), then the dense encoder.
+        // The preflight before the read where the header gives the dims (.npy,
+        // .raw, HDF5), after it otherwise (.vti, .nrrd: their readers say
+        // the dims only as they read).
+        MemoryPlan plan;
+        const std::int64_t held = plan.held();
+        auto preflight = [&](std::array<int, 3> dims) {
+            const GridHierarchy g(dims, opt.periodic, opt.order, opt.maxLevels);
+            const std::int64_t samples = g.inputCount() * 8;
+            plan = MemoryPlan(held);
+            plan.add("read", samples * 3 / 2, samples);
+            plan.add("encode", encodeWorkBytes(g));
+            if (a->check) plan.add("check", g.paddedCount() * 8 + samples);
+            plan.require(maxMemory, a->output, "encoding", kMemoryRemedy + std::string(planes ? " (or drop --in-memory)" : ""));
+        };
+        if (planes) preflight(planes->header().dims);
+        planes.reset();
         Volume vol = readVolume(a->input, ro);
+        if (plan.stages().empty()) preflight(vol.dims);
         const double tRead = readTime.seconds();
         Progress bar(a->common, "encode");
         opt.progress = bar.callback();
         Stopwatch encTime;
         WaveletField f = encode(vol, opt);
         const double tEncode = encTime.seconds();
-        if (isIntegerType(vol.dtype) && a->eps * f.normValue < 1.0)
-            std::cerr << "wavamr: warning: " << a->input << " holds integers (" << vol.dtype << ") and eps*||u|| = "
-                      << a->eps * f.normValue << " is below the quantisation step 1: the details kept are mostly "
-                      << "quantisation noise (raise --eps above " << 1.0 / std::max(f.normValue, 1e-300) << ")\n";
+        warnQuantisation(*a, vol.dtype, f);
         nlohmann::json j = fieldFigures(f);
+        j["encode_path"] = "memory";
+        j["predicted_peak_bytes"] = plan.peak();
+        j["max_memory_bytes"] = maxMemory;
         writeField(*a, f, tRead, tEncode, total, j);
         if (a->check) {
             Stopwatch checkTime;
             const std::vector<double> back = decode(f);
             addErrorFigures(j, back.data(), vol.values.data(), back.size(), a->eps * f.normValue);
             j["seconds_check"] = checkTime.seconds();
+            j["peak_rss_bytes"] = peakRssBytes();
         }
         emit(a->common, j);
     });

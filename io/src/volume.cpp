@@ -57,7 +57,7 @@ void checkFinite(const std::string& file, const Volume& v) {
                                                    " value at sample " + std::to_string(i)));
 }
 
-Volume readNpy(const std::string& path) {
+NpyLayout readNpyHeader(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fileMessage(path, "cannot open the file"));
     char magic[8];
@@ -114,18 +114,35 @@ Volume readNpy(const std::string& path) {
         throw InputError(fileMessage(path, "a volume needs 1 to 3 axes, the .npy has " + std::to_string(shape.size())));
     for (long long s : shape)
         if (s <= 0) throw InputError(fileMessage(path, "zero-size axis in .npy shape " + shapeText));
-    const bool isFortran = fortran.find("True") != std::string::npos;
-    Volume v;
+    NpyLayout l;
+    l.fortran = fortran.find("True") != std::string::npos;
+    l.rank = int(shape.size());
+    l.bigEndian = endian == '>';
+    l.width = width;
+    l.dataOffset = std::uint64_t(in.tellg());
     // C order (nz, ny, nx): the last axis is x.
-    for (std::size_t a = 0; a < shape.size(); ++a) v.dims[a] = int(shape[shape.size() - 1 - a]);
-    v.dtype = dtype;
+    for (std::size_t a = 0; a < shape.size(); ++a) l.header.dims[a] = int(shape[shape.size() - 1 - a]);
+    l.header.dtype = dtype;
+    return l;
+}
+
+Volume readNpy(const std::string& path) {
+    const NpyLayout l = readNpyHeader(path);
+    std::ifstream in(path, std::ios::binary);
+    if (!in || !in.seekg(std::streamoff(l.dataOffset))) throw InputError(fileMessage(path, "cannot open the file"));
+    Volume v = l.header;
+    const bool isFortran = l.fortran;
+    const int width = l.width;
+    const std::string dtype = v.dtype;
+    const char endian = l.bigEndian ? '>' : '<';
+    const std::size_t rank = std::size_t(l.rank);
     const std::size_t count = std::size_t(v.count());
     std::vector<unsigned char> bytes(count * std::size_t(width));
     if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
         throw InputError(fileMessage(path, "truncated: expected " + std::to_string(bytes.size()) + " bytes of samples"));
     v.values.resize(count);
     convertSamples(path, bytes.data(), count, dtype, endian == '>', v.values.data());
-    if (isFortran && shape.size() > 1) {
+    if (isFortran && rank > 1) {
         // Fortran order of (nz, ny, nx): the first axis (z) varies fastest.
         std::vector<double> c(count);
         const std::int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
@@ -134,7 +151,7 @@ Volume readNpy(const std::string& path) {
                 for (std::int64_t i = 0; i < nx; ++i) {
                     // shape (d0, d1, d2) = (nz, ny, nx) in 3-D; index (k, j, i) at k + d0*(j + d1*i)
                     std::int64_t f;
-                    if (shape.size() == 3) f = k + nz * (j + ny * i);
+                    if (rank == 3) f = k + nz * (j + ny * i);
                     else f = j + ny * i;  // 2-D (ny, nx)
                     c[std::size_t(i + nx * (j + ny * k))] = v.values[std::size_t(f)];
                 }

@@ -62,20 +62,23 @@ bool readGeometry(const std::string& where, hid_t ds, const char* name, int rank
 
 }  // namespace
 
-Volume readHdf5Dataset(const std::string& file, const std::string& datasetPath) {
+Hdf5Volume openHdf5Volume(const std::string& file, const std::string& datasetPath) {
     h5::Silence quiet;
+    Hdf5Volume out;
     std::string name = datasetPath;
     if (name.empty() || name == "/")
         throw InputError(fileMessage(file, "no dataset named after ':' (use FILE.h5:/path/to/dataset)"));
     if (name[0] != '/') name = "/" + name;
     const std::string where = file + ":" + name;
-    h5::File f = h5::File::openChecked(file);
+    out.file = h5::File::openChecked(file);
+    const h5::File& f = out.file;
     if (!h5::hasLink(f.id(), name))
         throw InputError(fileMessage(file, "no dataset '" + name + "' (" + listDatasets(f.id()) + ")"));
     H5O_info_t info;
     if (H5Oget_info_by_name(f.id(), name.c_str(), &info, H5P_DEFAULT) < 0 || info.type != H5O_TYPE_DATASET)
         throw InputError(fileMessage(file, "'" + name + "' is not a dataset (" + listDatasets(f.id()) + ")"));
-    h5::Handle ds(H5Dopen2(f.id(), name.c_str(), H5P_DEFAULT), h5::Handle::DatasetK);
+    out.dataset = h5::Handle(H5Dopen2(f.id(), name.c_str(), H5P_DEFAULT), h5::Handle::DatasetK);
+    const h5::Handle& ds = out.dataset;
     if (!ds.valid()) throw InputError(fileMessage(file, "cannot open dataset '" + name + "' (corrupt?)"));
 
     h5::Handle type(H5Dget_type(ds.id()), h5::Handle::DatatypeK);
@@ -89,7 +92,9 @@ Volume readHdf5Dataset(const std::string& file, const std::string& datasetPath) 
     std::vector<hsize_t> shape(static_cast<std::size_t>(rank));
     H5Sget_simple_extent_dims(space.id(), shape.data(), nullptr);
 
-    Volume v;
+    Volume& v = out.header;
+    out.where = where;
+    out.rank = rank;
     for (int a = 0; a < rank; ++a) {
         const hsize_t n = shape[std::size_t(rank - 1 - a)];  // the last axis is x
         if (n == 0) throw InputError(fileMessage(where, std::string("zero-size axis ") + char('x' + a)));
@@ -104,6 +109,15 @@ Volume readHdf5Dataset(const std::string& file, const std::string& datasetPath) 
         for (int a = 0; a < rank; ++a)
             if (!(v.spacing[std::size_t(a)] > 0)) throw InputError(fileMessage(where, "attribute 'spacing' must be positive"));
 
+    return out;
+}
+
+Volume readHdf5Dataset(const std::string& file, const std::string& datasetPath) {
+    h5::Silence quiet;
+    Hdf5Volume h = openHdf5Volume(file, datasetPath);
+    Volume v = std::move(h.header);
+    const std::string& where = h.where;
+    const h5::Handle& ds = h.dataset;
     v.values.resize(std::size_t(v.count()));
     if (H5Dread(ds.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.values.data()) < 0)
         throw InputError(fileMessage(where, "cannot read the values (truncated or corrupt file, or a compression filter "

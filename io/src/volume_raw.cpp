@@ -31,7 +31,7 @@ std::string dimsText(const std::array<int, 3>& d) {
 
 namespace detail {
 
-Volume readRaw(const std::string& path, const ReadOptions& opt) {
+Volume rawHeader(const std::string& path, const ReadOptions& opt) {
     if (opt.dims[0] == 0 && opt.dims[1] == 0 && opt.dims[2] == 0)
         throw InputError(fileMessage(path, "a .raw file has no header: give its size with --dims X,Y,Z"));
     for (int a = 0; a < 3; ++a)
@@ -62,7 +62,13 @@ Volume readRaw(const std::string& path, const ReadOptions& opt) {
         throw InputError(fileMessage(path, "size mismatch: --dims " + dimsText(opt.dims) + " of " + opt.dtype + " needs " +
                                                std::to_string(expected) + " bytes, the file has " +
                                                std::to_string(actual) + (actual < expected ? " (truncated?)" : "")));
+    return v;
+}
 
+Volume readRaw(const std::string& path, const ReadOptions& opt) {
+    Volume v = rawHeader(path, opt);
+    const std::uintmax_t count = std::uintmax_t(v.count());
+    const std::uintmax_t expected = count * std::uintmax_t(dtypeSize(v.dtype));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fileMessage(path, "cannot open the file (unreadable)"));
     std::vector<unsigned char> bytes(static_cast<std::size_t>(expected));

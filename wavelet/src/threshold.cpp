@@ -150,6 +150,12 @@ WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeO
     return f;
 }
 
+std::int64_t encodeWorkBytes(const GridHierarchy& g, std::int64_t keptDetails) {
+    const std::int64_t P = g.paddedCount();
+    const std::int64_t gather = g.maxLevel() >= 1 ? g.levelCount(g.maxLevel() - 1) * 8 : 0;
+    return 16 * P + std::max(2 * P, gather) + 24 * keptDetails;
+}
+
 WaveletField encode(const Volume& v, const EncodeOptions& opt) {
     if (std::int64_t(v.values.size()) != v.count() || v.count() == 0)
         throw InputError("volume '" + v.name + "' has " + std::to_string(v.values.size()) + " samples for its dims");

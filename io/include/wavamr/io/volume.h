@@ -3,9 +3,11 @@
 /// Uniform volumes and their readers (npy, raw, vti, nrrd/nhdr, HDF5 dataset).
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "wavamr/wavelet/stream_encode.h"
 #include "wavamr/wavelet/volume.h"
 
 namespace wavamr {
@@ -31,6 +33,20 @@ struct ReadOptions {
 /// @throws InputError naming the file and the problem: missing, truncated,
 ///         unknown dtype, dims that do not match the data, NaN/Inf values.
 Volume readVolume(const std::string& path, const ReadOptions& options = {});
+
+/// Opens a volume to be read one z-plane at a time (encodeStream,
+/// streamErrors), where its format stores whole z-planes one after another:
+/// .npy in C order and .raw (pread, no mapping: file pages never count in the
+/// process' resident memory), FILE.h5:/dataset (hyperslabs; a chunked
+/// dataset gets a chunk cache of one layer of chunks, at most 256 MiB). Its
+/// planes are the values readVolume gives, bit for bit (same conversions).
+/// @param path as for readVolume. @param options as for readVolume (.raw).
+/// @return the source, or null for a format that is read whole (.vti,
+///         .nrrd/.nhdr, a Fortran-order .npy): use readVolume for those.
+/// @throws InputError naming the file as readVolume does for what the header
+///         shows (missing, bad header, size mismatch, truncated); a non-finite
+///         sample is reported when its plane is read ("NaN value at sample i").
+std::unique_ptr<PlaneSource> openVolumePlanes(const std::string& path, const ReadOptions& options = {});
 
 /// True if @p path names a uniform volume by its extension (see readVolume).
 bool isVolumePath(const std::string& path);

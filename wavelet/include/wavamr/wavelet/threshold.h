@@ -47,6 +47,15 @@ WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeO
 /// Encodes a volume, carrying its geometry, name and sample type into the field.
 WaveletField encode(const Volume& volume, const EncodeOptions& options);
 
+/// Peak bytes encode() allocates beyond the input samples: the padded copy
+/// and the coefficients (8 + 8 bytes a padded point, both held to the end),
+/// the keep marks and the mask (1 + 1), or the level-(J-1) gather of the
+/// transform where that is larger, plus @p keptDetails kept details at 24
+/// bytes each (their bucket lists and the field). About 18 bytes a padded
+/// point: this is the in-memory path that encodeStream (stream_encode.h)
+/// replaces for inputs read by planes.
+std::int64_t encodeWorkBytes(const GridHierarchy& grid, std::int64_t keptDetails = 0);
+
 /// The field without the details of levels finer than @p maxLevel: what a view
 /// that cannot show cells finer than that level needs. The kept set stays closed
 /// (every remaining point's stencils lie on coarser levels), so the result's
