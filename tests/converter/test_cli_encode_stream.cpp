@@ -79,12 +79,26 @@ TEST_F(EncodeStreamFixture, SameBytesAsTheInMemoryPathPadded37x29x31) { layouts(
 TEST_F(EncodeStreamFixture, SameBytesAsTheInMemoryPathPadded65x33x17) { layouts(*this, {65, 33, 17}); }
 TEST_F(EncodeStreamFixture, SameBytesAsTheInMemoryPathIn2D) { layouts(*this, {45, 38, 1}); }
 
-TEST_F(EncodeStreamFixture, SameBytesAsTheInMemoryPathOverOrdersAndBoundaries) {
+TEST_F(EncodeStreamFixture, SameBytesAsTheInMemoryPathOverOrdersBoundedAndPeriodicInXZ) {
     makeVolumes("v", 65, 33, 17);
-    // Every order with each boundary mode, l2 norm and a level cap.
     for (int order : {2, 4, 6})
-        for (const char* per : {"none", "xz", "y"}) expectSameBytes(p("v/f32.npy"), "--order " + std::to_string(order) + " --eps 3e-4 --periodic " + per);
+        for (const char* per : {"none", "xz"}) expectSameBytes(p("v/f32.npy"), "--order " + std::to_string(order) + " --eps 3e-4 --periodic " + per);
+}
+
+TEST_F(EncodeStreamFixture, SameBytesAsTheInMemoryPathPeriodicInYWithL2AndALevelCap) {
+    makeVolumes("v", 65, 33, 17);
+    for (int order : {2, 4, 6}) expectSameBytes(p("v/f32.npy"), "--order " + std::to_string(order) + " --eps 3e-4 --periodic y");
     expectSameBytes(p("v/f64.npy"), "--norm l2 --eps 1e-3 --levels 2");
+}
+
+TEST_F(EncodeStreamFixture, SameBytesAtOneAndTwoThreads) {
+    makeVolumes("v", 65, 33, 17);
+    for (const char* threads : {"1", "2"}) {
+        const RunResult r = runWavamr("encode " + p("v/f32.npy") + " -o " + p(std::string("t") + threads + ".wlt.h5") +
+                                      " --order 6 --eps 3e-4 --periodic xz --threads " + threads);
+        ASSERT_EQ(r.status, 0) << r.err;
+    }
+    EXPECT_TRUE(slurp(p("t1.wlt.h5")) == slurp(p("t2.wlt.h5")));
 }
 
 TEST_F(EncodeStreamFixture, LayoutsReadWholeTakeTheInMemoryPath) {
