@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Out-of-core encode (issue 11, item 3): time and peak RSS of `wavamr encode`
 on a float32 .npy volume, streamed by planes (the default) and read whole
-(--in-memory), side by side in one run, for each size N in --sizes (N^3).
+(--in-memory), side by side in one run, for each size N in --sizes (N^3);
+and the streamed encode with --check (its error computed plane by plane).
 
 The volume: a smooth analytic field (a sine-cosine background and a Gaussian
 bump) plus a little uniform noise (1e-4 of the range, below eps = 1e-3 so the
@@ -72,8 +73,8 @@ def encode_case(wavamr: str, src: str, out: str, args: argparse.Namespace, extra
     case = {"command": " ".join(["wavamr"] + cmd[1:]), "exit": r["exit"], "wall_seconds": r["wall_seconds"],
             "kernel_peak_rss_bytes": r["kernel_peak_rss_bytes"]}
     j = r.get("json") or {}
-    for k in ("encode_path", "seconds", "seconds_read", "seconds_encode", "seconds_write", "peak_rss_bytes",
-              "predicted_peak_bytes", "points_kept", "sigma", "bytes", "padded_dims"):
+    for k in ("encode_path", "seconds", "seconds_read", "seconds_encode", "seconds_write", "seconds_check", "peak_rss_bytes",
+              "predicted_peak_bytes", "points_kept", "sigma", "bytes", "padded_dims", "max_error", "rms_error", "error_over_eps_norm"):
         if k in j:
             case[k] = j[k]
     if "stderr" in r:
@@ -103,6 +104,8 @@ def main() -> None:
             row = {"n": n, "input_bytes": os.path.getsize(src), "seconds_write_input": round(time.time() - t0, 1)}
             print(f"N={n}: input {row['input_bytes'] / 1e9:.2f} GB", file=sys.stderr)
             row["stream"] = encode_case(wavamr, src, os.path.join(tmp, "s.wlt.h5"), args, [])
+            # --check streamed too: the error plane by plane, no dense copy.
+            row["stream_check"] = encode_case(wavamr, src, os.path.join(tmp, "c.wlt.h5"), args, ["--check"])
             # The in-memory path where it fits: its preflight (--max-memory at the
             # cap) refuses it before the volume is read otherwise.
             mem = encode_case(wavamr, src, os.path.join(tmp, "m.wlt.h5"), args, ["--in-memory", "--max-memory", str(int(args.memory_cap))])
@@ -111,12 +114,13 @@ def main() -> None:
                 row["same_bytes"] = filecmp.cmp(os.path.join(tmp, "s.wlt.h5"), os.path.join(tmp, "m.wlt.h5"), shallow=False)
             else:
                 row["memory"] = {"skipped": "predicted above --memory-cap", "stderr": mem.get("stderr")}
-            for name in ("s.wlt.h5", "m.wlt.h5"):
+            for name in ("s.wlt.h5", "m.wlt.h5", "c.wlt.h5"):
                 if os.path.exists(os.path.join(tmp, name)):
                     os.remove(os.path.join(tmp, name))
             os.remove(src)
-            s = row["stream"]
+            s, c = row["stream"], row["stream_check"]
             print(f"  stream {s['wall_seconds']:.1f} s {s['kernel_peak_rss_bytes'] / 1e9:.2f} GB"
+                  f"; with --check {c['wall_seconds']:.1f} s {c['kernel_peak_rss_bytes'] / 1e9:.2f} GB"
                   + (f"; memory {row['memory']['wall_seconds']:.1f} s {row['memory']['kernel_peak_rss_bytes'] / 1e9:.2f} GB"
                      f"; same bytes {row['same_bytes']}" if "same_bytes" in row else "; memory skipped"), file=sys.stderr)
             result["cases"].append(row)

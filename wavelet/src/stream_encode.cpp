@@ -164,7 +164,12 @@ public:
     using Fill = std::function<void(int z, double* plane)>;
     SubdividedPlanes(const FineLevel& L, Fill fill, bool keepSource)
         : L_(L), fill_(std::move(fill)), keepSource_(keepSource), slots_(std::size_t(L.order + 1)) {}
-    static int planesHeld(const FineLevel& L, bool keepSource) { return (L.order + 1) * (keepSource ? 2 : 1); }
+    /// Planes held at most: slots are filled as planes are asked for, and there
+    /// are no more distinct z-coarse planes than the level-(J-1) grid has.
+    static int planesHeld(const FineLevel& L, bool keepSource) {
+        const int zCoarse = L.r[2] ? L.n1[2] : L.p[2];
+        return std::min(L.order + 1, zCoarse) * (keepSource ? 2 : 1);
+    }
 
     /// The subdivided plane z; *source (if asked) the plane before subdivision.
     const double* get(int z, const double** source = nullptr) {
@@ -203,7 +208,8 @@ private:
 /// z-coarse): the pointer stays valid until the next call.
 class FinePrediction {
 public:
-    FinePrediction(const FineLevel& L, SubdividedPlanes& cache) : L_(L), cache_(cache), z_(std::size_t(L.plane())) {}
+    FinePrediction(const FineLevel& L, SubdividedPlanes& cache) : L_(L), cache_(cache), z_(L.r[2] ? std::size_t(L.plane()) : 0) {}
+    static int planesHeld(const FineLevel& L) { return L.r[2] ? 1 : 0; }
     const double* at(int kz, const double** source = nullptr) {
         if (L_.zCoarse(kz)) return cache_.get(kz, source);
         const int k = kz / 2;
@@ -281,7 +287,8 @@ public:
         }
         in_.resize(std::size_t(std::int64_t(L.n[0]) * L.n[1]));
     }
-    static int planesHeld(const FineLevel& L) { return 1 + (L.p[2] > L.n[2] ? std::min(L.order, L.n[2]) : 0); }
+    /// The z-padding tail (the odd plane being read is the caller's).
+    static int planesHeld(const FineLevel& L) { return L.p[2] > L.n[2] ? std::min(L.order, L.n[2]) : 0; }
 
     void fill(int z, double* out) {
         const std::int64_t px = L_.p[0], py = L_.p[1];
@@ -471,7 +478,10 @@ std::int64_t encodeStreamWorkBytes(const GridHierarchy& g, std::int64_t keptDeta
     const std::int64_t n1 = L.count1();
     // Level J: the level-(J-1) array, the subdivided planes with their sources,
     // the z prediction, the padded planes and the input plane.
-    const std::int64_t fine = n1 * 8 + plane * (SubdividedPlanes::planesHeld(L, true) + 1 + PaddedPlanes::planesHeld(L)) + inPlane;
+    const int oddPlane = L.r[2] ? 1 : 0;
+    const std::int64_t fine = n1 * 8 +
+                              plane * (SubdividedPlanes::planesHeld(L, true) + FinePrediction::planesHeld(L) + oddPlane + PaddedPlanes::planesHeld(L)) +
+                              inPlane;
     // Coarser levels: the array and the copy the level-(J-1) subdivision works
     // in; then the array and one mark byte a point.
     const std::int64_t coarse = n1 * 16;
@@ -482,7 +492,9 @@ std::int64_t streamErrorsWorkBytes(const GridHierarchy& g) {
     const FineLevel L(g);
     const std::int64_t plane = L.plane() * 8;
     if (g.maxLevel() == 0) return std::int64_t(L.n[0]) * L.n[1] * 8;
-    const std::int64_t planes = plane * (SubdividedPlanes::planesHeld(L, false) + 3) + std::int64_t(L.n[0]) * L.n[1] * 8;
+    // Subdivided planes, the z prediction, the plane of details; the input plane.
+    const std::int64_t planes = plane * (SubdividedPlanes::planesHeld(L, false) + FinePrediction::planesHeld(L) + 1) +
+                                std::int64_t(L.n[0]) * L.n[1] * 8;
     return std::max(L.count1() * 16, L.count1() * 8 + planes);
 }
 

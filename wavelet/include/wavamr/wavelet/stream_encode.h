@@ -24,11 +24,12 @@
 ///     place; the keep marks (one byte a level-(J-1) point) are closed under
 ///     the stencils, seeded by the kept level-J details' stencils.
 ///
-/// Memory: about 17 bytes a level-(J-1) point (the array, the copy the
-/// level-(J-1) subdivision works in, and one mark byte, never all three at
-/// once beyond 16), plus about (2*order + 6) padded planes, plus the kept
-/// details: encodeStreamWorkBytes. In 3-D with all axes refined that is about
-/// 2 bytes a padded point, against encode()'s ~27.
+/// Memory: 16 bytes a level-(J-1) point at most (the array and the copy the
+/// level-(J-1) subdivision works in; later the array and one mark byte), or,
+/// while the finest level is streamed, the array plus 2*order + 4 padded
+/// planes (and up to `order` more past a padded z end); plus the kept details:
+/// encodeStreamWorkBytes. In 3-D with all axes refined that is about 2 bytes a
+/// padded point, against encode()'s ~27 (input samples included).
 
 #include <array>
 #include <cstdint>
@@ -82,7 +83,8 @@ WaveletField encodeStream(PlaneSource& source, const EncodeOptions& options);
 /// Peak bytes that encodeStream allocates for a volume of this grid, beyond
 /// the source's own buffers (PlaneSource::workBytes): the level-(J-1) array
 /// and its working copy (8 + 8 bytes a point), the mark bytes, the plane
-/// caches ((2*order + 6) padded planes of 8-byte values), and
+/// caches (2*order + 4 padded planes of 8-byte values, up to `order` more
+/// past a padded z end, and the input plane), and
 /// @p keptDetails kept details at about 40 bytes each (their lists while
 /// they grow, then the field). The kept count is not known before the encode;
 /// 0 (the default) predicts the part that does not depend on it, which is
