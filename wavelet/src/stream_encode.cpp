@@ -1,7 +1,8 @@
 // The out-of-core encoder (stream_encode.h): the finest level plane by plane,
 // the coarser levels on the level-(J-1) array. Every sum below is written as
 // its dense counterpart in transform.cpp / threshold.cpp writes it (same
-// operands, same order), which is what makes the field bit-identical.
+// operands, same order), which is what makes the field bit-identical. The
+// plane machinery is in stream_planes.h; the check in stream_check.cpp.
 #include "wavamr/wavelet/stream_encode.h"
 
 #include <algorithm>
@@ -10,9 +11,8 @@
 #include <memory>
 
 #include "pad_weights.h"
-#include "sparse_util.h"
+#include "stream_planes.h"
 #include "wavamr/error.h"
-#include "wavamr/wavelet/lifting.h"
 #include "wavamr/wavelet/transform.h"
 
 namespace wavamr {
@@ -31,199 +31,7 @@ void VolumePlanes::readPlane(int z, double* out) {
 
 namespace {
 
-using sparse_detail::axisIndexLevel;
-
-/// Prediction stencils of the odd points of one axis from nc coarse points,
-/// wrapped (as axisStencils in transform.cpp).
-struct AxisTable {
-    int nodd = 0;
-    std::vector<int> index;
-    std::vector<double> weight;
-};
-
-AxisTable axisTable(int order, int nc, bool periodic) {
-    AxisTable t;
-    t.nodd = periodic ? nc : nc - 1;
-    t.index.resize(std::size_t(t.nodd) * order);
-    t.weight.resize(std::size_t(t.nodd) * order);
-    for (int k = 0; k < t.nodd; ++k) {
-        const Stencil st = predictionStencil(order, nc, k, periodic);
-        for (int q = 0; q < order; ++q) {
-            int c = st.start + q;
-            if (periodic) c = ((c % nc) + nc) % nc;
-            t.index[std::size_t(k * order + q)] = c;
-            t.weight[std::size_t(k * order + q)] = st.weights[q];
-        }
-    }
-    return t;
-}
-
-/// The finest level's geometry and its stencil tables.
-struct FineLevel {
-    int n[3];        ///< input dims
-    int p[3];        ///< padded dims (the level-J grid)
-    bool r[3];       ///< axis refined at J
-    int n1[3];       ///< level-(J-1) dims
-    int order = 4;
-    AxisTable st[3];  ///< per refined axis, from the level-(J-1) counts
-    std::int64_t plane() const { return std::int64_t(p[0]) * p[1]; }
-    std::int64_t plane1() const { return std::int64_t(n1[0]) * n1[1]; }
-    std::int64_t count1() const { return plane1() * n1[2]; }
-    bool zCoarse(int kz) const { return !(r[2] && (kz & 1)); }
-
-    explicit FineLevel(const GridHierarchy& g) {
-        const int J = g.maxLevel();
-        order = g.order();
-        for (int a = 0; a < 3; ++a) {
-            n[a] = g.axis(a).size;
-            p[a] = g.axis(a).paddedSize;
-            r[a] = g.refines(a, J);
-            n1[a] = J >= 1 ? g.count(a, J - 1) : p[a];
-            if (r[a]) st[a] = axisTable(order, n1[a], g.axis(a).periodic);
-        }
-    }
-};
-
-/// Subdivision of a z-coarse level-J plane in x then y (subdivideKernel's x and
-/// y passes restricted to one plane): entries at level-(J-1) positions are read,
-/// the others overwritten by the prediction.
-template <int P>
-void subdividePlane(const FineLevel& L, double* data) {
-    const std::int64_t nx = L.p[0], ny = L.p[1];
-    if (L.r[0]) {
-        const AxisTable& st = L.st[0];
-        parallelFor(0, ny, [&](std::int64_t ky) {
-            if (L.r[1] && (ky & 1)) return;
-            double* line = data + ky * nx;
-            for (int k = 0; k < st.nodd; ++k) {
-                const int* idx = &st.index[std::size_t(k * P)];
-                const double* wt = &st.weight[std::size_t(k * P)];
-                double acc = 0.0;
-                for (int q = 0; q < P; ++q) acc += wt[q] * line[2 * idx[q]];
-                line[2 * k + 1] = acc;
-            }
-        }, 8);
-    }
-    if (L.r[1]) {
-        const AxisTable& st = L.st[1];
-        parallelFor(0, st.nodd, [&](std::int64_t k) {
-            double* out = data + (2 * k + 1) * nx;
-            const double* in[P];
-            double wt[P];
-            for (int q = 0; q < P; ++q) {
-                in[q] = data + std::int64_t(2 * st.index[std::size_t(k * P + q)]) * nx;
-                wt[q] = st.weight[std::size_t(k * P + q)];
-            }
-            for (std::int64_t i = 0; i < nx; ++i) {
-                double acc = 0.0;
-                for (int q = 0; q < P; ++q) acc += wt[q] * in[q][i];
-                out[i] = acc;
-            }
-        }, 4);
-    }
-}
-
-void subdividePlane(const FineLevel& L, double* data) {
-    switch (L.order) {
-        case 2: subdividePlane<2>(L, data); break;
-        case 4: subdividePlane<4>(L, data); break;
-        default: subdividePlane<6>(L, data); break;
-    }
-}
-
-/// The z pass of subdivideKernel for one odd plane 2k+1 from the subdivided
-/// z-even planes of its stencil.
-template <int P>
-void zPredict(const FineLevel& L, int k, const double* const* in, double* out) {
-    const AxisTable& st = L.st[2];
-    double wt[P];
-    for (int q = 0; q < P; ++q) wt[q] = st.weight[std::size_t(k * P + q)];
-    const std::int64_t nx = L.p[0];
-    parallelFor(0, L.p[1], [&](std::int64_t ky) {
-        const std::int64_t o = ky * nx;
-        for (std::int64_t i = o; i < o + nx; ++i) {
-            double acc = 0.0;
-            for (int q = 0; q < P; ++q) acc += wt[q] * in[q][i];
-            out[i] = acc;
-        }
-    }, 16);
-}
-
-void zPredict(const FineLevel& L, int k, const double* const* in, double* out) {
-    switch (L.order) {
-        case 2: zPredict<2>(L, k, in, out); break;
-        case 4: zPredict<4>(L, k, in, out); break;
-        default: zPredict<6>(L, k, in, out); break;
-    }
-}
-
-/// Subdivided z-coarse planes, least recently used out. Capacity order+1: the
-/// `order` planes of one z stencil are never evicted while they are fetched.
-class SubdividedPlanes {
-public:
-    using Fill = std::function<void(int z, double* plane)>;
-    SubdividedPlanes(const FineLevel& L, Fill fill, bool keepSource)
-        : L_(L), fill_(std::move(fill)), keepSource_(keepSource), slots_(std::size_t(L.order + 1)) {}
-    /// Planes held at most: slots are filled as planes are asked for, and there
-    /// are no more distinct z-coarse planes than the level-(J-1) grid has.
-    static int planesHeld(const FineLevel& L, bool keepSource) {
-        const int zCoarse = L.r[2] ? L.n1[2] : L.p[2];
-        return std::min(L.order + 1, zCoarse) * (keepSource ? 2 : 1);
-    }
-
-    /// The subdivided plane z; *source (if asked) the plane before subdivision.
-    const double* get(int z, const double** source = nullptr) {
-        Slot* hit = nullptr;
-        for (Slot& s : slots_)
-            if (s.z == z) hit = &s;
-        if (!hit) {
-            hit = &slots_[0];
-            for (Slot& s : slots_)
-                if (s.used < hit->used) hit = &s;
-            hit->s.resize(std::size_t(L_.plane()));
-            fill_(z, hit->s.data());
-            if (keepSource_) hit->u = hit->s;
-            subdividePlane(L_, hit->s.data());
-            hit->z = z;
-        }
-        hit->used = ++clock_;
-        if (source) *source = hit->u.data();
-        return hit->s.data();
-    }
-
-private:
-    struct Slot {
-        int z = -1;
-        std::uint64_t used = 0;
-        std::vector<double> s, u;
-    };
-    const FineLevel& L_;
-    Fill fill_;
-    bool keepSource_;
-    std::vector<Slot> slots_;
-    std::uint64_t clock_ = 0;
-};
-
-/// The z prediction of odd plane kz (or the subdivided plane when kz is
-/// z-coarse): the pointer stays valid until the next call.
-class FinePrediction {
-public:
-    FinePrediction(const FineLevel& L, SubdividedPlanes& cache) : L_(L), cache_(cache), z_(L.r[2] ? std::size_t(L.plane()) : 0) {}
-    static int planesHeld(const FineLevel& L) { return L.r[2] ? 1 : 0; }
-    const double* at(int kz, const double** source = nullptr) {
-        if (L_.zCoarse(kz)) return cache_.get(kz, source);
-        const int k = kz / 2;
-        const double* in[6];
-        for (int q = 0; q < L_.order; ++q) in[q] = cache_.get(2 * L_.st[2].index[std::size_t(k * L_.order + q)]);
-        zPredict(L_, k, in, z_.data());
-        return z_.data();
-    }
-
-private:
-    const FineLevel& L_;
-    SubdividedPlanes& cache_;
-    std::vector<double> z_;
-};
+using namespace stream_detail;
 
 /// Statistics of the first pass, as encode() and padVolume() compute them.
 struct InputStats {
@@ -350,64 +158,6 @@ private:
     std::vector<std::vector<double>> tail_;
 };
 
-/// Level-(J-1) grid geometry for the coarser levels: compact arrays of the
-/// level-(J-1) grid, x fastest; level-j grids are sub-grids with ratio
-/// stride(a, j) / stride(a, J-1).
-struct CoarseGrid {
-    const GridHierarchy& g;
-    int n1[3];
-    int s1[3];  ///< stride(a, J-1) in fine cells
-    std::vector<std::uint8_t> axisLevel[3];  ///< global level of each level-(J-1) index per axis
-    explicit CoarseGrid(const GridHierarchy& grid) : g(grid) {
-        const int J = g.maxLevel();
-        for (int a = 0; a < 3; ++a) {
-            n1[a] = g.count(a, J - 1);
-            s1[a] = g.stride(a, J - 1);
-            axisLevel[a].resize(std::size_t(n1[a]));
-            for (int c = 0; c < n1[a]; ++c) axisLevel[a][std::size_t(c)] = std::uint8_t(axisIndexLevel(g, a, c * s1[a]));
-        }
-    }
-    std::int64_t at(std::int64_t x, std::int64_t y, std::int64_t z) const { return x + n1[0] * (y + std::int64_t(n1[1]) * z); }
-    std::int64_t count() const { return std::int64_t(n1[0]) * n1[1] * n1[2]; }
-    int ratio(int a, int j) const { return g.stride(a, j) / s1[a]; }
-};
-
-/// Copies the level-j sub-grid of the level-(J-1) array (gatherLevel).
-std::vector<double> gatherFrom(const CoarseGrid& C, int j, const std::vector<double>& v) {
-    const int n[3] = {C.g.count(0, j), C.g.count(1, j), C.g.count(2, j)};
-    const int rs[3] = {C.ratio(0, j), C.ratio(1, j), C.ratio(2, j)};
-    std::vector<double> out(std::size_t(std::int64_t(n[0]) * n[1] * n[2]));
-    parallelFor(0, std::int64_t(n[1]) * n[2], [&](std::int64_t row) {
-        const int ky = int(row % n[1]), kz = int(row / n[1]);
-        const double* src = v.data() + C.at(0, std::int64_t(ky) * rs[1], std::int64_t(kz) * rs[2]);
-        double* dst = out.data() + row * n[0];
-        for (int i = 0; i < n[0]; ++i) dst[i] = src[std::int64_t(i) * rs[0]];
-    }, 16);
-    return out;
-}
-
-/// op(value at a level-j point of the level-(J-1) array, prediction) for every
-/// level-j point not on level j-1 (applyAtLevel).
-template <class Op>
-void applyAt(const CoarseGrid& C, int j, const std::vector<double>& pred, std::vector<double>& v, Op op) {
-    const GridHierarchy& g = C.g;
-    const int n[3] = {g.count(0, j), g.count(1, j), g.count(2, j)};
-    const int rs[3] = {C.ratio(0, j), C.ratio(1, j), C.ratio(2, j)};
-    const bool r[3] = {g.refines(0, j), g.refines(1, j), g.refines(2, j)};
-    parallelFor(0, std::int64_t(n[1]) * n[2], [&](std::int64_t row) {
-        const int ky = int(row % n[1]), kz = int(row / n[1]);
-        const bool rowCoarse = !(r[1] && (ky & 1)) && !(r[2] && (kz & 1));
-        double* dst = v.data() + C.at(0, std::int64_t(ky) * rs[1], std::int64_t(kz) * rs[2]);
-        const double* p = pred.data() + row * n[0];
-        if (rowCoarse) {
-            if (!r[0]) return;
-            for (int i = 1; i < n[0]; i += 2) op(dst[std::int64_t(i) * rs[0]], p[i]);
-        } else {
-            for (int i = 0; i < n[0]; ++i) op(dst[std::int64_t(i) * rs[0]], p[i]);
-        }
-    }, 16);
-}
-
 using Marks = std::unique_ptr<std::atomic<std::uint8_t>[]>;
 
 /// closeMarks (threshold.cpp) on the level-(J-1) array, levels J-1 .. 1.
@@ -463,10 +213,6 @@ struct FamilyList {
     std::vector<double> value;
 };
 
-void checkInterrupt(const ProgressCallback& progress, double pct) {
-    if (progress && progress(pct)) throw RuntimeError("interrupted");
-}
-
 }  // namespace
 
 std::int64_t encodeStreamWorkBytes(const GridHierarchy& g, std::int64_t keptDetails) {
@@ -488,126 +234,100 @@ std::int64_t encodeStreamWorkBytes(const GridHierarchy& g, std::int64_t keptDeta
     return std::max(fine, coarse) + kept;
 }
 
-std::int64_t streamErrorsWorkBytes(const GridHierarchy& g) {
-    const FineLevel L(g);
-    const std::int64_t plane = L.plane() * 8;
-    if (g.maxLevel() == 0) return std::int64_t(L.n[0]) * L.n[1] * 8;
-    // Subdivided planes, the z prediction, the plane of details; the input plane.
-    const std::int64_t planes = plane * (SubdividedPlanes::planesHeld(L, false) + FinePrediction::planesHeld(L) + 1) +
-                                std::int64_t(L.n[0]) * L.n[1] * 8;
-    return std::max(L.count1() * 16, L.count1() * 8 + planes);
+namespace {
+
+/// The finest level streamed: its kept details by family, and the level-(J-1) array.
+struct FinestLevel {
+    std::vector<double> v;  ///< values at the level-(J-1) points, compact (CoarseGrid)
+    FamilyList fam[8];      ///< kept level-J details by family, ascending index
+};
+
+/// Level J plane by plane: z-coarse planes subdivided in x and y, z-odd planes
+/// predicted in z; details u - prediction kept above the threshold.
+FinestLevel streamFinestLevel(const GridHierarchy& g, const FineLevel& L, PlaneSource& src, const InputStats& stats,
+                              double threshold, const ProgressCallback& progress) {
+    FinestLevel result;
+    result.v.resize(std::size_t(L.count1()));
+    std::vector<double>& v = result.v;
+    FamilyList* fam = result.fam;
+    PaddedPlanes padded(L, src, stats.padLo, stats.padHi);
+    SubdividedPlanes cache(L, [&](int z, double* out) { padded.fill(z, out); }, true);
+    FinePrediction predict(L, cache);
+    std::vector<double> oddPlane(L.plane() > 0 && L.r[2] ? std::size_t(L.plane()) : 0);
+    const std::int64_t px = L.p[0], py = L.p[1];
+    const int xs = L.r[0] ? 2 : 1, ys = L.r[1] ? 2 : 1, zs = L.r[2] ? 2 : 1;
+    struct Kept {
+        std::uint64_t index;
+        double value;
+        int family;
+    };
+    const std::int64_t rowBlock = 16;
+    const std::int64_t blocks = (py + rowBlock - 1) / rowBlock;
+    std::vector<std::vector<Kept>> part(static_cast<std::size_t>(blocks));
+    for (int kz = 0; kz < L.p[2]; ++kz) {
+        const double* u = nullptr;
+        const double* pr;
+        if (L.zCoarse(kz)) {
+            pr = predict.at(kz, &u);
+        } else {
+            pr = predict.at(kz);
+            padded.fill(kz, oddPlane.data());
+            u = oddPlane.data();
+        }
+        const bool zOdd = !L.zCoarse(kz);
+        parallelFor(0, blocks, [&](std::int64_t b) {
+            std::vector<Kept>& out = part[std::size_t(b)];
+            out.clear();
+            for (std::int64_t ky = b * rowBlock; ky < std::min(py, (b + 1) * rowBlock); ++ky) {
+                const bool yOdd = L.r[1] && (ky & 1);
+                const bool rowCoarse = !yOdd && !zOdd;
+                if (rowCoarse && !L.r[0]) continue;
+                const double* ur = u + ky * px;
+                const double* prr = pr + ky * px;
+                const std::uint64_t base = std::uint64_t(g.linear(0, int(ky), kz));
+                const int famYZ = (yOdd ? 2 : 0) | (zOdd ? 4 : 0);
+                const std::int64_t step = rowCoarse ? 2 : 1;
+                for (std::int64_t i = rowCoarse ? 1 : 0; i < px; i += step) {
+                    const double d = ur[i] - prr[i];
+                    if (std::abs(d) > threshold) out.push_back({base + std::uint64_t(i), d, famYZ | ((L.r[0] && (i & 1)) ? 1 : 0)});
+                }
+            }
+            if (out.capacity() > 4 * out.size() + 64) std::vector<Kept>(out).swap(out);
+        });
+        for (const auto& p : part)
+            for (const Kept& k : p) {
+                fam[k.family].index.push_back(k.index);
+                fam[k.family].value.push_back(k.value);
+            }
+        if (!zOdd) {
+            // The plane's level-(J-1) points (u: values as padVolume gives them).
+            double* dst = v.data() + std::int64_t(kz / zs) * L.plane1();
+            parallelFor(0, L.n1[1], [&](std::int64_t y1) {
+                const double* row = u + y1 * ys * px;
+                double* o = dst + y1 * L.n1[0];
+                for (int x1 = 0; x1 < L.n1[0]; ++x1) o[x1] = row[std::int64_t(x1) * xs];
+            }, 16);
+        }
+        checkInterrupt(progress, 20.0 + 60.0 * (kz + 1) / L.p[2]);
+    }
+    return result;
 }
 
-WaveletField encodeStream(PlaneSource& src, const EncodeOptions& opt) {
-    if (!(opt.eps > 0) || !std::isfinite(opt.eps))
-        throw InputError("eps must be a positive number (got " + std::to_string(opt.eps) + ")");
-    const Volume& hdr = src.header();
-    if (hdr.count() <= 0) throw InputError("volume '" + hdr.name + "' is empty");
-    const GridHierarchy g(hdr.dims, opt.periodic, opt.order, opt.maxLevels);
-    const ProgressCallback& progress = opt.progress;
-    checkInterrupt(progress, 0.0);
-    const InputStats stats = firstPass(src, opt.norm, progress, 20.0);
-    const double threshold = opt.eps * stats.norm;
-    const int J = g.maxLevel();
-
-    WaveletField f;
-    f.grid = g;
-    f.origin = hdr.origin;
-    f.spacing = hdr.spacing;
-    f.name = hdr.name;
-    f.sourceType = hdr.dtype;
-    f.eps = opt.eps;
-    f.norm = opt.norm;
-    f.normValue = stats.norm;
-    f.inputMin = stats.lo;
-    f.inputMax = stats.hi;
-    f.groupOffset.assign(std::size_t((J + 1) * 8 + 1), 0);
-    const FineLevel L(g);
-    if (J == 0) {
-        // No levels: the field is the input (no axis is padded without a level).
-        f.coarse.resize(std::size_t(g.paddedCount()));
-        for (int z = 0; z < L.n[2]; ++z) src.readPlane(z, f.coarse.data() + std::int64_t(z) * L.plane());
-        checkInterrupt(progress, 100.0);
-        return f;
-    }
-
-    // Level J, plane by plane.
-    std::vector<double> v(std::size_t(L.count1()));
-    FamilyList fam[8];
-    {
-        PaddedPlanes padded(L, src, stats.padLo, stats.padHi);
-        SubdividedPlanes cache(L, [&](int z, double* out) { padded.fill(z, out); }, true);
-        FinePrediction predict(L, cache);
-        std::vector<double> oddPlane(L.plane() > 0 && L.r[2] ? std::size_t(L.plane()) : 0);
-        const std::int64_t px = L.p[0], py = L.p[1];
-        const int xs = L.r[0] ? 2 : 1, ys = L.r[1] ? 2 : 1, zs = L.r[2] ? 2 : 1;
-        struct Kept {
-            std::uint64_t index;
-            double value;
-            int family;
-        };
-        const std::int64_t rowBlock = 16;
-        const std::int64_t blocks = (py + rowBlock - 1) / rowBlock;
-        std::vector<std::vector<Kept>> part(static_cast<std::size_t>(blocks));
-        for (int kz = 0; kz < L.p[2]; ++kz) {
-            const double* u = nullptr;
-            const double* pr;
-            if (L.zCoarse(kz)) {
-                pr = predict.at(kz, &u);
-            } else {
-                pr = predict.at(kz);
-                padded.fill(kz, oddPlane.data());
-                u = oddPlane.data();
-            }
-            const bool zOdd = !L.zCoarse(kz);
-            parallelFor(0, blocks, [&](std::int64_t b) {
-                std::vector<Kept>& out = part[std::size_t(b)];
-                out.clear();
-                for (std::int64_t ky = b * rowBlock; ky < std::min(py, (b + 1) * rowBlock); ++ky) {
-                    const bool yOdd = L.r[1] && (ky & 1);
-                    const bool rowCoarse = !yOdd && !zOdd;
-                    if (rowCoarse && !L.r[0]) continue;
-                    const double* ur = u + ky * px;
-                    const double* prr = pr + ky * px;
-                    const std::uint64_t base = std::uint64_t(g.linear(0, int(ky), kz));
-                    const int famYZ = (yOdd ? 2 : 0) | (zOdd ? 4 : 0);
-                    const std::int64_t step = rowCoarse ? 2 : 1;
-                    for (std::int64_t i = rowCoarse ? 1 : 0; i < px; i += step) {
-                        const double d = ur[i] - prr[i];
-                        if (std::abs(d) > threshold) out.push_back({base + std::uint64_t(i), d, famYZ | ((L.r[0] && (i & 1)) ? 1 : 0)});
-                    }
-                }
-                if (out.capacity() > 4 * out.size() + 64) std::vector<Kept>(out).swap(out);
-            });
-            for (const auto& p : part)
-                for (const Kept& k : p) {
-                    fam[k.family].index.push_back(k.index);
-                    fam[k.family].value.push_back(k.value);
-                }
-            if (!zOdd) {
-                // The plane's level-(J-1) points (u: values as padVolume gives them).
-                double* dst = v.data() + std::int64_t(kz / zs) * L.plane1();
-                parallelFor(0, L.n1[1], [&](std::int64_t y1) {
-                    const double* row = u + y1 * ys * px;
-                    double* o = dst + y1 * L.n1[0];
-                    for (int x1 = 0; x1 < L.n1[0]; ++x1) o[x1] = row[std::int64_t(x1) * xs];
-                }, 16);
-            }
-            checkInterrupt(progress, 20.0 + 60.0 * (kz + 1) / L.p[2]);
-        }
-    }
-
-    // Levels J-1 .. 1 in place on the level-(J-1) array (forwardTransform).
-    const CoarseGrid C(g);
-    for (int j = J - 1; j >= 1; --j) {
+/// Levels J-1 .. 1 in place on the level-(J-1) array (forwardTransform's).
+void transformCoarseLevels(const CoarseGrid& C, std::vector<double>& v) {
+    for (int j = C.g.maxLevel() - 1; j >= 1; --j) {
         std::vector<double> w = gatherFrom(C, j, v);
-        subdivideLevel(g, j, w);
+        subdivideLevel(C.g, j, w);
         applyAt(C, j, w, v, [](double& c, double p) { c -= p; });
     }
-    checkInterrupt(progress, 85.0);
+}
 
-    // Keep marks: level 0, details above the threshold, the stencils of the kept
-    // level-J details, closed down the levels.
+/// Keep marks on the level-(J-1) array: level 0, details above the threshold,
+/// the stencils of the kept level-J details, closed down the levels (keepMask's set).
+Marks keepMarks(const CoarseGrid& C, const FineLevel& L, const FinestLevel& finest, double threshold) {
+    const GridHierarchy& g = C.g;
+    const std::vector<double>& v = finest.v;
+    const FamilyList* fam = finest.fam;
     const std::int64_t n1 = C.count();
     Marks mark(new std::atomic<std::uint8_t>[std::size_t(n1)]);
     parallelForRange(0, n1, [&](std::int64_t b, std::int64_t e) {
@@ -642,10 +362,18 @@ WaveletField encodeStream(PlaneSource& src, const EncodeOptions& opt) {
         }, 1 << 12);
     }
     closeCoarseMarks(C, mark);
-    checkInterrupt(progress, 92.0);
+    return mark;
+}
 
-    // Kept coarser details bucketed by (level, family); chunks joined in index
-    // order (fieldFromDense).
+/// The field's coarse values and detail lists: the marked coarser points of
+/// the array bucketed by (level, family), chunks joined in index order
+/// (fieldFromDense), then the level-J lists. Frees the array and the lists.
+void assembleField(WaveletField& f, const CoarseGrid& C, FinestLevel& finest, Marks mark) {
+    const GridHierarchy& g = C.g;
+    const int J = g.maxLevel();
+    const std::int64_t n1 = C.count();
+    std::vector<double>& v = finest.v;
+    FamilyList* fam = finest.fam;
     const int groups = (J + 1) * 8;
     const std::int64_t chunk = 1 << 16;
     const std::int64_t nChunks = (n1 + chunk - 1) / chunk;
@@ -714,107 +442,52 @@ WaveletField encodeStream(PlaneSource& src, const EncodeOptions& opt) {
         std::copy(fam[fm].value.begin(), fam[fm].value.end(), f.value.begin() + at);
         fam[fm] = FamilyList();
     }
-    checkInterrupt(progress, 100.0);
-    return f;
 }
 
-StreamErrors streamErrors(const WaveletField& field, PlaneSource& src, const ProgressCallback& progress) {
-    const GridHierarchy& g = field.grid;
-    if (g.dims() != src.header().dims) throw InputError("the field's dims differ from the volume's");
-    const FineLevel L(g);
+}  // namespace
+
+WaveletField encodeStream(PlaneSource& src, const EncodeOptions& opt) {
+    if (!(opt.eps > 0) || !std::isfinite(opt.eps))
+        throw InputError("eps must be a positive number (got " + std::to_string(opt.eps) + ")");
+    const Volume& hdr = src.header();
+    if (hdr.count() <= 0) throw InputError("volume '" + hdr.name + "' is empty");
+    const GridHierarchy g(hdr.dims, opt.periodic, opt.order, opt.maxLevels);
+    const ProgressCallback& progress = opt.progress;
+    checkInterrupt(progress, 0.0);
+    const InputStats stats = firstPass(src, opt.norm, progress, 20.0);
+    const double threshold = opt.eps * stats.norm;
     const int J = g.maxLevel();
-    const std::int64_t nx = L.n[0], ny = L.n[1];
-    std::vector<double> want(std::size_t(nx * ny));
-    StreamErrors s;
-    auto compareRow = [&](const double* got, const double* w, std::int64_t n) {
-        for (std::int64_t i = 0; i < n; ++i) {
-            const double e = std::abs(got[i] - w[i]);
-            s.maxError = std::max(s.maxError, e);
-            s.sumSquares += e * e;
-        }
-        s.count += n;
-    };
+
+    WaveletField f;
+    f.grid = g;
+    f.origin = hdr.origin;
+    f.spacing = hdr.spacing;
+    f.name = hdr.name;
+    f.sourceType = hdr.dtype;
+    f.eps = opt.eps;
+    f.norm = opt.norm;
+    f.normValue = stats.norm;
+    f.inputMin = stats.lo;
+    f.inputMax = stats.hi;
+    f.groupOffset.assign(std::size_t((J + 1) * 8 + 1), 0);
+    const FineLevel L(g);
     if (J == 0) {
-        for (int z = 0; z < L.n[2]; ++z) {
-            src.readPlane(z, want.data());
-            compareRow(field.coarse.data() + std::int64_t(z) * nx * ny, want.data(), nx * ny);
-        }
-        return s;
+        // No levels: the field is the input (no axis is padded without a level).
+        f.coarse.resize(std::size_t(g.paddedCount()));
+        for (int z = 0; z < L.n[2]; ++z) src.readPlane(z, f.coarse.data() + std::int64_t(z) * L.plane());
+        checkInterrupt(progress, 100.0);
+        return f;
     }
-    // The level-(J-1) grid decoded whole (inverseTransform on the array).
+
+    FinestLevel finest = streamFinestLevel(g, L, src, stats, threshold, progress);
     const CoarseGrid C(g);
-    std::vector<double> v(std::size_t(C.count()), 0.0);
-    {
-        const int c0[3] = {g.count(0, 0), g.count(1, 0), g.count(2, 0)};
-        const int r0[3] = {C.ratio(0, 0), C.ratio(1, 0), C.ratio(2, 0)};
-        for (int k = 0; k < c0[2]; ++k)
-            for (int jj = 0; jj < c0[1]; ++jj)
-                for (int i = 0; i < c0[0]; ++i)
-                    v[std::size_t(C.at(std::int64_t(i) * r0[0], std::int64_t(jj) * r0[1], std::int64_t(k) * r0[2]))] =
-                        field.coarse[std::size_t(i + std::int64_t(c0[0]) * (jj + std::int64_t(c0[1]) * k))];
-        const std::int64_t end = field.groupOffset[std::size_t(J * 8)];
-        parallelFor(0, end, [&](std::int64_t t) {
-            int c[3];
-            g.unlinear(std::int64_t(field.index[std::size_t(t)]), c[0], c[1], c[2]);
-            v[std::size_t(C.at(c[0] / C.s1[0], c[1] / C.s1[1], c[2] / C.s1[2]))] = field.value[std::size_t(t)];
-        }, 4096);
-    }
-    for (int j = 1; j <= J - 1; ++j) {
-        std::vector<double> w = gatherFrom(C, j, v);
-        subdivideLevel(g, j, w);
-        applyAt(C, j, w, v, [](double& c, double p) { c += p; });
-    }
-    // The finest level plane by plane: level-(J-1) values spread on the padded
-    // plane, subdivided, plus the plane's kept details.
-    const std::int64_t px = L.p[0];
-    const int xs = L.r[0] ? 2 : 1, ys = L.r[1] ? 2 : 1, zs = L.r[2] ? 2 : 1;
-    SubdividedPlanes cache(L, [&](int z, double* out) {
-        const double* srcPlane = v.data() + std::int64_t(z / zs) * L.plane1();
-        std::fill(out, out + L.plane(), 0.0);
-        for (std::int64_t y1 = 0; y1 < L.n1[1]; ++y1)
-            for (std::int64_t x1 = 0; x1 < L.n1[0]; ++x1) out[y1 * ys * px + x1 * xs] = srcPlane[y1 * L.n1[0] + x1];
-    }, false);
-    FinePrediction predict(L, cache);
-    std::vector<double> det(std::size_t(L.plane()), 0.0);
-    std::int64_t cursor[8], fend[8];
-    for (int fm = 0; fm < 8; ++fm) {
-        cursor[fm] = field.groupOffset[std::size_t(J * 8 + fm)];
-        fend[fm] = field.groupOffset[std::size_t(J * 8 + fm + 1)];
-    }
-    std::vector<double> got(static_cast<std::size_t>(nx));
-    for (int kz = 0; kz < L.n[2]; ++kz) {
-        const std::uint64_t lo = std::uint64_t(g.linear(0, 0, kz)), hi = lo + std::uint64_t(L.plane());
-        std::vector<std::int64_t> set;
-        for (int fm = 1; fm < 8; ++fm)
-            for (; cursor[fm] < fend[fm] && field.index[std::size_t(cursor[fm])] < hi; ++cursor[fm]) {
-                const std::uint64_t idx = field.index[std::size_t(cursor[fm])];
-                if (idx < lo) continue;
-                det[std::size_t(idx - lo)] = field.value[std::size_t(cursor[fm])];
-                set.push_back(std::int64_t(idx - lo));
-            }
-        const double* pr = predict.at(kz);
-        const bool zOdd = !L.zCoarse(kz);
-        src.readPlane(kz, want.data());
-        for (std::int64_t ky = 0; ky < ny; ++ky) {
-            const bool yOdd = L.r[1] && (ky & 1);
-            const double* prr = pr + ky * px;
-            const double* dr = det.data() + ky * px;
-            for (std::int64_t i = 0; i < nx; ++i) {
-                const bool fine = zOdd || yOdd || (L.r[0] && (i & 1));
-                if (fine) {
-                    double c = dr[i];  // inverseTransform: c += p on the detail (0 where none is kept)
-                    c += prr[i];
-                    got[std::size_t(i)] = c;
-                } else {
-                    got[std::size_t(i)] = prr[i];
-                }
-            }
-            compareRow(got.data(), want.data() + ky * nx, nx);
-        }
-        for (std::int64_t t : set) det[std::size_t(t)] = 0.0;
-        if (progress && progress(100.0 * (kz + 1) / L.n[2])) throw RuntimeError("interrupted");
-    }
-    return s;
+    transformCoarseLevels(C, finest.v);
+    checkInterrupt(progress, 85.0);
+    Marks mark = keepMarks(C, L, finest, threshold);
+    checkInterrupt(progress, 92.0);
+    assembleField(f, C, finest, std::move(mark));
+    checkInterrupt(progress, 100.0);
+    return f;
 }
 
 }  // namespace wavamr
