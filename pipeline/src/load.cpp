@@ -96,11 +96,28 @@ LoadedField loadAllLevels(const std::string& path, const LoadOptions& o) {
                                                                                           : "allow more memory");
     }
     if (out.kind == InputKind::Volume) {
+        EncodeOptions eo = o.encode;
+        if (o.eps > 0) eo.eps = o.eps;
+        eo.progress = o.progress;
+        // Layouts that give z-planes one after another are encoded out of core
+        // (wavelet/stream_encode.h: the same field bit for bit, ~2 bytes a point).
+        if (std::unique_ptr<PlaneSource> planes = openVolumePlanes(path, o.read)) {
+            const GridHierarchy g(planes->header().dims, eo.periodic, eo.order, eo.maxLevels);
+            out.predictedLoadBytes = encodeStreamWorkBytes(g) + planes->workBytes();
+            if (o.maxMemory > 0) {
+                MemoryPlan plan;
+                plan.add("encode", out.predictedLoadBytes);
+                plan.require(o.maxMemory, path, "encoding", "raise --levels' cap, or encode on a larger machine and convert the *.wlt.h5");
+            }
+            stage(o.log, true);
+            out.field = encodeStream(*planes, eo);
+            stage(o.log, false, "encode");
+            out.figures["encode_path"] = "stream";
+            return out;
+        }
         stage(o.log, true);
         const Volume vol = readVolume(path, o.read);
         stage(o.log, false, "read");
-        EncodeOptions eo = o.encode;
-        if (o.eps > 0) eo.eps = o.eps;
         const GridHierarchy g(vol.dims, eo.periodic, eo.order, eo.maxLevels);
         out.predictedLoadBytes = volumeEncodeBytes(g);
         if (o.maxMemory > 0) {
@@ -108,7 +125,6 @@ LoadedField loadAllLevels(const std::string& path, const LoadOptions& o) {
             plan.add("encode", volumeEncodeBytes(g));
             plan.require(o.maxMemory, path, "encoding", "raise --levels' cap, or encode on a larger machine and convert the *.wlt.h5");
         }
-        eo.progress = o.progress;
         stage(o.log, true);
         out.field = encode(vol, eo);
         stage(o.log, false, "encode");

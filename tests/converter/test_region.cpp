@@ -332,7 +332,9 @@ TEST(Region, ConvertCommand) {
             const nlohmann::json j = runJson("convert " + in + " -o " + part + " --cells " + cells + " --region " + region);
             EXPECT_EQ(j.value("region", ""), region);
             EXPECT_LT(j["leaf_cells"].get<std::int64_t>(), j["region_of_leaf_cells"].get<std::int64_t>());
-            if (isWab) EXPECT_LT(j["solver"]["blocks_read"].get<std::int64_t>(), j["solver"]["file_blocks"].get<std::int64_t>());
+            if (isWab) {
+                EXPECT_LT(j["solver"]["blocks_read"].get<std::int64_t>(), j["solver"]["file_blocks"].get<std::int64_t>());
+            }
             expectMeshSubset(full, part, std::string(cells) == "conforming");
         }
         for (const char* ext : {".hdf5", ".vdb", ".htg"}) {
@@ -390,7 +392,9 @@ TEST(Region, RenderCommand) {
             for (int a2 = 0; a2 < 3; ++a2)
                 EXPECT_NEAR(j["camera"]["focal_point"][std::size_t(a2)].get<double>(), 0.5 * (box[std::size_t(2 * a2)] + box[std::size_t(2 * a2 + 1)]), 1e-9);
             EXPECT_NE(fileBytesOf(a), fileBytesOf(c));
-            if (std::string(method) == "amr") EXPECT_GT(j["region_leaves"].get<std::int64_t>(), 0);
+            if (std::string(method) == "amr") {
+                EXPECT_GT(j["region_leaves"].get<std::int64_t>(), 0);
+            }
         }
     }
     fs::remove(wab);
