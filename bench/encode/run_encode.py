@@ -39,7 +39,8 @@ from bench_machine import machine  # noqa: E402
 def timed(cmd: list, timeout=3600) -> dict:
     """Runs cmd under /usr/bin/time; wall seconds, kernel peak RSS, its JSON, exit status."""
     t0 = time.time()
-    r = subprocess.run(["/usr/bin/time", "-f", "WAVAMR_TIME %e %M"] + cmd, capture_output=True, text=True, timeout=timeout)
+    env = dict(os.environ, WAVAMR_KEEP_PEAK="1")  # %M is then the whole run's peak (pipeline/memory.h resetPeakRss)
+    r = subprocess.run(["/usr/bin/time", "-f", "WAVAMR_TIME %e %M"] + cmd, capture_output=True, text=True, timeout=timeout, env=env)
     m = re.findall(r"WAVAMR_TIME ([0-9.]+) ([0-9]+)", r.stderr)
     out = {"exit": r.returncode, "wall_seconds": float(m[-1][0]) if m else time.time() - t0,
            "kernel_peak_rss_bytes": int(m[-1][1]) * 1024 if m else None}

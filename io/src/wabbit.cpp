@@ -458,7 +458,7 @@ WabbitData readOne(const std::string& path, const WabbitRegion* region) {
                                          std::to_string(w.at[0]) + ", " + std::to_string(w.at[1]) + ", " + std::to_string(w.at[2]) + ")";
             }
     }
-    return d;
+    return std::move(layout.d);  // d names a member: a plain return would copy the values
 }
 }  // namespace
 

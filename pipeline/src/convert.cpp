@@ -327,10 +327,11 @@ void validateConvert(const ConvertOptions& o) {
 
 bool wantsWabbitBlocks(const ConvertOptions& o, bool readapts) {
     const std::string fmt = outputFormatName(o.output, o.format);
-    const bool blockFormat = fmt == "chombo" || (fmt == "vdb" && o.vdb == "levels");
+    const bool blockFormat = fmt == "chombo" || fmt == "htg" || (fmt == "vdb" && o.vdb == "levels");
     if (o.via == "blocks") {
         if (!blockFormat || inputKind(o.input) != InputKind::Wabbit)
-            throw InputError("--via blocks: only a WABBIT input converted to Chombo (.hdf5) or OpenVDB level grids (.vdb) goes straight from the blocks");
+            throw InputError("--via blocks: only a WABBIT input converted to Chombo (.hdf5), OpenVDB level grids (.vdb) or a HyperTreeGrid (.htg) "
+                             "goes straight from the blocks");
         if (readapts) throw InputError("--via blocks: --eps, --max-level and --region need the wavelet field (--via field)");
     }
     return o.via != "field" && blockFormat && !readapts && inputKind(o.input) == InputKind::Wabbit;
@@ -338,8 +339,8 @@ bool wantsWabbitBlocks(const ConvertOptions& o, bool readapts) {
 
 bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     const std::string format = outputFormatName(a.output, a.format);
-    const bool chombo = format == "chombo";
-    const char* stageName = chombo ? "export (Chombo from the blocks)" : "export (OpenVDB from the blocks)";
+    const bool chombo = format == "chombo", htg = format == "htg";
+    const char* stageName = chombo ? "export (Chombo from the blocks)" : htg ? "export (HyperTreeGrid from the blocks)" : "export (OpenVDB from the blocks)";
     auto progress = [&a](double p) {
         if (a.progress) a.progress(p);
     };
@@ -357,7 +358,7 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     if (const std::string warn = sharedNodeWarning(w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
     log.end("read");
     progress(10);
-    if (const std::string why = chombo ? wabbitChomboUnsupported(w) : wabbitVdbUnsupported(w); !why.empty()) {
+    if (const std::string why = chombo ? wabbitChomboUnsupported(w) : htg ? wabbitHtgUnsupported(w) : wabbitVdbUnsupported(w); !why.empty()) {
         if (a.via == "blocks") throw InputError(fileMessage(a.input, "--via blocks: " + why + "; use --via field"));
         figures["via_blocks_refused"] = why;
         return false;
@@ -371,12 +372,21 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     VdbExportOptions vo;
     vo.progress = co.progress;
     MemoryPlan plan;
-    plan.add(stageName, chombo ? wabbitChomboWorkBytes(w, co) : wabbitVdbWorkBytes(w));
+    plan.add(stageName, chombo ? wabbitChomboWorkBytes(w, co) : htg ? wabbitHtgWorkBytes(w) : wabbitVdbWorkBytes(w));
     figures["predicted_peak_bytes"] = plan.peak();
     figures["predicted_peak_stage"] = plan.peakStage();
-    plan.require(a.maxMemory, a.output, chombo ? "the Chombo export" : "the OpenVDB export", "allow more memory");
+    plan.require(a.maxMemory, a.output, chombo ? "the Chombo export" : htg ? "the HyperTreeGrid export" : "the OpenVDB export", "allow more memory");
     log.begin();
-    if (chombo) {
+    if (htg) {
+        HtgExportOptions ho;
+        ho.progress = co.progress;
+        const HtgExportFigures f = exportWabbitHtg(w, a.output, ho);
+        figures["htg_trees"] = f.trees;
+        figures["htg_vertices"] = f.vertices;
+        figures["htg_leaves"] = f.leaves;
+        figures["htg_depth"] = f.depth;
+        figures["htg_root_cells"] = f.rootCells;
+    } else if (chombo) {
         const ChomboExportFigures f = exportWabbitChombo(w, a.output, co);
         nlohmann::json levels = nlohmann::json::array();
         for (const ChomboLevelFigures& l : f.levels)

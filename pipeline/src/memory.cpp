@@ -37,6 +37,11 @@ long long peakRssBytes() {
 }
 
 bool resetPeakRss() {
+    // Resetting VmHWM also resets what the kernel reports to the parent
+    // (wait4's ru_maxrss, `/usr/bin/time -f %M`): with WAVAMR_KEEP_PEAK set the
+    // high-water mark is left alone, so that figure is the whole run's peak
+    // (the benchmarks set it; per-stage figures are then running peaks).
+    if (const char* keep = std::getenv("WAVAMR_KEEP_PEAK"); keep && *keep) return false;
     FILE* f = std::fopen("/proc/self/clear_refs", "w");
     if (!f) return false;
     const bool ok = std::fputs("5", f) >= 0;

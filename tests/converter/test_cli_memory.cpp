@@ -88,19 +88,29 @@ TEST_F(MemoryFixture, PredictionAgreesWithTheMeasuredPeak) {
     }
 }
 
-// WABBIT to Chombo straight from the blocks: the prediction (the blocks'
-// values, their hash, the boxes and a write batch) against the kernel's peak
-// of the read and write stages, on a file of ~3000 blocks (120 MB).
-TEST_F(MemoryFixture, BlocksToChomboPredictionAgreesWithTheMeasuredPeak) {
+// WABBIT to Chombo, OpenVDB and HTG straight from the blocks: the prediction
+// (the blocks' values, their hash, the boxes or trees, a write batch) against
+// the kernel's peak of the read and write stages, on a file of ~3000 blocks
+// (120 MB); a limit 10 % under it is refused before anything is written.
+TEST_F(MemoryFixture, BlocksExportsPredictionAgreesWithTheMeasuredPeak) {
     const std::string src = p("shell.h5");
     ASSERT_EQ(runWavamr("sample wabbit-shell --level 5 --bs 16 --radius 0.2 --width 0.01 -o " + src).status, 0);
-    const RunResult r = runWavamr("convert " + src + " -o " + p("out.hdf5") + " --json");
-    ASSERT_EQ(r.status, 0) << r.err;
-    const json j = json::parse(r.out);
-    EXPECT_EQ(j["via"], "blocks");
-    const double predicted = j["predicted_peak_bytes"].get<double>();
-    const double measured = std::max(j["peak_rss_bytes_read"].get<double>(), j["peak_rss_bytes_write"].get<double>());
-    EXPECT_NEAR(predicted / measured, 1.0, 0.25) << "predicted " << predicted << " measured " << measured;
+    for (const std::string out : {"out.hdf5", "out.vdb", "out.htg"}) {
+        SCOPED_TRACE(out);
+        const RunResult r = runWavamr("convert " + src + " -o " + p(out) + " --json");
+        ASSERT_EQ(r.status, 0) << r.err;
+        const json j = json::parse(r.out);
+        EXPECT_EQ(j["via"], "blocks");
+        const double predicted = j["predicted_peak_bytes"].get<double>();
+        const double measured = std::max(j["peak_rss_bytes_read"].get<double>(), j["peak_rss_bytes_write"].get<double>());
+        EXPECT_NEAR(predicted / measured, 1.0, 0.25) << "predicted " << predicted << " measured " << measured;
+        fs::remove(p(out));
+        const RunResult below = runWavamr("convert " + src + " -o " + p(out) + " --max-memory " + std::to_string((long long)(predicted * 0.9)));
+        EXPECT_EQ(below.status, 2) << below.err;
+        EXPECT_NE(below.err.find("allowed by --max-memory"), std::string::npos) << below.err;
+        EXPECT_FALSE(fs::exists(p(out)));
+        EXPECT_EQ(temporaryFilesIn(dir), 0);
+    }
 }
 
 // Effective resolution is not what a conversion costs: a field of ~1300 kept

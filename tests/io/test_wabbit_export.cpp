@@ -260,3 +260,49 @@ TEST_F(WabbitExport, VdbLevelGridsFromTheBlocksEqualTheFieldPath) {
     }
     EXPECT_EQ(runCheck("vdb_check.py", ref, expect, dir), 0);
 }
+
+// The HyperTreeGrid written from the blocks by wavamr's own writer is, as VTK's
+// reader sees it, exportHtg's of the field: the same root grid and coordinates,
+// the same refinement at every vertex, the same values to round-off; block
+// sizes that are not powers of two go through the field.
+TEST_F(WabbitExport, HtgFromTheBlocksIsTheFieldPathsAsVtkReadsIt) {
+    std::vector<std::string> files = {make(2, "new", 0, "full"), make(3, "new", 0, "full"), make(3, "new", 0, "periodic"), shell(4, 8)};
+    for (const std::string& path : files) {
+        SCOPED_TRACE(path);
+        const WabbitData d = readWabbit({path});
+        const std::string why = wabbitHtgUnsupported(d);
+        if (!why.empty()) {
+            // make_wabbit.py's block size: the refusal must say why.
+            EXPECT_NE(why.find("power of two"), std::string::npos) << why;
+            continue;
+        }
+        const WaveletField field = wabbitField(d);
+        const std::string a = (dir / "blocks.htg").string(), b = (dir / "field.htg").string(), one = (dir / "one.htg").string();
+        const HtgExportFigures fa = exportWabbitHtg(d, a);
+        {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+            exportWabbitHtg(d, one);
+        }
+        EXPECT_TRUE(readBytes(one) == readBytes(a)) << "1 thread and the default differ";
+        const HtgExportFigures fb = exportHtg(field, wabbitTree(d, field.grid), b);
+        EXPECT_EQ(fa.vertices, fb.vertices);
+        EXPECT_EQ(fa.leaves, fb.leaves);
+        EXPECT_EQ(fa.trees, fb.trees);
+        EXPECT_EQ(fa.depth, fb.depth);
+        char tol[32];
+        std::snprintf(tol, sizeof tol, "%.3e", 1e-13 * field.normValue);
+        const std::string cmd = "/usr/bin/python3 " + sourceDir() + "/tests/interop/htg_compare.py " + a + " " + b + " " + tol;
+        EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        fs::remove(a);
+        fs::remove(b);
+        fs::remove(one);
+    }
+    // Shared solver files: block sizes 18 and 20 are refused by name, 32 is written.
+    const fs::path shared = fs::path(wavamr::test::sharedData()) / "wabbit";
+    if (fs::is_directory(shared))
+        for (const auto& e : fs::directory_iterator(shared)) {
+            const WabbitData d = readWabbit({e.path().string()});
+            const bool pow2 = (d.bs[0] & (d.bs[0] - 1)) == 0;
+            EXPECT_EQ(wabbitHtgUnsupported(d).empty(), pow2) << e.path() << ": " << wabbitHtgUnsupported(d);
+        }
+}

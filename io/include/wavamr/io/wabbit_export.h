@@ -22,6 +22,7 @@
 #include <string>
 
 #include "wavamr/io/chombo_export.h"
+#include "wavamr/io/htg.h"
 #include "wavamr/io/vdb_export.h"
 #include "wavamr/io/wabbit.h"
 
@@ -84,5 +85,31 @@ std::vector<VdbGrid> wabbitVdbLevelGrids(const WabbitData& data, int component =
 /// options.mode must be Levels; blosc and progress are used.
 /// @throws InputError naming @p path when wabbitVdbUnsupported() is not empty.
 VdbExportFigures exportWabbitVdb(const WabbitData& data, const std::string& path, const VdbExportOptions& options = {}, int component = 0);
+
+// ---- VTK HyperTreeGrid --------------------------------------------------------
+// One hyper tree per cell of Chombo's level 0 (isotropicLevel), its vertices
+// the cells of every level inside it (the Chombo path's boxes: blocks and
+// refined tiles), each with the value at its centre, as the Chombo path
+// computes it (to round-off the general path's exportHtg). Written by wavamr's
+// own streaming writer of VTK's XML HyperTreeGrid format version 2.0 (raw
+// appended data, UInt64 headers): the structure (descriptor bits, vertices per
+// depth) is found first, then the values are computed block by block in the
+// trees' breadth-first order and written as they come, so only the blocks and
+// a batch of block values are held.
+
+/// Why exportWabbitHtg() cannot write @p data ("" when it can): what
+/// wabbitChomboUnsupported() refuses, and block sizes that are not powers of
+/// two (a block's cells are then not one run of the breadth-first order).
+std::string wabbitHtgUnsupported(const WabbitData& data);
+
+/// Bytes exportWabbitHtg() allocates beside @p data: the plan of Chombo's path,
+/// the descriptor bits and per-tree counts, and a batch of block values.
+/// @throws InputError as exportWabbitHtg().
+std::int64_t wabbitHtgWorkBytes(const WabbitData& data);
+
+/// Writes component @p component as a `.htg` file at @p path, atomically.
+/// @throws InputError naming @p path when wabbitHtgUnsupported() is not empty;
+///         RuntimeError if the file cannot be written or progress asks to stop.
+HtgExportFigures exportWabbitHtg(const WabbitData& data, const std::string& path, const HtgExportOptions& options = {}, int component = 0);
 
 }  // namespace wavamr

@@ -16,7 +16,11 @@ long long currentRssBytes();
 /// Peak resident memory of this process (VmHWM, or since the last resetPeakRss), in bytes.
 long long peakRssBytes();
 /// Resets the kernel's high-water mark to the current RSS (Linux: 5 into
-/// /proc/self/clear_refs). @return false where the kernel refuses it.
+/// /proc/self/clear_refs), which also resets what the parent sees as the
+/// process's peak (wait4's ru_maxrss, `/usr/bin/time -f %M`). Does nothing
+/// when the environment variable WAVAMR_KEEP_PEAK is set (benchmarks: the
+/// kernel's figure is then the whole run's peak).
+/// @return false where the kernel refuses it or WAVAMR_KEEP_PEAK is set.
 bool resetPeakRss();
 /// Memory the machine has available now (MemAvailable), in bytes.
 long long availableMemoryBytes();

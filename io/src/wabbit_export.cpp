@@ -15,6 +15,7 @@
 // point, so these are its values up to the round-off of prediction + detail.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <tuple>
 
@@ -48,6 +49,7 @@ struct LevelPlan {
     Box domain;              ///< the level's cells
     std::vector<Box> boxes;  ///< cell indices of the level (x, y[, z]: WABBIT's axes are Chombo's)
     std::vector<int> block;  ///< per box: the block it is, or -1 for a refined tile
+    int tileSide = 1;        ///< cells a side of the level's tiles (the block size; boxes start on multiples of it)
 };
 
 struct Plan {
@@ -123,6 +125,7 @@ std::string makePlan(const WabbitData& d, Plan& plan) {
         LevelPlan L;
         L.treeLevel = t;
         L.stride = g.stride(0, t);
+        L.tileSide = d.bs[0];
         const std::array<int, 3> cells = croppedCellDims(g, R, t);
         for (int a = 0; a < 3; ++a) L.domain.lo[std::size_t(a)] = 0, L.domain.hi[std::size_t(a)] = a < D ? cells[std::size_t(a)] - 1 : 0;
         struct Item {
@@ -534,6 +537,302 @@ ChomboExportFigures exportWabbitChombo(const WabbitData& d, const std::string& p
     writeChombo(path, p.file, fill, true);
     ChomboExportFigures fig = p.figures;
     fig.bytes = fileBytes(path);
+    return fig;
+}
+
+// ---- VTK HyperTreeGrid ---------------------------------------------------------
+
+namespace {
+
+/// Morton rank of (x, y, z) among the cells of a cube of side 2^bits: the
+/// child index (x + 2y + 4z) of each level, coarsest first, which is the
+/// breadth-first order of a HyperTreeGrid's vertices within one depth.
+std::uint64_t morton(int x, int y, int z, int bits, int D) {
+    std::uint64_t m = 0;
+    for (int b = bits - 1; b >= 0; --b) {
+        m = (m << D) | std::uint64_t((x >> b) & 1);
+        if (D > 1) m |= std::uint64_t((y >> b) & 1) << 1;
+        if (D > 2) m |= std::uint64_t((z >> b) & 1) << 2;
+    }
+    return m;
+}
+
+int log2Exact(int n) {
+    int b = 0;
+    while ((1 << b) < n) ++b;
+    return (1 << b) == n ? b : -1;
+}
+
+/// The trees' structure, in file order: per tree its depth, per tree and depth
+/// the pieces (a box and the aligned cube of it inside the tree), and the
+/// descriptor bits.
+struct HtgPlan {
+    Plan plan;
+    int D = 3;
+    std::array<int, 3> roots{1, 1, 1};  ///< root cells per axis
+    /// per level: tile index (x, y, z) -> box
+    std::vector<std::map<std::array<int, 3>, int>> tiles;
+    std::vector<std::uint8_t> bits;      ///< packed, most significant bit first (vtkBitArray)
+    std::int64_t bitCount = 0;
+    std::vector<std::int64_t> perDepth;  ///< vertices per depth, tree after tree
+    std::vector<std::uint32_t> depth;    ///< per tree
+    std::int64_t vertices = 0, leaves = 0;
+    int maxDepth = 0;
+};
+
+/// A box's cube inside one tree at one depth.
+struct Piece {
+    int level = 0;       ///< index into plan.levels
+    int box = 0;
+    std::array<int, 3> lo{0, 0, 0};  ///< cell index of the cube's first cell (level's cells)
+    int side = 1;        ///< cells a side (a power of two)
+};
+
+/// The pieces of tree @p r at depth @p d, in breadth-first order.
+void piecesOf(const HtgPlan& h, const std::array<int, 3>& r, int d, std::vector<Piece>& out) {
+    out.clear();
+    if (d >= int(h.plan.levels.size())) return;
+    const int D = h.D, n = 1 << d;
+    const auto& tiles = h.tiles[std::size_t(d)];
+    if (tiles.empty()) return;
+    std::array<int, 3> lo{0, 0, 0};
+    for (int a = 0; a < D; ++a) lo[std::size_t(a)] = r[std::size_t(a)] * n;
+    const int tileSide = h.plan.levels[std::size_t(d)].tileSide;
+    if (n <= tileSide) {
+        std::array<int, 3> t{0, 0, 0};
+        for (int a = 0; a < D; ++a) t[std::size_t(a)] = lo[std::size_t(a)] / tileSide;
+        const auto it = tiles.find(t);
+        if (it != tiles.end()) out.push_back({d, it->second, lo, n});
+        return;
+    }
+    const int per = n / tileSide, bitsPer = log2Exact(per);
+    const std::int64_t count = std::int64_t(1) << (bitsPer * D);
+    // Morton order of the tile slots: decode each rank.
+    for (std::int64_t m = 0; m < count; ++m) {
+        std::array<int, 3> t{0, 0, 0};
+        for (int b = 0; b < bitsPer; ++b)
+            for (int a = 0; a < D; ++a) t[std::size_t(a)] |= int((m >> (b * D + a)) & 1) << b;
+        std::array<int, 3> key{0, 0, 0};
+        for (int a = 0; a < D; ++a) key[std::size_t(a)] = lo[std::size_t(a)] / tileSide + t[std::size_t(a)];
+        const auto it = tiles.find(key);
+        if (it == tiles.end()) continue;
+        std::array<int, 3> plo{0, 0, 0};
+        for (int a = 0; a < D; ++a) plo[std::size_t(a)] = key[std::size_t(a)] * tileSide;
+        out.push_back({d, it->second, plo, tileSide});
+    }
+}
+
+std::string makeHtgPlan(const WabbitData& d, HtgPlan& h) {
+    if (std::string why = makePlan(d, h.plan); !why.empty()) return why;
+    for (int a = 1; a < d.dim; ++a)
+        if (d.bs[std::size_t(a)] != d.bs[0]) return "blocks that are not cubes of cells";
+    for (int a = 0; a < d.dim; ++a)
+        if (log2Exact(d.bs[std::size_t(a)]) < 0)
+            return "block size " + std::to_string(d.bs[std::size_t(a)]) + " is not a power of two (a block's cells are then not one run of the HyperTreeGrid's order)";
+    h.D = d.dim;
+    const GridHierarchy& g = h.plan.grid;
+    const std::array<int, 3> rc = croppedCellDims(g, h.plan.R, h.plan.R);
+    for (int a = 0; a < 3; ++a) h.roots[std::size_t(a)] = a < h.D ? rc[std::size_t(a)] : 1;
+    h.tiles.resize(h.plan.levels.size());
+    for (std::size_t b = 0; b < h.plan.levels.size(); ++b) {
+        LevelPlan& L = h.plan.levels[b];
+        for (std::size_t n = 0; n < L.boxes.size(); ++n) {
+            std::array<int, 3> t{0, 0, 0};
+            for (int a = 0; a < h.D; ++a) {
+                if (L.boxes[n].lo[std::size_t(a)] % L.tileSide != 0) return "a box off its tile";
+                t[std::size_t(a)] = L.boxes[n].lo[std::size_t(a)] / L.tileSide;
+            }
+            h.tiles[b][t] = int(n);
+        }
+    }
+    // Structure: per tree, the vertices of each depth and the descriptor bits.
+    std::vector<Piece> pieces;
+    for (int k = 0; k < h.roots[2]; ++k)
+        for (int j = 0; j < h.roots[1]; ++j)
+            for (int i = 0; i < h.roots[0]; ++i) {
+                const std::array<int, 3> r = {i, j, k};
+                std::vector<std::int64_t> counts;
+                for (int dd = 0;; ++dd) {
+                    piecesOf(h, r, dd, pieces);
+                    std::int64_t c = 0;
+                    for (const Piece& p : pieces) c += std::int64_t(p.side) * (h.D > 1 ? p.side : 1) * (h.D > 2 ? p.side : 1);
+                    if (c == 0) break;
+                    counts.push_back(c);
+                }
+                if (counts.empty()) return "a root cell without cells";
+                for (std::size_t dd = 0; dd < counts.size(); ++dd) {
+                    if (dd + 1 < counts.size()) {
+                        // Descriptor bits of this depth: refined (a tile) or leaf (a block).
+                        piecesOf(h, r, int(dd), pieces);
+                        std::int64_t refined = 0;
+                        for (const Piece& p : pieces) {
+                            const bool split = h.plan.levels[std::size_t(p.level)].block[std::size_t(p.box)] < 0;
+                            const std::int64_t c = std::int64_t(p.side) * (h.D > 1 ? p.side : 1) * (h.D > 2 ? p.side : 1);
+                            for (std::int64_t q = 0; q < c; ++q) {
+                                if (std::size_t(h.bitCount >> 3) >= h.bits.size()) h.bits.push_back(0);
+                                if (split) h.bits[std::size_t(h.bitCount >> 3)] |= std::uint8_t(0x80u >> (h.bitCount & 7));
+                                ++h.bitCount;
+                            }
+                            refined += split ? c : 0;
+                        }
+                        if (refined << h.D != counts[dd + 1]) return "the refined cells of depth " + std::to_string(dd) + " do not match the next depth";
+                    }
+                    h.perDepth.push_back(counts[dd]);
+                    h.vertices += counts[dd];
+                }
+                h.depth.push_back(std::uint32_t(counts.size()));
+                h.maxDepth = std::max(h.maxDepth, int(counts.size()));
+            }
+    for (const LevelPlan& L : h.plan.levels)
+        for (std::size_t n = 0; n < L.boxes.size(); ++n)
+            if (L.block[n] >= 0) h.leaves += L.boxes[n].cells();
+    return "";
+}
+
+/// Writes @p v's raw bytes.
+template <class T>
+void put(std::ofstream& out, const std::vector<T>& v) {
+    const std::uint64_t n = v.size() * sizeof(T);
+    out.write(reinterpret_cast<const char*>(&n), sizeof n);
+    out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(n));
+}
+
+}  // namespace
+
+std::string wabbitHtgUnsupported(const WabbitData& d) {
+    HtgPlan h;
+    return makeHtgPlan(d, h);
+}
+
+std::int64_t wabbitHtgWorkBytes(const WabbitData& d) {
+    HtgPlan h;
+    if (const std::string why = makeHtgPlan(d, h); !why.empty()) throw InputError(fileMessage(d.path, "HyperTreeGrid straight from the blocks: " + why));
+    std::int64_t boxes = 0;
+    for (const LevelPlan& L : h.plan.levels) boxes += std::int64_t(L.boxes.size());
+    const std::int64_t blockValues = std::int64_t(d.bs[0]) * (d.dim > 1 ? d.bs[1] : 1) * (d.dim > 2 ? d.bs[2] : 1);
+    // The block hash; the boxes in the plan and the tile maps (~80 a box);
+    // bits and counts; a batch of 256 boxes' values twice (filled, reordered);
+    // a block array with its halo per thread.
+    const std::int64_t perThread = 8 * std::int64_t(d.bs[0] + 1 + 2 * kHalo) * (d.bs[1] + 1 + 2 * kHalo) * (d.dim > 2 ? d.bs[2] + 1 + 2 * kHalo : 1);
+    return 24 * std::int64_t(d.blocks.size()) + boxes * (std::int64_t(sizeof(Box)) + 84) + std::int64_t(h.bits.size()) +
+           12 * std::int64_t(h.depth.size()) + 8 * std::int64_t(h.perDepth.size()) + 2 * 256 * 8 * blockValues +
+           perThread * std::int64_t(tbb::this_task_arena::max_concurrency()) + (std::int64_t(8) << 20);
+}
+
+HtgExportFigures exportWabbitHtg(const WabbitData& d, const std::string& path, const HtgExportOptions& options, int component) {
+    checkOutputPath(path);
+    if (component < 0 || component >= int(d.values.size())) throw InputError(fileMessage(d.path, "no component " + std::to_string(component)));
+    const detail::Reporter report(options.progress);
+    report(0);
+    HtgPlan h;
+    if (const std::string why = makeHtgPlan(d, h); !why.empty()) throw InputError(fileMessage(path, "HyperTreeGrid straight from the blocks: " + why));
+    const GridHierarchy& g = h.plan.grid;
+    const int D = h.D, R = h.plan.R;
+    report(5);
+    std::vector<double> coords[3];
+    for (int a = 0; a < 3; ++a) {
+        const int n = a < D ? h.roots[std::size_t(a)] + 1 : 1;
+        for (int i = 0; i < n; ++i) coords[a].push_back(h.plan.spacing[std::size_t(a)] * double(i) * (a < D ? g.stride(a, R) : 0));
+    }
+    std::vector<std::int64_t> treeIds(h.depth.size());
+    for (std::size_t t = 0; t < treeIds.size(); ++t) treeIds[t] = std::int64_t(t);
+    std::vector<std::uint8_t> bits = h.bits;
+    bits.resize(std::size_t((h.bitCount + 7) / 8));
+
+    // Offsets of the appended arrays: each is a UInt64 byte count and the bytes.
+    const std::uint64_t sizes[8] = {8 * coords[0].size(), 8 * coords[1].size(), 8 * coords[2].size(), bits.size(),
+                                    8 * h.perDepth.size(), 8 * treeIds.size(), 4 * h.depth.size(), 8 * std::uint64_t(h.vertices)};
+    std::uint64_t offset[8];
+    std::uint64_t at = 0;
+    for (int q = 0; q < 8; ++q) {
+        offset[q] = at;
+        at += 8 + sizes[q];
+    }
+    const std::string name = d.fieldNames[std::size_t(component)];
+    auto array = [&](const char* type, const char* nm, std::uint64_t tuples, int q) {
+        return std::string("      <DataArray type=\"") + type + "\" Name=\"" + nm + "\" NumberOfTuples=\"" + std::to_string(tuples) +
+               "\" format=\"appended\" offset=\"" + std::to_string(offset[q]) + "\"/>\n";
+    };
+    std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"HyperTreeGrid\" version=\"2.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+    xml += "  <HyperTreeGrid BranchFactor=\"2\" TransposedRootIndexing=\"0\" Dimensions=\"" + std::to_string(coords[0].size()) + " " +
+           std::to_string(coords[1].size()) + " " + std::to_string(coords[2].size()) + "\">\n    <Grid>\n";
+    xml += array("Float64", "XCoordinates", coords[0].size(), 0) + array("Float64", "YCoordinates", coords[1].size(), 1) +
+           array("Float64", "ZCoordinates", coords[2].size(), 2);
+    xml += "    </Grid>\n    <Trees>\n";
+    xml += array("Bit", "Descriptors", std::uint64_t(h.bitCount), 3) + array("Int64", "NumberOfVerticesPerDepth", h.perDepth.size(), 4) +
+           array("Int64", "TreeIds", treeIds.size(), 5) + array("UInt32", "DepthPerTree", h.depth.size(), 6);
+    xml += "    </Trees>\n    <CellData>\n" + array("Float64", name.c_str(), std::uint64_t(h.vertices), 7) + "    </CellData>\n";
+    xml += "  </HyperTreeGrid>\n  <AppendedData encoding=\"raw\">\n   _";
+
+    AtomicOutput tmp(path);
+    {
+        std::ofstream out(tmp.tempPath(), std::ios::binary);
+        if (!out) throw RuntimeError(fileMessage(path, "cannot create the file"));
+        out << xml;
+        put(out, coords[0]);
+        put(out, coords[1]);
+        put(out, coords[2]);
+        put(out, bits);
+        put(out, h.perDepth);
+        put(out, treeIds);
+        put(out, h.depth);
+        const std::uint64_t valueBytes = sizes[7];
+        out.write(reinterpret_cast<const char*>(&valueBytes), sizeof valueBytes);
+        // The values: tree after tree, depth after depth, the pieces' cells in
+        // breadth-first (Morton) order; boxes filled in parallel batches.
+        const BoxValues values(d, h.plan, component, false);
+        std::vector<Piece> pieces, batch;
+        std::int64_t written = 0;
+        std::size_t tree = 0;
+        for (int k = 0; k < h.roots[2]; ++k)
+            for (int j = 0; j < h.roots[1]; ++j)
+                for (int i = 0; i < h.roots[0]; ++i, ++tree) {
+                    for (int dd = 0; dd < int(h.depth[tree]); ++dd) {
+                        piecesOf(h, {i, j, k}, dd, pieces);
+                        for (std::size_t first = 0; first < pieces.size(); first += 256) {
+                            const std::size_t end = std::min(pieces.size(), first + 256);
+                            std::vector<std::vector<double>> cells(end - first);
+                            parallelFor(std::int64_t(first), std::int64_t(end), [&](std::int64_t n) {
+                                const Piece& p = pieces[std::size_t(n)];
+                                const LevelPlan& L = h.plan.levels[std::size_t(p.level)];
+                                const Box& box = L.boxes[std::size_t(p.box)];
+                                std::vector<double> full(std::size_t(box.cells()));
+                                values.fill(std::size_t(p.level), std::size_t(p.box), full.data());
+                                const int side = p.side, bitsSide = log2Exact(side);
+                                const int ex = box.hi[0] - box.lo[0] + 1, ey = box.hi[1] - box.lo[1] + 1;
+                                std::vector<double>& o = cells[std::size_t(n) - first];
+                                o.assign(std::size_t(side) * (D > 1 ? side : 1) * (D > 2 ? side : 1), 0.0);
+                                for (int z = 0; z < (D > 2 ? side : 1); ++z)
+                                    for (int y = 0; y < (D > 1 ? side : 1); ++y)
+                                        for (int x = 0; x < side; ++x) {
+                                            const int bx = p.lo[0] + x - box.lo[0], by = p.lo[1] + y - box.lo[1], bz = p.lo[2] + z - box.lo[2];
+                                            o[std::size_t(morton(x, y, z, bitsSide, D))] =
+                                                full[std::size_t(bx + std::int64_t(ex) * (by + std::int64_t(ey) * bz))];
+                                        }
+                            });
+                            for (const auto& o : cells) {
+                                out.write(reinterpret_cast<const char*>(o.data()), std::streamsize(o.size() * sizeof(double)));
+                                written += std::int64_t(o.size());
+                            }
+                        }
+                    }
+                    if ((tree & 63) == 0) report(5 + 95.0 * double(written) / double(std::max<std::int64_t>(1, h.vertices)));
+                }
+        if (written != h.vertices) throw RuntimeError(fileMessage(path, "internal error: " + std::to_string(written) + " values for " +
+                                                                            std::to_string(h.vertices) + " vertices"));
+        out << "\n  </AppendedData>\n</VTKFile>\n";
+        out.close();
+        if (!out) throw RuntimeError(fileMessage(path, "cannot write the file (disk full?)"));
+    }
+    tmp.commit();
+    HtgExportFigures fig;
+    fig.rootCells = h.roots;
+    fig.trees = std::int64_t(h.depth.size());
+    fig.leaves = h.leaves;
+    fig.vertices = h.vertices;
+    fig.depth = h.maxDepth;
+    fig.bytes = fileBytes(path);
+    report(100);
     return fig;
 }
 
