@@ -22,9 +22,7 @@ import argparse
 import filecmp
 import json
 import os
-import re
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -33,24 +31,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "bench"))
-from bench_machine import machine  # noqa: E402
-
-
-def timed(cmd: list, timeout=3600) -> dict:
-    """Runs cmd under /usr/bin/time; wall seconds, kernel peak RSS, its JSON, exit status."""
-    t0 = time.time()
-    env = dict(os.environ, WAVAMR_KEEP_PEAK="1")  # %M is then the whole run's peak (pipeline/memory.h resetPeakRss)
-    r = subprocess.run(["/usr/bin/time", "-f", "WAVAMR_TIME %e %M"] + cmd, capture_output=True, text=True, timeout=timeout, env=env)
-    m = re.findall(r"WAVAMR_TIME ([0-9.]+) ([0-9]+)", r.stderr)
-    out = {"exit": r.returncode, "wall_seconds": float(m[-1][0]) if m else time.time() - t0,
-           "kernel_peak_rss_bytes": int(m[-1][1]) * 1024 if m else None}
-    if r.returncode != 0:
-        out["stderr"] = r.stderr.strip().splitlines()[-3:]
-    try:
-        out["json"] = json.loads(r.stdout) if r.stdout.strip().startswith("{") else None
-    except json.JSONDecodeError:
-        out["json"] = None
-    return out
+from bench_machine import machine, timed  # noqa: E402
 
 
 def write_volume(path: str, n: int, seed: int = 0) -> None:

@@ -25,7 +25,6 @@ usage: bench/sparse/run_sparse.py [--build DIR] [--levels 4,5,6,7] [--sizes 512,
 import argparse
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -33,26 +32,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "bench"))
-from bench_machine import machine  # noqa: E402
-
-
-def timed(cmd: list, cwd=None, timeout=1800) -> dict:
-    """Runs cmd under /usr/bin/time; wall seconds, kernel peak RSS, stdout, exit status."""
-    t0 = time.time()
-    # WAVAMR_KEEP_PEAK: the tool leaves the kernel's high-water mark alone (its
-    # per-stage resets would otherwise make %M the last stage's peak only).
-    env = dict(os.environ, WAVAMR_KEEP_PEAK="1")
-    r = subprocess.run(["/usr/bin/time", "-f", "WAVAMR_TIME %e %M"] + cmd, capture_output=True, text=True, cwd=cwd, timeout=timeout, env=env)
-    wall = time.time() - t0
-    m = re.findall(r"WAVAMR_TIME ([0-9.]+) ([0-9]+)", r.stderr)
-    out = {"exit": r.returncode, "wall_seconds": float(m[-1][0]) if m else wall, "kernel_peak_rss_bytes": int(m[-1][1]) * 1024 if m else None}
-    if r.returncode != 0:
-        out["stderr"] = r.stderr.strip().splitlines()[-3:]
-    try:
-        out["json"] = json.loads(r.stdout) if r.stdout.strip().startswith("{") else None
-    except json.JSONDecodeError:
-        out["json"] = None
-    return out
+from bench_machine import machine, timed  # noqa: E402
 
 
 def convert_case(wavamr: str, src: str, fmt: str, tmp: str, extra: list) -> dict:

@@ -244,15 +244,8 @@ public:
             const int c[3] = {x, y, z};
             std::int64_t idx = 0, mul = 1;
             for (int a = 0; a < 3; ++a) {
-                int o = c[a] - blk.lower[std::size_t(a)];
-                if (a < D && g_.axis(a).periodic) {
-                    const int P = g_.axis(a).paddedSize;
-                    if (o < -h[a] * s) o += P;
-                    else if (o > (nn[a] - 1 + h[a]) * s) o -= P;
-                }
-                if (o % s != 0) return false;
-                const int q = o / s + h[a];
-                if (q < 0 || q >= e[a]) return false;
+                const int q = detail::haloIndex(g_, D, blk, a, nn[a], h[a], e[a], c[a]);
+                if (q < 0) return false;
                 idx += q * mul;
                 mul *= e[a];
             }
@@ -293,14 +286,8 @@ public:
                     x.len = t[a].len;
                     x.w = t[a].w;
                     for (int q = 0; q < x.len; ++q) {
-                        int o = t[a].coord[q] - blk.lower[std::size_t(a)];
-                        if (g_.axis(a).periodic) {
-                            const int P = g_.axis(a).paddedSize;
-                            if (o < -h[a] * s) o += P;
-                            else if (o > (nn[a] - 1 + h[a]) * s) o -= P;
-                        }
-                        const int c = o / s + h[a];
-                        x.ok &= o % s == 0 && c >= 0 && c < e[a];
+                        const int c = detail::haloIndex(g_, D, blk, a, nn[a], h[a], e[a], t[a].coord[q]);
+                        x.ok &= c >= 0;
                         x.idx[q] = x.ok ? c : 0;
                     }
                 }

@@ -121,18 +121,11 @@ WaveletField wabbitField(const WabbitData& d, int component) {
                     if (r.block >= 0) out = src.nodeValue(r);
                 }
         auto local = [&](int x, int y, int z, double& v) {
-            int c[3] = {x, y, z};
+            const int c[3] = {x, y, z};
             std::int64_t at = 0, mul = 1;
             for (int a = 0; a < 3; ++a) {
-                int o = c[a] - b.lower[std::size_t(a)];
-                if (a < d.dim && g.axis(a).periodic) {
-                    const int P = g.axis(a).paddedSize;
-                    if (o < -h[a] * s) o += P;
-                    else if (o > (n[a] - 1 + h[a]) * s) o -= P;
-                }
-                if (o % s != 0) return false;
-                const int q = o / s + h[a];
-                if (q < 0 || q >= e[a]) return false;
+                const int q = detail::haloIndex(g, d.dim, b, a, n[a], h[a], e[a], c[a]);
+                if (q < 0) return false;
                 at += q * mul;
                 mul *= e[a];
             }

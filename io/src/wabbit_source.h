@@ -121,6 +121,23 @@ private:
     std::map<std::pair<int, int>, std::vector<double>> prolonged_;
 };
 
+/// Index along axis @p a, in a block's node array with a halo of @p h block
+/// cells (n nodes, e = n + 2h entries along the axis), of fine coordinate @p c;
+/// -1 when c is off the block's level grid or outside the array. On a
+/// periodic axis the copy nearest the block is taken.
+inline int haloIndex(const GridHierarchy& g, int dim, const WabbitBlock& b, int a, int n, int h, int e, int c) {
+    const int s = b.stride;
+    int o = c - b.lower[std::size_t(a)];
+    if (a < dim && g.axis(a).periodic) {
+        const int P = g.axis(a).paddedSize;
+        if (o < -h * s) o += P;
+        else if (o > (n - 1 + h) * s) o -= P;
+    }
+    if (o % s != 0) return -1;
+    const int q = o / s + h;
+    return q >= 0 && q < e ? q : -1;
+}
+
 /// One axis of a tensor stencil: fine coordinates and weights.
 struct AxisTerms {
     int len = 1;
