@@ -101,10 +101,11 @@ void addErrorFigures(nlohmann::json& j, const double* got, const double* want, s
 void addEncodeCommand(CLI::App& app) {
     auto a = std::make_shared<EncodeArgs>();
     CLI::App* cmd = app.add_subcommand("encode", "Wavelet-encode a uniform volume into a sparse *.wlt.h5 field");
-    cmd->add_option("input", a->input, "Volume (.npy, .raw with --dims/--dtype, .vti, .nrrd/.nhdr, FILE.h5:/dataset) or a WABBIT .h5 file")->required();
+    cmd->add_option("input", a->input, "Volume (.npy, .raw with --dims/--dtype, .vti, .nrrd/.nhdr, FILE.h5:/dataset), a WABBIT .h5 file, "
+                                         "or a *.wlt.h5 (re-thresholded at --eps when that is larger than its own)")->required();
     cmd->add_option("-o,--output", a->output, "Output wavelet file (*.wlt.h5)")->required();
-    cmd->add_option("--order", a->order, "Wavelet order: 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
-    cmd->add_option("--eps", a->eps, "Relative threshold: keep |d| > eps*||u|| (default 1e-2)");
+    CLI::Option* orderOption = cmd->add_option("--order", a->order, "Wavelet order: 2, 4 or 6 (default 4; a *.wlt.h5 input keeps its own)")->check(CLI::IsMember({2, 4, 6}));
+    cmd->add_option("--eps", a->eps, "Relative threshold: keep |d| > eps*||u|| (default 1e-2; 0 for a WABBIT or *.wlt.h5 input: every detail kept)");
     cmd->add_option("--norm", a->norm, "Scale ||u||: max or l2 (root mean square) (default max)");
     cmd->add_option("--periodic", a->periodic, "Periodic axes: e.g. xyz, xz, all, none (default none)");
     cmd->add_option("--levels", a->levels, "Cap on the levels of each axis (default: as many as fit)");
@@ -116,13 +117,16 @@ void addEncodeCommand(CLI::App& app) {
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) an encode predicted to need more, e.g. 4G (default: available memory)");
     cmd->add_flag("--in-memory", a->inMemory, "Read the volume whole and encode it densely, even where it could be streamed by planes");
     addCommon(cmd, a->common);
-    cmd->callback([a]() {
+    cmd->callback([a, orderOption]() {
         ThreadScope threads(a->common.threads);
         Stopwatch total;
         if (extensionOf(a->output) != ".h5" || a->output.size() < 7 || a->output.compare(a->output.size() - 7, 7, ".wlt.h5") != 0)
             throw InputError(fileMessage(a->output, "the output of encode must end in .wlt.h5"));
         checkOutputPath(a->output);
-        if (!(a->eps > 0)) throw InputError("--eps must be a positive number");
+        const bool fieldInput = isWaveletFile(a->input) || isWabbitFile(a->input);
+        // A field (wavelet file, solver blocks) may be kept as it is: --eps 0.
+        if (!(a->eps > 0) && !(fieldInput && a->eps == 0))
+            throw InputError("--eps must be a positive number (0 is allowed for a *.wlt.h5 or WABBIT input: keep every detail)");
         EncodeOptions opt;
         opt.order = a->order;
         opt.eps = a->eps;
@@ -135,6 +139,24 @@ void addEncodeCommand(CLI::App& app) {
         ro.endian = a->endian;
         ro.array = a->array;
         Stopwatch readTime;
+        if (isWaveletFile(a->input)) {
+            // A wavelet file: re-thresholded at --eps when that is larger than
+            // its own (rethreshold works on the detail lists), as convert --eps does.
+            const WaveletField in = readWaveletFile(a->input);
+            if (orderOption->count() > 0 && in.grid.order() != a->order)
+                throw InputError(fileMessage(a->input, "the field has order " + std::to_string(in.grid.order()) + "; --order " +
+                                                           std::to_string(a->order) + " does not apply"));
+            const double tRead = readTime.seconds();
+            Stopwatch encTime;
+            WaveletField f = rethreshold(in, a->eps);
+            const double tEncode = encTime.seconds();
+            nlohmann::json j = fieldFigures(f);
+            j["encode_path"] = "rethreshold";
+            j["input_eps"] = in.eps;
+            writeField(*a, f, tRead, tEncode, total, j);
+            emit(a->common, j);
+            return;
+        }
         if (isWabbitFile(a->input)) {
             // Solver output: the field is built block by block (io/wabbit.h:
             // every block node kept, no fine-grid array), then thresholded at
@@ -146,7 +168,7 @@ void addEncodeCommand(CLI::App& app) {
             const double tRead = readTime.seconds();
             Stopwatch encTime;
             WaveletField exact = wabbitField(w);
-            WaveletField f = rethreshold(exact, a->eps);
+            WaveletField f = a->eps > 0 ? rethreshold(exact, a->eps) : std::move(exact);
             const double tEncode = encTime.seconds();
             nlohmann::json j = fieldFigures(f);
             j["solver"] = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs}, {"levels", {w.minLevel, w.maxLevel}},

@@ -20,6 +20,7 @@
 #include "wavamr/amr/evaluate.h"
 #include "wavamr/amr/nodes.h"
 #include "wavamr/amr/restrict.h"
+#include "wavamr/pipeline/decode.h"
 #include "wavamr/pipeline/region.h"
 #include "wavamr/render/amr_sampler.h"
 #include "wavamr/render/camera.h"
@@ -102,7 +103,7 @@ void addRenderCommand(CLI::App& app) {
     cmd->add_option("--background", a->background, "Background colour R,G,B in [0,1] (or 0..255) (default 0,0,0)");
     cmd->add_flag("--alpha", a->alpha, "Write RGBA (straight alpha, no background) instead of RGB");
     cmd->add_option("--coarse", a->coarse, "wavelet: coarse mesh of the level closest to N points per axis (default 64)");
-    cmd->add_option("--max-level", a->maxLevel, "wavelet/amr: keep no detail finer than this level (default: all)")->check(CLI::Range(0, 30));
+    cmd->add_option("--max-level", a->maxLevel, "keep no detail finer than this level; uniform on a field: trilinear on that level's grid (default: all)")->check(CLI::Range(0, 30));
     cmd->add_option("--region", a->region, "Render only this box, X0,X1,Y0,Y1,Z0,Z1 in world coordinates (2-D: X0,X1,Y0,Y1): the camera frames it, "
                                            "rays cross only it; amr builds the tree of its leaves, a WABBIT file is read only there (default: all)");
     cmd->add_option("--coarse-level", a->coarseLevel, "wavelet: use this level as the coarse mesh instead of --coarse");
@@ -231,7 +232,23 @@ void addRenderCommand(CLI::App& app) {
             j["structure_bytes"] = amr->bytes();
             j["conforming"] = !a->plainTrilinear;
         } else {
-            if (isField) {
+            if (isField && (region || (a->maxLevel >= 0 && a->maxLevel < field.grid.maxLevel()))) {
+                // The level's points over the region only (decode --level --region):
+                // memory follows what the view shows; trilinear on that grid.
+                std::optional<FineRegion> fr;
+                if (region) fr = fineRegion(*region, field);
+                const DecodeBox box = decodeBox(field.grid, a->maxLevel, fr);
+                volume.values = decodeRegion(field, box);
+                volume.dims = box.shape;
+                for (std::size_t t = 0; t < 3; ++t) {
+                    volume.origin[t] = field.origin[t] + field.spacing[t] * box.first[t];
+                    volume.spacing[t] = field.spacing[t] * box.stride[t];
+                }
+                volume.name = field.name;
+                lo = field.inputMin;
+                hi = field.inputMax;
+                j["uniform_points"] = box.count();
+            } else if (isField) {
                 std::array<int, 3> shape{};
                 volume.values = decode(field, -1, &shape);
                 volume.dims = shape;

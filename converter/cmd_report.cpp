@@ -1,4 +1,8 @@
 // wavamr report INPUT -o DIR [--eps LIST] [--formats LIST] [--renderers LIST] [--budget SECONDS]
+//               [--region X0,X1,Y0,Y1,Z0,Z1] [--max-level L]
+// INPUT: a uniform volume (the ground truth), a *.wlt.h5 or a WABBIT file (the
+// reference is then the field decoded at its finest kept level, or at L, over
+// the region: scripts/report/report.py says which in the page).
 // The report is orchestrated by scripts/report/report.py under Debian's
 // /usr/bin/python3 (matplotlib for the charts); it runs this binary in child
 // processes with time and memory limits, so a failing run is recorded, not fatal.
@@ -25,10 +29,10 @@ namespace {
 struct ReportArgs {
     Common common;
     std::string input, output, eps = "1e-3,1e-2,5e-2", formats = "tetra,voxel,conforming,chombo,vdb,htg", renderers = "wavelet,amr",
-                               periodic = "none", size = "400x400", dims, dtype;
+                               periodic = "none", size = "400x400", dims, dtype, region;
     std::string tf;
     double budget = 300, memoryLimit = 0, targetPsnr = 0, azimuth = 0, elevation = 0;
-    int order = 4;
+    int order = 4, maxLevel = -1;
     bool stability = false;
 };
 
@@ -44,14 +48,19 @@ std::string selfPath() {
 void addReportCommand(CLI::App& app) {
     auto a = std::make_shared<ReportArgs>();
     CLI::App* cmd = app.add_subcommand("report", "Measure what every eps and format costs and loses: tables, charts, images, index.html");
-    cmd->add_option("input", a->input, "Uniform volume (the ground truth): .npy, .raw (with --dims/--dtype), .vti, .nrrd, FILE.h5:/dataset")->required();
+    cmd->add_option("input", a->input, "Uniform volume (the ground truth): .npy, .raw (with --dims/--dtype), .vti, .nrrd, FILE.h5:/dataset; "
+                                        "or a field without one, *.wlt.h5 or WABBIT (reference: the field decoded at its finest kept level)")->required();
     cmd->add_option("-o,--output", a->output, "Output folder (created)")->required();
     cmd->add_option("--eps", a->eps, "Comma-separated thresholds (default 1e-3,1e-2,5e-2)");
     cmd->add_option("--formats", a->formats, "Comma-separated: tetra, voxel, conforming, delaunay, chombo, vdb, htg");
     cmd->add_option("--renderers", a->renderers, "Comma-separated: wavelet, amr, vtk-pt, vtk-rc, vtk-zs (VTK's mappers)");
     cmd->add_option("--budget", a->budget, "Seconds each child run may take (default 300)");
     cmd->add_option("--memory-limit", a->memoryLimit, "Bytes each child run may use (default: 3/4 of available memory)");
-    cmd->add_option("--order", a->order, "Wavelet order (default 4)");
+    cmd->add_option("--order", a->order, "Wavelet order of a volume's encoding (default 4)");
+    cmd->add_option("--region", a->region, "Restrict every child run and the reference to this box, X0,X1,Y0,Y1,Z0,Z1 in world "
+                                           "coordinates (2-D: X0,X1,Y0,Y1), as convert/render --region");
+    cmd->add_option("--max-level", a->maxLevel, "Keep no detail finer than this level in every child run; the reference of a field "
+                                                "is then decoded at this level (as convert/render --max-level)")->check(CLI::Range(0, 30));
     cmd->add_option("--periodic", a->periodic, "Periodic axes (default none)");
     cmd->add_option("--size", a->size, "Image size WxH (default 400x400)");
     cmd->add_option("--tf", a->tf, "Transfer function of every rendering: a preset or a .json file (see render --help)");
@@ -78,6 +87,8 @@ void addReportCommand(CLI::App& app) {
                                          "--order", std::to_string(a->order), "--periodic", a->periodic, "--size", a->size,
                                          "--target-psnr", std::to_string(a->targetPsnr)};
         if (a->stability) args.push_back("--stability");
+        if (!a->region.empty()) args.insert(args.end(), {"--region", a->region});
+        if (a->maxLevel >= 0) args.insert(args.end(), {"--max-level", std::to_string(a->maxLevel)});
         if (!a->tf.empty()) args.insert(args.end(), {"--tf", a->tf});
         args.insert(args.end(), {"--azimuth", std::to_string(a->azimuth), "--elevation", std::to_string(a->elevation)});
         if (a->common.progress) args.push_back("--progress");

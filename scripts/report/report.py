@@ -6,6 +6,13 @@ its own binary with --wavamr. Every measurement runs in a child process with a
 time and memory limit; a run that fails is recorded as failed with its reason
 (the paper's hyphens) and the report goes on.
 
+INPUT is a uniform volume (the ground truth: the eps sweep encodes it), or a
+field without one, a *.wlt.h5 or a WABBIT file: the eps sweep then re-thresholds
+it (`encode INPUT --eps E`) and the reference is the field at its finest kept
+resolution, `decode` of the input (of `encode F.h5 --eps 0` for WABBIT) at
+--max-level L over --region R, refused (exit 2) when that would not fit the
+memory limit. --region and --max-level go to every convert and render.
+
 Outputs in DIR: report.json, report.csv, report.md, charts (PNG and SVG), the
 rendered images with difference images, and index.html showing all of it.
 """
@@ -42,6 +49,8 @@ def parse_args(argv):
     p.add_argument("--elevation", type=float, default=0.0)
     p.add_argument("--target-psnr", type=float, default=0.0)
     p.add_argument("--stability", action="store_true", help="add the stability sections (synthetic inputs)")
+    p.add_argument("--region", default="", help="X0,X1,Y0,Y1,Z0,Z1 for every child and the reference")
+    p.add_argument("--max-level", type=int, default=-1, help="keep no detail finer than this level (children and reference)")
     p.add_argument("--dims", default="")
     p.add_argument("--dtype", default="")
     p.add_argument("--progress", action="store_true")
@@ -64,9 +73,10 @@ class Runner:
     def __init__(self, budget, memory, log):
         self.budget, self.memory, self.log = budget, memory, log
 
-    def run(self, cmd, timeout=None, json_out=True, env=None):
-        """Returns (ok, result_dict_or_None, reason, seconds)."""
-        limit = self.memory
+    def run(self, cmd, timeout=None, json_out=True, env=None, memory=None):
+        """Returns (ok, result_dict_or_None, reason, seconds). memory: this
+        run's limit in bytes instead of the runner's (0: none)."""
+        limit = self.memory if memory is None else memory
 
         def limits():
             if limit > 0:
@@ -165,8 +175,15 @@ def main(argv):
     report["input_info"] = info
     size = a.size
     view = ["--azimuth", repr(a.azimuth), "--elevation", repr(a.elevation)] + (["--tf", a.tf] if a.tf else [])
+    restrict = (["--region", a.region] if a.region else []) + (["--max-level", str(a.max_level)] if a.max_level >= 0 else [])
+    report["region"], report["max_level"] = a.region or None, (a.max_level if a.max_level >= 0 else None)
+    if info.get("kind") in ("wavelet", "wabbit"):
+        return field_report(a, R, W, info, report, out, memory, eps_list, formats, renderers, size, view, restrict, say)
+    report["reference_text"] = "reference: the input volume" + (
+        " (errors over the whole volume; renderings over region %s)" % a.region if a.region else "")
     ref_png = os.path.join(out, "img", "uniform.png")
-    ok, ref, why, _ = R.run([W, "render", a.input, "-o", ref_png, "--method", "uniform", "--size", size, "--json"] + view + raw)
+    ok, ref, why, _ = R.run([W, "render", a.input, "-o", ref_png, "--method", "uniform", "--size", size, "--json"] + view + raw +
+                            (["--region", a.region] if a.region else []))
     report["reference"] = ref if ok else {"failed": why}
     if not ok:
         report["notes"].append("the uniform reference rendering failed: " + why)
@@ -188,47 +205,7 @@ def main(argv):
         row.update({"sigma": e["sigma"], "F": e["bytes"], "encode_seconds": e["seconds"], "encode_peak_rss": e["peak_rss_bytes"],
                     "max_error": e.get("max_error"), "rms_error": e.get("rms_error"),
                     "error_over_eps_norm": e.get("error_over_eps_norm"), "points_kept": e["points_kept"]})
-        row["formats"] = {}
-        for f in formats:
-            name, extra = FORMAT_FILES.get(f, (f, []))
-            path = os.path.join(out, "files", "%s_%s" % (tag, name))
-            ok, c, why, dt = R.run([W, "convert", wlt, "-o", path, "--json"] + extra)
-            if ok:
-                row["formats"][f] = {"bytes": c.get("bytes"), "seconds": c.get("seconds"), "peak_rss": c.get("peak_rss_bytes"),
-                                     "cells": c.get("cells"), "sigma_amr": c.get("sigma_amr"), "extra": c}
-                row.setdefault("sigma_amr", c.get("sigma_amr"))
-            else:
-                row["formats"][f] = {"failed": why}
-        row["render"] = {}
-        for r in renderers:
-            img = os.path.join(out, "img", "%s_%s.png" % (r, tag))
-            src, cmd = wlt, None
-            if r in ("wavelet", "amr"):
-                cmd = [W, "render", wlt, "-o", img, "--method", r, "--size", size, "--json"] + view
-            elif r in ("vtk-pt", "vtk-rc", "vtk-zs"):
-                mesh = os.path.join(out, "files", "%s_tetra.vtu" % tag)
-                if not os.path.exists(mesh):
-                    row["render"][r] = {"failed": "no tetra mesh"}
-                    continue
-                mapper = {"vtk-pt": "projected", "vtk-rc": "raycast", "vtk-zs": "zsweep"}[r]
-                cmd = xvfb() + ["/usr/bin/python3", os.path.join(HERE, "vtk_render.py"), mesh, img,
-                       "--mapper", mapper, "--size", size, "--reference", a.input] + view
-            if cmd is None:
-                row["render"][r] = {"failed": "unknown renderer"}
-                continue
-            ok, res, why, dt = R.run(cmd)
-            if not ok:
-                row["render"][r] = {"failed": why}
-                continue
-            entry = {"seconds": res.get("seconds", dt), "extra": res}
-            if os.path.exists(ref_png):
-                diff = os.path.join(out, "img", "%s_%s_diff.png" % (r, tag))
-                okc, cmp, whyc, _ = R.run([W, "compare", ref_png, img, "--diff", diff, "--json"])
-                if okc:
-                    entry.update({"psnr": cmp.get("psnr_db", cmp.get("psnr")), "ssim": cmp.get("ssim"), "rmse": cmp.get("rmse")})
-                else:
-                    entry["compare_failed"] = whyc
-            row["render"][r] = entry
+        measure(R, W, row, wlt, tag, out, formats, renderers, size, view, restrict, ref_png, a.input)
         # Peer: ZFP in fixed-accuracy mode at the same max error.
         if e.get("max_error"):
             row["zfp"] = zfp_peer(R, W, a.input, raw, out, tag, e["max_error"], info)
@@ -240,6 +217,140 @@ def main(argv):
         import stability
         report["stability"] = stability.run(R, W, out)
 
+    write_outputs(report, out)
+    print(json.dumps({"report": os.path.join(out, "index.html"), "rows": len(report["rows"])}))
+    return 0
+
+
+def measure(R, W, row, wlt, tag, out, formats, renderers, size, view, restrict, ref_png, reference):
+    """Converts the field of one eps to every format and renders it with every
+    renderer (against ref_png), all under `restrict` (--region, --max-level)."""
+    row["formats"] = {}
+    for f in formats:
+        name, extra = FORMAT_FILES.get(f, (f, []))
+        path = os.path.join(out, "files", "%s_%s" % (tag, name))
+        ok, c, why, dt = R.run([W, "convert", wlt, "-o", path, "--json"] + extra + restrict)
+        if ok:
+            row["formats"][f] = {"bytes": c.get("bytes"), "seconds": c.get("seconds"), "peak_rss": c.get("peak_rss_bytes"),
+                                 "cells": c.get("cells"), "sigma_amr": c.get("sigma_amr"), "extra": c}
+            row.setdefault("sigma_amr", c.get("sigma_amr"))
+        else:
+            row["formats"][f] = {"failed": why}
+    row["render"] = {}
+    for r in renderers:
+        img = os.path.join(out, "img", "%s_%s.png" % (r, tag))
+        src, cmd = wlt, None
+        if r in ("wavelet", "amr"):
+            cmd = [W, "render", wlt, "-o", img, "--method", r, "--size", size, "--json"] + view + restrict
+        elif r in ("vtk-pt", "vtk-rc", "vtk-zs"):
+            mesh = os.path.join(out, "files", "%s_tetra.vtu" % tag)
+            if not os.path.exists(mesh):
+                row["render"][r] = {"failed": "no tetra mesh"}
+                continue
+            mapper = {"vtk-pt": "projected", "vtk-rc": "raycast", "vtk-zs": "zsweep"}[r]
+            cmd = xvfb() + ["/usr/bin/python3", os.path.join(HERE, "vtk_render.py"), mesh, img,
+                   "--mapper", mapper, "--size", size, "--reference", reference] + view
+        if cmd is None:
+            row["render"][r] = {"failed": "unknown renderer"}
+            continue
+        ok, res, why, dt = R.run(cmd)
+        if not ok:
+            row["render"][r] = {"failed": why}
+            continue
+        entry = {"seconds": res.get("seconds", dt), "extra": res}
+        if os.path.exists(ref_png):
+            diff = os.path.join(out, "img", "%s_%s_diff.png" % (r, tag))
+            okc, cmp, whyc, _ = R.run([W, "compare", ref_png, img, "--diff", diff, "--json"])
+            if okc:
+                entry.update({"psnr": cmp.get("psnr_db", cmp.get("psnr")), "ssim": cmp.get("ssim"), "rmse": cmp.get("rmse")})
+            else:
+                entry["compare_failed"] = whyc
+        row["render"][r] = entry
+
+
+def reference_text(level, region):
+    return "reference: decoded field at level %d over %s" % (level, "region " + region if region else "the whole domain")
+
+
+def field_report(a, R, W, info, report, out, memory, eps_list, formats, renderers, size, view, restrict, say):
+    """The report of a field without a uniform ground truth (*.wlt.h5, WABBIT):
+    the reference is the field at its finest kept resolution (or at
+    --max-level) over --region, decoded once; every eps re-thresholds the input
+    and is measured against it."""
+    files = os.path.join(out, "files")
+    # Header reads and the reference are not measured runs: no child limit
+    # (the reference is checked against the limit below, before it is decoded).
+    generous = max(120.0, a.budget)
+    if info["kind"] == "wabbit":
+        # The blocks' values as a field, every node kept (encode --eps 0): its
+        # decode is the blocks' values on the finest uniform grid.
+        ref_field = os.path.join(files, "reference.wlt.h5")
+        ok, e0, why, _ = R.run([W, "encode", a.input, "-o", ref_field, "--eps", "0", "--json"], timeout=generous, memory=0)
+        if not ok:
+            sys.stderr.write("wavamr report: %s: %s\n" % (a.input, why))
+            return 2
+    else:
+        ref_field = a.input
+    where = (["--level", str(a.max_level)] if a.max_level >= 0 else []) + (["--region", a.region] if a.region else [])
+    ok, plan, why, _ = R.run([W, "decode", ref_field, "--plan", "--json"] + where, timeout=generous, memory=0)
+    if not ok:
+        sys.stderr.write("wavamr report: %s: %s\n" % (a.input, why))
+        return 2
+    text = reference_text(plan["level"], a.region)
+    need = max(plan["values_bytes"], plan["predicted_peak_bytes"])
+    if need > memory:
+        sys.stderr.write("wavamr report: %s: the reference (%s, %s points) is %d bytes as float64 and its decode needs about %d bytes, "
+                         "more than the report's memory limit of %d bytes (--memory-limit); restrict it with --region X0,X1,Y0,Y1,Z0,Z1 "
+                         "or --max-level L\n" % (a.input, text[len("reference: "):], "x".join(map(str, plan["shape"])),
+                                                   plan["values_bytes"], plan["predicted_peak_bytes"], int(memory)))
+        return 2
+    ref_npy = os.path.join(files, "reference.npy")
+    ok, dref, why, _ = R.run([W, "decode", ref_field, "-o", ref_npy, "--dtype", "float64", "--json"] + where, timeout=generous, memory=0)
+    if not ok:
+        sys.stderr.write("wavamr report: %s: decoding the reference: %s\n" % (a.input, why))
+        return 2
+    report["reference_text"] = text
+    report["reference_field"] = {"path": ref_npy, "shape": plan["shape"], "level": plan["level"], "origin": plan["origin"],
+                                 "spacing": plan["spacing"], "first_index": plan["first_index"], "values_bytes": plan["values_bytes"],
+                                 "seconds": dref.get("seconds"), "peak_rss_bytes": dref.get("peak_rss_bytes")}
+    ref_png = os.path.join(out, "img", "uniform.png")
+    ok, ref, why, _ = R.run([W, "render", ref_field, "-o", ref_png, "--method", "uniform", "--size", size, "--json"] + view + restrict)
+    report["reference"] = ref if ok else {"failed": why}
+    if not ok:
+        report["notes"].append("the uniform reference rendering failed: " + why)
+    report["notes"].append("no uniform ground truth: errors and image metrics are against the field at its finest kept "
+                           "resolution (ZFP peer and target-PSNR search not run)")
+    decoded = os.path.join(files, "decoded.npy")
+    for eps in eps_list:
+        say("eps %g" % eps)
+        row = {"eps": eps}
+        tag = ("%g" % eps).replace(".", "p")
+        wlt = os.path.join(files, "field_%s.wlt.h5" % tag)
+        ok, e, why, _ = R.run([W, "encode", a.input, "-o", wlt, "--eps", repr(eps), "--json"])
+        if not ok:
+            row["failed"] = "encode: " + why
+            report["rows"].append(row)
+            continue
+        row.update({"sigma": e["sigma"], "F": e["bytes"], "encode_seconds": e["seconds"], "encode_peak_rss": e["peak_rss_bytes"],
+                    "points_kept": e["points_kept"]})
+        # The error against the reference, on the reference's points.
+        ok, d, why, _ = R.run([W, "decode", wlt, "-o", decoded, "--dtype", "float64", "--json"] + where)
+        if ok:
+            okm, m, whym, _ = R.run(["/usr/bin/python3", os.path.join(HERE, "field_error.py"), decoded, ref_npy])
+            if okm:
+                row.update({"max_error": m["max_error"], "rms_error": m["rms_error"], "error_points": m["count"]})
+                norm = e.get("norm_value") or 0
+                row["error_over_eps_norm"] = m["max_error"] / (eps * norm) if norm > 0 else None
+            else:
+                row["error_failed"] = whym
+            os.remove(decoded)
+        else:
+            row["error_failed"] = "decode: " + why
+        measure(R, W, row, wlt, tag, out, formats, renderers, size, view, restrict, ref_png, ref_field)
+        report["rows"].append(row)
+    if a.stability:
+        import stability
+        report["stability"] = stability.run(R, W, out)
     write_outputs(report, out)
     print(json.dumps({"report": os.path.join(out, "index.html"), "rows": len(report["rows"])}))
     return 0
@@ -387,6 +498,8 @@ def table_columns(report):
 def markdown(report, cols):
     lines = ["# wavamr report", "", "Input: `%s`; command: `%s`; machine: %s, %s cores." %
              (report["input"], report["command"], report["machine"]["cpu"], report["machine"]["cores"]), ""]
+    if report.get("reference_text"):
+        lines.append("- " + report["reference_text"])
     for n in report["notes"]:
         lines.append("- " + n)
     lines += ["", "| " + " | ".join(c[0] for c in cols) + " |", "|" + "---|" * len(cols)]
@@ -435,6 +548,8 @@ def page(report, cols, out):
              "</head><body>",
              "<h1>wavamr report</h1>",
              "<p>Input <code>%s</code> on %s (%s cores).</p>" % (html.escape(report["input"]), html.escape(str(report["machine"]["cpu"])), report["machine"]["cores"])]
+    if report.get("reference_text"):
+        parts.append("<p class='reference'>%s</p>" % html.escape(report["reference_text"]))
     for n in report["notes"]:
         parts.append("<p>%s</p>" % html.escape(n))
     parts.append("<h2>Table</h2><div class='scroll'><table><tr>" + "".join("<th>%s</th>" % html.escape(c[0]) for c in cols) + "</tr>")
@@ -465,7 +580,8 @@ def page(report, cols, out):
     parts.append("<h2>Images</h2>")
     ref = os.path.join(out, "img", "uniform.png")
     if os.path.exists(ref):
-        parts.append("<div>" + img(ref, "ground truth (uniform)") + "</div>")
+        parts.append("<div>" + img(ref, "ground truth (uniform)" if not report.get("reference_field") else
+                                   "reference (uniform): " + report["reference_text"][len("reference: "):]) + "</div>")
     for row in report["rows"]:
         tag = ("%g" % row["eps"]).replace(".", "p")
         figs = []
