@@ -168,7 +168,8 @@ def main(argv):
 
     # Ground truth: the input volume rendered by the uniform path.
     # Reading the input is not a measured run: it gets its own generous limit.
-    info_ok, info, why, _ = R.run([W, "info", a.input, "--json"] + raw, timeout=max(120.0, a.budget))
+    # (No memory limit either: the reference of a field is checked against it below.)
+    info_ok, info, why, _ = R.run([W, "info", a.input, "--json"] + raw, timeout=max(120.0, a.budget), memory=0)
     if not info_ok:
         sys.stderr.write("wavamr report: %s: %s\n" % (a.input, why))
         return 2
