@@ -148,7 +148,7 @@ void addEncodeCommand(CLI::App& app) {
                                                            std::to_string(a->order) + " does not apply"));
             const double tRead = readTime.seconds();
             Stopwatch encTime;
-            WaveletField f = rethreshold(in, a->eps);
+            WaveletField f = a->eps > 0 ? rethreshold(in, a->eps) : in;
             const double tEncode = encTime.seconds();
             nlohmann::json j = fieldFigures(f);
             j["encode_path"] = "rethreshold";
