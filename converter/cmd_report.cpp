@@ -87,7 +87,7 @@ void addReportCommand(CLI::App& app) {
                                          "--order", std::to_string(a->order), "--periodic", a->periodic, "--size", a->size,
                                          "--target-psnr", std::to_string(a->targetPsnr)};
         if (a->stability) args.push_back("--stability");
-        if (!a->region.empty()) args.insert(args.end(), {"--region", a->region});
+        if (!a->region.empty()) args.push_back("--region=" + a->region);  // "=": argparse reads "-5,5,..." as an option otherwise
         if (a->maxLevel >= 0) args.insert(args.end(), {"--max-level", std::to_string(a->maxLevel)});
         if (!a->tf.empty()) args.insert(args.end(), {"--tf", a->tf});
         args.insert(args.end(), {"--azimuth", std::to_string(a->azimuth), "--elevation", std::to_string(a->elevation)});

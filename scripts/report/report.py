@@ -176,7 +176,7 @@ def main(argv):
     report["input_info"] = info
     size = a.size
     view = ["--azimuth", repr(a.azimuth), "--elevation", repr(a.elevation)] + (["--tf", a.tf] if a.tf else [])
-    restrict = (["--region", a.region] if a.region else []) + (["--max-level", str(a.max_level)] if a.max_level >= 0 else [])
+    restrict = (["--region=" + a.region] if a.region else []) + (["--max-level", str(a.max_level)] if a.max_level >= 0 else [])
     report["region"], report["max_level"] = a.region or None, (a.max_level if a.max_level >= 0 else None)
     if info.get("kind") in ("wavelet", "wabbit"):
         return field_report(a, R, W, info, report, out, memory, eps_list, formats, renderers, size, view, restrict, say)
@@ -184,7 +184,7 @@ def main(argv):
         " (errors over the whole volume; renderings over region %s)" % a.region if a.region else "")
     ref_png = os.path.join(out, "img", "uniform.png")
     ok, ref, why, _ = R.run([W, "render", a.input, "-o", ref_png, "--method", "uniform", "--size", size, "--json"] + view + raw +
-                            (["--region", a.region] if a.region else []))
+                            (["--region=" + a.region] if a.region else []))
     report["reference"] = ref if ok else {"failed": why}
     if not ok:
         report["notes"].append("the uniform reference rendering failed: " + why)
@@ -292,7 +292,7 @@ def field_report(a, R, W, info, report, out, memory, eps_list, formats, renderer
             return 2
     else:
         ref_field = a.input
-    where = (["--level", str(a.max_level)] if a.max_level >= 0 else []) + (["--region", a.region] if a.region else [])
+    where = (["--level", str(a.max_level)] if a.max_level >= 0 else []) + (["--region=" + a.region] if a.region else [])
     ok, plan, why, _ = R.run([W, "decode", ref_field, "--plan", "--json"] + where, timeout=generous, memory=0)
     if not ok:
         sys.stderr.write("wavamr report: %s: %s\n" % (a.input, why))
@@ -453,6 +453,8 @@ def failures(report):
             for name, v in row.get(group, {}).items():
                 if isinstance(v, dict) and "failed" in v:
                     out.append((row["eps"], name, v["failed"]))
+        if row.get("error_failed"):
+            out.append((row["eps"], "error against the reference", row["error_failed"]))
         if isinstance(row.get("zfp"), dict) and "failed" in row["zfp"]:
             out.append((row["eps"], "zfp", row["zfp"]["failed"]))
     return out
