@@ -222,3 +222,36 @@ TEST(DecodeRegion, EncodeRethresholdsAWaveletFile) {
     EXPECT_EQ(runWavamr("encode " + wlt + " -o " + out + " --order 4").status, 2);
     fs::remove_all(dir);
 }
+
+// render --method uniform of a field with --region decodes only the region's
+// box: a region holding the whole domain renders the same bytes as none, and a
+// smaller one decodes the points decodeBox gives.
+TEST(DecodeRegion, UniformRenderOfARegion) {
+    const fs::path dir = fs::temp_directory_path() / ("wavamr_uniform_region_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const WaveletField f = smoothField({37, 29, 31}, 4, {false, false, false});
+    const std::string wlt = (dir / "f.wlt.h5").string(), a = (dir / "a.png").string(), b = (dir / "b.png").string();
+    writeWaveletFile(wlt, f);
+    runJson("render " + wlt + " -o " + a + " --size 40x32 --method uniform");
+    const nlohmann::json jb = runJson("render " + wlt + " -o " + b + " --size 40x32 --method uniform --region=-10,10,-10,10,-10,10");
+    EXPECT_EQ(jb["uniform_points"].get<std::int64_t>(), f.grid.inputCount());
+    auto slurp = [](const std::string& p) {
+        std::string s;
+        if (FILE* fp = std::fopen(p.c_str(), "rb")) {
+            char buf[4096];
+            std::size_t n;
+            while ((n = std::fread(buf, 1, sizeof buf, fp)) > 0) s.append(buf, n);
+            std::fclose(fp);
+        }
+        return s;
+    };
+    EXPECT_EQ(slurp(a), slurp(b));
+    Region world;
+    world.lo = {-0.4, 0.3, 1.05};
+    world.hi = {-0.3, 0.6, 1.2};
+    const int level = f.grid.maxLevel() - 1;
+    const nlohmann::json jc = runJson("render " + wlt + " -o " + b + " --size 40x32 --method uniform --max-level " + std::to_string(level) +
+                                      " --region " + regionText(world));
+    EXPECT_EQ(jc["uniform_points"].get<std::int64_t>(), decodeBox(f.grid, level, fineRegion(world, f)).count());
+    fs::remove_all(dir);
+}
