@@ -45,7 +45,8 @@ def make_all(report, out):
     if allp and max(p[0] for p in allp) > 20 * min(p[0] for p in allp):
         ax.set_xscale("log")
     ax.set_xlabel("render time (s)")
-    ax.set_ylabel("PSNR against the uniform ground truth (dB)")
+    ax.set_ylabel("PSNR against the uniform ground truth (dB)" if not report.get("reference_field") else
+                  "PSNR against the decoded reference field (dB)")
     ax.set_title("Speed against accuracy (labels: eps)")
     if any_point:
         ax.legend(fontsize=8)
