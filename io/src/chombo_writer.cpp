@@ -243,10 +243,11 @@ void writeChombo(const std::string& path, const ChomboFile& f, const ChomboFill&
     writeChomboImpl(path, f, checkNesting, &fill, batchValues);
 }
 
-std::int64_t chomboStreamWorkBytes(std::int64_t batchValues) {
-    // The batch, its carry (under one step more) and the erase; HDF5's chunk
-    // cache (1 MB a dataset) and deflate buffers of a 512 kB chunk.
-    return 8 * 2 * std::max<std::int64_t>(batchValues, std::int64_t(1) << 16) + (std::int64_t(4) << 20);
+std::int64_t chomboStreamWorkBytes(std::int64_t batchValues, std::int64_t largestLevelValues) {
+    // The batch and its carry (under one step more), at most a level and a box;
+    // HDF5's chunk cache (1 MB a dataset) and deflate buffers of a 512 kB chunk.
+    const std::int64_t step = std::max<std::int64_t>(batchValues, std::int64_t(1) << 16);
+    return 8 * std::min(2 * step, largestLevelValues + (std::int64_t(1) << 16)) + (std::int64_t(4) << 20);
 }
 
 }  // namespace wavamr

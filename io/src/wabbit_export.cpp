@@ -397,7 +397,7 @@ std::string wabbitChomboUnsupported(const WabbitData& d) {
     return makePlan(d, plan);
 }
 
-std::int64_t wabbitChomboWorkBytes(const WabbitData& d, const ChomboExportOptions&) {
+std::int64_t wabbitChomboWorkBytes(const WabbitData& d, const ChomboExportOptions& options) {
     const Plan plan = requirePlan(d, d.path);
     std::int64_t boxes = 0;
     for (const LevelPlan& L : plan.levels) boxes += std::int64_t(L.boxes.size());
@@ -405,8 +405,14 @@ std::int64_t wabbitChomboWorkBytes(const WabbitData& d, const ChomboExportOption
     // a block id, twice: the plan and the file's levels), a block array with
     // its halo per thread, and the write batch.
     const std::int64_t perThread = 8 * std::int64_t(d.bs[0] + 1 + 2 * kHalo) * (d.bs[1] + 1 + 2 * kHalo) * (d.dim > 2 ? d.bs[2] + 1 + 2 * kHalo : 1);
+    std::int64_t largest = 0;
+    for (const LevelPlan& L : plan.levels) {
+        std::int64_t v = 0;
+        for (const Box& b : L.boxes) v += chomboBoxValues(b, d.dim, options.nodeCentred);
+        largest = std::max(largest, v);
+    }
     return 24 * std::int64_t(d.blocks.size()) + boxes * (2 * std::int64_t(sizeof(Box)) + 4) +
-           perThread * std::int64_t(tbb::this_task_arena::max_concurrency()) + chomboStreamWorkBytes();
+           perThread * std::int64_t(tbb::this_task_arena::max_concurrency()) + chomboStreamWorkBytes(std::int64_t(1) << 22, largest);
 }
 
 namespace {
@@ -694,15 +700,18 @@ std::string wabbitHtgUnsupported(const WabbitData& d) {
 std::int64_t wabbitHtgWorkBytes(const WabbitData& d) {
     HtgPlan h;
     if (const std::string why = makeHtgPlan(d, h); !why.empty()) throw InputError(fileMessage(d.path, "HyperTreeGrid straight from the blocks: " + why));
-    std::int64_t boxes = 0;
-    for (const LevelPlan& L : h.plan.levels) boxes += std::int64_t(L.boxes.size());
+    std::int64_t boxes = 0, widest = 0;
+    for (const LevelPlan& L : h.plan.levels) {
+        boxes += std::int64_t(L.boxes.size());
+        widest = std::max(widest, std::int64_t(L.boxes.size()));
+    }
     const std::int64_t blockValues = std::int64_t(d.bs[0]) * (d.dim > 1 ? d.bs[1] : 1) * (d.dim > 2 ? d.bs[2] : 1);
     // The block hash; the boxes in the plan and the tile maps (~80 a box);
     // bits and counts; a batch of 256 boxes' values twice (filled, reordered);
     // a block array with its halo per thread.
     const std::int64_t perThread = 8 * std::int64_t(d.bs[0] + 1 + 2 * kHalo) * (d.bs[1] + 1 + 2 * kHalo) * (d.dim > 2 ? d.bs[2] + 1 + 2 * kHalo : 1);
     return 24 * std::int64_t(d.blocks.size()) + boxes * (std::int64_t(sizeof(Box)) + 84) + std::int64_t(h.bits.size()) +
-           12 * std::int64_t(h.depth.size()) + 8 * std::int64_t(h.perDepth.size()) + 2 * 256 * 8 * blockValues +
+           12 * std::int64_t(h.depth.size()) + 8 * std::int64_t(h.perDepth.size()) + 2 * std::min<std::int64_t>(256, widest) * 8 * blockValues +
            perThread * std::int64_t(tbb::this_task_arena::max_concurrency()) + (std::int64_t(8) << 20);
 }
 

@@ -143,7 +143,10 @@ std::int64_t wabbitVdbWorkBytes(const WabbitData& d) {
         }
         tree += vdbTreeBytes(counts[0], counts[1], counts[2]);
     }
-    const std::int64_t batch = 256 * d.nodesPerBlock() * 16 * 2;  // coordinates and values of a batch, with vector slack
+    std::int64_t widest = 0;
+    for (const auto& L : plan.blocks) widest = std::max(widest, std::int64_t(L.size()));
+    // Coordinates and values of a batch of blocks (at most 256, at most a level's), with vector slack.
+    const std::int64_t batch = std::min<std::int64_t>(256, widest) * d.nodesPerBlock() * 16 * 2;
     return 24 * std::int64_t(d.blocks.size()) + tree + batch;
 }
 

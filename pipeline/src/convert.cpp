@@ -349,7 +349,7 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     {
         MemoryPlan plan;
         plan.add("read", shape.valueBytes() + std::min<std::int64_t>(shape.valueBytes(), std::int64_t(32) << 20));
-        plan.add(stageName, 24 * shape.blocks + chomboStreamWorkBytes());
+        plan.add(stageName, 24 * shape.blocks + chomboStreamWorkBytes(std::int64_t(1) << 22, shape.valueBytes() / 8));
         figures["predicted_load_bytes"] = plan.peak() - plan.held();
         plan.require(a.maxMemory, a.input, "reading the blocks", "allow more memory (the blocks must be read)");
     }

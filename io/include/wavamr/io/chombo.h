@@ -60,7 +60,8 @@ void writeChombo(const std::string& path, const ChomboFile& file, const ChomboFi
                  std::int64_t batchValues = std::int64_t(1) << 22);
 
 /// Bytes writeChombo(path, file, fill, ..., batchValues) holds beside @p file:
-/// the batch and its carry, and HDF5's chunk cache and compression buffers.
-std::int64_t chomboStreamWorkBytes(std::int64_t batchValues = std::int64_t(1) << 22);
+/// the batch and its carry (no more than the largest level's values,
+/// @p largestLevelValues, and a box), and HDF5's chunk cache and compression buffers.
+std::int64_t chomboStreamWorkBytes(std::int64_t batchValues = std::int64_t(1) << 22, std::int64_t largestLevelValues = std::int64_t(1) << 40);
 
 }  // namespace wavamr
