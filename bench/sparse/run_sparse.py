@@ -92,8 +92,10 @@ def chart(res: dict, path: str) -> None:
                         ts.append(c["wall_seconds"])
                         ms.append(c["kernel_peak_rss_bytes"] / 2**20)
             if xs:
-                ax[0][col].plot(xs, ts, marker=markers.get(fmt, "."), label=fmt)
-                ax[1][col].plot(xs, ms, marker=markers.get(fmt, "."), label=fmt)
+                via = {c.get("via") for r in cases for c in r["runs"] if c["format"] == fmt}
+                label = fmt.replace(":field", " (through the field)") + (" (from the blocks)" if "blocks" in via else "")
+                ax[0][col].plot(xs, ts, marker=markers.get(fmt, "."), label=label)
+                ax[1][col].plot(xs, ms, marker=markers.get(fmt, "."), label=label)
         xs = [r[xkey] for r in cases]
         if part == "blocks":
             ax[1][col].plot(xs, [r["input_bytes"] * 2 / 2**20 for r in cases], "k--", label="2 x input file")
