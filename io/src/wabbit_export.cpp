@@ -682,6 +682,21 @@ std::string makeHtgPlan(const WabbitData& d, HtgPlan& h) {
     return "";
 }
 
+/// @p text with XML's special characters escaped (an attribute value).
+std::string xmlEscaped(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+        switch (c) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            default: out += c;
+        }
+    }
+    return out;
+}
+
 /// Writes @p v's raw bytes.
 template <class T>
 void put(std::ofstream& out, const std::vector<T>& v) {
@@ -744,7 +759,7 @@ HtgExportFigures exportWabbitHtg(const WabbitData& d, const std::string& path, c
         offset[q] = at;
         at += 8 + sizes[q];
     }
-    const std::string name = d.fieldNames[std::size_t(component)];
+    const std::string name = xmlEscaped(d.fieldNames[std::size_t(component)]);
     auto array = [&](const char* type, const char* nm, std::uint64_t tuples, int q) {
         return std::string("      <DataArray type=\"") + type + "\" Name=\"" + nm + "\" NumberOfTuples=\"" + std::to_string(tuples) +
                "\" format=\"appended\" offset=\"" + std::to_string(offset[q]) + "\"/>\n";
