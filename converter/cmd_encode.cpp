@@ -171,8 +171,7 @@ void addEncodeCommand(CLI::App& app) {
             WaveletField f = a->eps > 0 ? rethreshold(exact, a->eps) : std::move(exact);
             const double tEncode = encTime.seconds();
             nlohmann::json j = fieldFigures(f);
-            j["solver"] = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs}, {"levels", {w.minLevel, w.maxLevel}},
-                           {"time", w.time}, {"iteration", w.iteration}, {"pruned", w.pruned}, {"shared_node_mismatch", w.sharedNodeMismatch}};
+            j["solver"] = solverFigures(w);
             if (a->check) {
                 // Error at the blocks' nodes, the data the solver wrote.
                 Stopwatch checkTime;

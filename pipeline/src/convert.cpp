@@ -254,6 +254,41 @@ ProgressCallback stageProgress(ConvertJob& job, double lo, double hi) {
     return [&job, lo, hi](double p) { job.progress(lo, hi, p); return false; };
 }
 
+/// The figures of a Chombo export (--json): levels, centering, efficiency target, values.
+void addChomboFigures(nlohmann::json& figures, const ChomboExportFigures& f, const std::string& centering, double boxEfficiency) {
+    nlohmann::json levels = nlohmann::json::array();
+    for (const ChomboLevelFigures& l : f.levels)
+        levels.push_back({{"tree_level", l.treeLevel}, {"dx", l.dx}, {"boxes", l.boxes.size()}, {"tree_cells", l.treeCells},
+                          {"box_cells", l.boxCells}, {"efficiency", l.efficiency}});
+    figures["chombo_levels"] = levels;
+    figures["centering"] = centering;
+    figures["box_efficiency"] = boxEfficiency;
+    figures["embedded"] = f.embedded;
+    figures["values"] = f.values;
+}
+
+/// The figures of an OpenVDB export: mode, grids and the active voxels of all.
+void addVdbFigures(nlohmann::json& figures, const VdbExportFigures& f, const std::string& mode) {
+    nlohmann::json grids = nlohmann::json::array();
+    std::int64_t active = 0;
+    for (const VdbGridFigures& g : f.grids) {
+        grids.push_back({{"name", g.name}, {"tree_level", g.treeLevel}, {"voxel_size", g.voxelSize}, {"active_voxels", g.activeVoxels}});
+        active += g.activeVoxels;
+    }
+    figures["vdb_mode"] = mode;
+    figures["vdb_grids"] = grids;
+    figures["active_voxels"] = active;
+}
+
+/// The figures of a HyperTreeGrid export.
+void addHtgFigures(nlohmann::json& figures, const HtgExportFigures& f) {
+    figures["htg_trees"] = f.trees;
+    figures["htg_root_cells"] = f.rootCells;
+    figures["htg_leaves"] = f.leaves;
+    figures["htg_vertices"] = f.vertices;
+    figures["htg_depth"] = f.depth;
+}
+
 void writeChomboFormat(ConvertJob& job) {
     const ConvertOptions& a = job.args;
     ChomboExportOptions o;
@@ -265,15 +300,7 @@ void writeChomboFormat(ConvertJob& job) {
     job.log.begin();
     const ChomboExportFigures f = exportChombo(job.field, job.tree, a.output, o);
     job.log.end("write");
-    nlohmann::json levels = nlohmann::json::array();
-    for (const ChomboLevelFigures& l : f.levels)
-        levels.push_back({{"tree_level", l.treeLevel}, {"dx", l.dx}, {"boxes", l.boxes.size()}, {"tree_cells", l.treeCells},
-                          {"box_cells", l.boxCells}, {"efficiency", l.efficiency}});
-    job.figures["chombo_levels"] = levels;
-    job.figures["centering"] = a.centering;
-    job.figures["box_efficiency"] = a.boxEfficiency;
-    job.figures["embedded"] = f.embedded;
-    job.figures["values"] = f.values;
+    addChomboFigures(job.figures, f, a.centering, a.boxEfficiency);
 }
 
 void writeVdbFormat(ConvertJob& job) {
@@ -288,15 +315,7 @@ void writeVdbFormat(ConvertJob& job) {
     job.log.begin();
     const VdbExportFigures f = exportVdb(job.field, job.tree, a.output, o);
     job.log.end("write");
-    nlohmann::json grids = nlohmann::json::array();
-    std::int64_t active = 0;
-    for (const VdbGridFigures& g : f.grids) {
-        grids.push_back({{"name", g.name}, {"tree_level", g.treeLevel}, {"voxel_size", g.voxelSize}, {"active_voxels", g.activeVoxels}});
-        active += g.activeVoxels;
-    }
-    job.figures["vdb_mode"] = a.vdb;
-    job.figures["vdb_grids"] = grids;
-    job.figures["active_voxels"] = active;
+    addVdbFigures(job.figures, f, a.vdb);
     if (single) {
         job.figures["vdb_threshold"] = f.activeThreshold;
         job.figures["vdb_lattice"] = f.lattice;
@@ -310,11 +329,7 @@ void writeHtgFormat(ConvertJob& job) {
     job.log.begin();
     const HtgExportFigures f = exportHtg(job.field, job.tree, job.args.output, o);
     job.log.end("write");
-    job.figures["htg_trees"] = f.trees;
-    job.figures["htg_root_cells"] = f.rootCells;
-    job.figures["htg_leaves"] = f.leaves;
-    job.figures["htg_vertices"] = f.vertices;
-    job.figures["htg_depth"] = f.depth;
+    addHtgFigures(job.figures, f);
 }
 
 }  // namespace
@@ -380,34 +395,11 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     if (htg) {
         HtgExportOptions ho;
         ho.progress = co.progress;
-        const HtgExportFigures f = exportWabbitHtg(w, a.output, ho);
-        figures["htg_trees"] = f.trees;
-        figures["htg_vertices"] = f.vertices;
-        figures["htg_leaves"] = f.leaves;
-        figures["htg_depth"] = f.depth;
-        figures["htg_root_cells"] = f.rootCells;
+        addHtgFigures(figures, exportWabbitHtg(w, a.output, ho));
     } else if (chombo) {
-        const ChomboExportFigures f = exportWabbitChombo(w, a.output, co);
-        nlohmann::json levels = nlohmann::json::array();
-        for (const ChomboLevelFigures& l : f.levels)
-            levels.push_back({{"tree_level", l.treeLevel}, {"dx", l.dx}, {"boxes", l.boxes.size()}, {"tree_cells", l.treeCells},
-                              {"box_cells", l.boxCells}, {"efficiency", l.efficiency}});
-        figures["chombo_levels"] = levels;
-        figures["centering"] = a.centering;
-        figures["box_efficiency"] = 1.0;
-        figures["embedded"] = f.embedded;
-        figures["values"] = f.values;
+        addChomboFigures(figures, exportWabbitChombo(w, a.output, co), a.centering, 1.0);  // the blocks are the boxes
     } else {
-        const VdbExportFigures f = exportWabbitVdb(w, a.output, vo);
-        nlohmann::json grids = nlohmann::json::array();
-        std::int64_t active = 0;
-        for (const VdbGridFigures& g : f.grids) {
-            grids.push_back({{"name", g.name}, {"tree_level", g.treeLevel}, {"voxel_size", g.voxelSize}, {"active_voxels", g.activeVoxels}});
-            active += g.activeVoxels;
-        }
-        figures["vdb_mode"] = "levels";
-        figures["vdb_grids"] = grids;
-        figures["active_voxels"] = active;
+        addVdbFigures(figures, exportWabbitVdb(w, a.output, vo), "levels");
     }
     log.end("write");
     const GridHierarchy g = wabbitGrid(w);
@@ -419,8 +411,7 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     figures["dims"] = {g.axis(0).size, g.axis(1).size, g.axis(2).size};
     figures["levels"] = g.maxLevel();
     figures["field"] = w.fieldNames.front();
-    figures["solver"] = {{"format", "wabbit"}, {"blocks", w.blocks.size()}, {"block_size", w.bs}, {"levels", {w.minLevel, w.maxLevel}},
-                         {"time", w.time}, {"iteration", w.iteration}, {"pruned", w.pruned}, {"shared_node_mismatch", w.sharedNodeMismatch}};
+    figures["solver"] = solverFigures(w);
     figures["leaf_cells"] = std::int64_t(w.blocks.size()) * w.bs[0] * (w.dim > 1 ? w.bs[1] : 1) * (w.dim > 2 ? w.bs[2] : 1);
     figures["isotropic_level"] = isotropicLevel(g);
     figures["max_memory_bytes"] = a.maxMemory;

@@ -30,4 +30,9 @@ nlohmann::json fieldFigures(const WaveletField& f) {
     return j;
 }
 
+nlohmann::json solverFigures(const WabbitData& d) {
+    return {{"format", "wabbit"}, {"blocks", d.blocks.size()}, {"block_size", d.bs}, {"levels", {d.minLevel, d.maxLevel}},
+            {"time", d.time}, {"iteration", d.iteration}, {"pruned", d.pruned}, {"shared_node_mismatch", d.sharedNodeMismatch}};
+}
+
 }  // namespace wavamr

@@ -6,6 +6,7 @@
 
 #include "wavamr/error.h"
 #include "wavamr/io/wavelet_file.h"
+#include "wavamr/pipeline/figures.h"
 
 namespace wavamr {
 
@@ -154,9 +155,7 @@ LoadedField loadAllLevels(const std::string& path, const LoadOptions& o) {
     stage(o.log, true);
     out.field = wabbitField(*w);
     stage(o.log, false, "encode");
-    out.figures["solver"] = {{"format", "wabbit"}, {"blocks", w->blocks.size()}, {"block_size", w->bs},
-                             {"levels", {w->minLevel, w->maxLevel}}, {"time", w->time}, {"iteration", w->iteration},
-                             {"pruned", w->pruned}, {"shared_node_mismatch", w->sharedNodeMismatch}};
+    out.figures["solver"] = solverFigures(*w);
     if (region) {
         out.figures["solver"]["blocks_read"] = w->blocks.size();
         out.figures["solver"]["file_blocks"] = w->fileBlocks;

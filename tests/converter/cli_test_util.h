@@ -18,6 +18,18 @@ struct RunResult {
 
 inline std::string wavamrBinary() { return wavamr::test::binary(); }
 
+/// The bytes of file @p path ("" when it cannot be read).
+inline std::string readFileBytes(const std::string& path) {
+    std::string s;
+    if (FILE* f = std::fopen(path.c_str(), "rb")) {
+        char buf[4096];
+        std::size_t n;
+        while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
+        std::fclose(f);
+    }
+    return s;
+}
+
 /// Runs `wavamr ARGS` through the shell; stdout and stderr captured apart.
 inline RunResult runWavamr(const std::string& args) {
     namespace fs = std::filesystem;
@@ -30,18 +42,8 @@ inline RunResult runWavamr(const std::string& args) {
     RunResult r;
     const int raw = std::system(cmd.c_str());
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    auto slurp = [](const std::string& p) {
-        std::string s;
-        if (FILE* f = std::fopen(p.c_str(), "rb")) {
-            char buf[4096];
-            std::size_t n;
-            while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
-            std::fclose(f);
-        }
-        return s;
-    };
-    r.out = slurp(outFile);
-    r.err = slurp(errFile);
+    r.out = readFileBytes(outFile);
+    r.err = readFileBytes(errFile);
     fs::remove(outFile);
     fs::remove(errFile);
     return r;

@@ -353,19 +353,6 @@ TEST(Region, ConvertCommand) {
     fs::remove_all(dir);
 }
 
-namespace {
-std::string fileBytesOf(const std::string& p) {
-    std::string s;
-    if (FILE* f = std::fopen(p.c_str(), "rb")) {
-        char buf[4096];
-        std::size_t n;
-        while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
-        std::fclose(f);
-    }
-    return s;
-}
-}  // namespace
-
 // render --region: rays and camera follow the region's box (the domain clipped
 // to it); a region holding the whole domain renders the same image, byte for
 // byte, as no region (amr: the region's tree is then the whole tree).
@@ -381,7 +368,7 @@ TEST(Region, RenderCommand) {
             const std::string a = (dir / "a.png").string(), b = (dir / "b.png").string(), c = (dir / "c.png").string();
             runJson("render " + in + " -o " + a + " --size 48x40 --method " + method);
             runJson("render " + in + " -o " + b + " --size 48x40 --method " + method + " --region -10,10,-10,10,-10,10");
-            EXPECT_EQ(fileBytesOf(a), fileBytesOf(b)) << in << " " << method;
+            EXPECT_EQ(readFileBytes(a), readFileBytes(b)) << in << " " << method;
             const bool isWab = in == wab;
             const std::array<double, 6> box = isWab ? std::array<double, 6>{0.1, 0.45, 0.2, 0.6, 0.3, 0.5}
                                                     : std::array<double, 6>{-0.4, -0.2, 0.3, 0.45, 1.05, 1.2};
@@ -391,7 +378,7 @@ TEST(Region, RenderCommand) {
             for (int k = 0; k < 6; ++k) EXPECT_NEAR(j["bounds"][std::size_t(k)].get<double>(), box[std::size_t(k)], 1e-12) << k;
             for (int a2 = 0; a2 < 3; ++a2)
                 EXPECT_NEAR(j["camera"]["focal_point"][std::size_t(a2)].get<double>(), 0.5 * (box[std::size_t(2 * a2)] + box[std::size_t(2 * a2 + 1)]), 1e-9);
-            EXPECT_NE(fileBytesOf(a), fileBytesOf(c));
+            EXPECT_NE(readFileBytes(a), readFileBytes(c));
             if (std::string(method) == "amr") {
                 EXPECT_GT(j["region_leaves"].get<std::int64_t>(), 0);
             }

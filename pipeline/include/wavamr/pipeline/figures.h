@@ -1,8 +1,9 @@
 #pragma once
 /// @file figures.h
-/// Figures describing a wavelet field, shared by encode, info and convert.
+/// Figures describing a wavelet field and solver blocks, shared by encode, info and convert.
 #include <nlohmann/json.hpp>
 
+#include "wavamr/io/wabbit.h"
 #include "wavamr/wavelet/field.h"
 
 namespace wavamr {
@@ -11,5 +12,9 @@ namespace wavamr {
 /// source_type, order, levels, coarse_dims, eps, norm, norm_value, range,
 /// points_total, points_kept, coarse_points, sigma, details_per_level.
 nlohmann::json fieldFigures(const WaveletField& f);
+
+/// The "solver" figures of WABBIT blocks: format, blocks, block_size, levels,
+/// time, iteration, pruned, shared_node_mismatch.
+nlohmann::json solverFigures(const WabbitData& d);
 
 }  // namespace wavamr
