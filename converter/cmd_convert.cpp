@@ -1,4 +1,4 @@
-// wavamr convert INPUT -o OUT.vtu|OUT.vtk|OUT.hdf5|OUT.vdb|OUT.htg [--format NAME]
+// wavamr convert INPUT -o OUT.vtu|OUT.vtk|OUT.vtkhdf|OUT.hdf5|OUT.vdb|OUT.htg [--format NAME]
 //                [--cells tetra|voxel|conforming|delaunay] [--eps E] [--compression zlib|lz4|none]
 //                [--centering cell|node] [--box-efficiency F] [--max-box-size N]
 //                [--vdb levels|single] [--vdb-resolution N] [--vdb-threshold T]
@@ -96,6 +96,12 @@ void writePvd(const std::string& path, const std::vector<SeriesStep>& steps) {
     writePvdCollection(path, entries);
 }
 
+void writeFileSeries(const std::string& path, const std::vector<SeriesStep>& steps) {
+    std::vector<std::pair<double, std::string>> entries;
+    for (const SeriesStep& s : steps) entries.emplace_back(s.time, s.output);
+    writeFileSeriesCollection(path, entries);
+}
+
 /// Converts one input into one output (a->input, a->output) and returns the figures.
 nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         ThreadScope threads(a->common.threads);
@@ -146,12 +152,12 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
 
 void addConvertCommand(CLI::App& app) {
     auto a = std::make_shared<ConvertArgs>();
-    CLI::App* cmd = app.add_subcommand("convert", "Complete a wavelet field to AMR and write it for ParaView/VisIt/yt/OpenVDB tools (.vtu, .vtk, .hdf5, .vdb, .htg)");
+    CLI::App* cmd = app.add_subcommand("convert", "Complete a wavelet field to AMR and write it for ParaView/VisIt/yt/OpenVDB tools (.vtu, .vtk, .vtkhdf, .hdf5, .vdb, .htg)");
     cmd->add_option("input", a->inputs, "Wavelet file (*.wlt.h5), WABBIT file, or a volume (.npy, .raw, .vti, .nrrd, FILE.h5:/dataset) "
                                         "to encode first; several files: the steps of a time series (one output each plus a .pvd)")->required();
-    cmd->add_option("-o,--output", a->output, "Output: .vtu (XML, appended binary), .vtk (legacy binary), .hdf5 (Chombo AMR), "
+    cmd->add_option("-o,--output", a->output, "Output: .vtu (XML, appended binary), .vtk (legacy binary), .vtkhdf (VTKHDF 1.0 UnstructuredGrid), .hdf5 (Chombo AMR), "
                                                ".vdb (OpenVDB) or .htg (VTK HyperTreeGrid)")->required();
-    cmd->add_option("--format", a->format, "Output format whatever the extension: vtu, vtk, chombo, vdb, htg (default: from the extension)");
+    cmd->add_option("--format", a->format, "Output format whatever the extension: vtu, vtk, vtkhdf, chombo, vdb, htg (default: from the extension)");
     cmd->add_option("--centering", a->centering, "Chombo: cell (values at cell centres) or node (data_centering 7) (default cell)");
     cmd->add_option("--box-efficiency", a->boxEfficiency, "Chombo: box clustering efficiency, tagged/box cells (default 0.7)");
     cmd->add_option("--via", a->via, "WABBIT to Chombo or OpenVDB levels: blocks (values read from the blocks, the blocks are the boxes: "
@@ -162,7 +168,7 @@ void addConvertCommand(CLI::App& app) {
     cmd->add_option("--vdb", a->vdb, "OpenVDB: levels (one grid per AMR level) or single (one resampled grid) (default levels)");
     cmd->add_option("--vdb-resolution", a->vdbResolution, "OpenVDB single: voxels along the longest axis (default 256)");
     cmd->add_option("--vdb-threshold", a->vdbThreshold, "OpenVDB single: active where |u| > T*||u|| (default: the field's eps)");
-    cmd->add_option("--cells", a->cells, "Cells (.vtu/.vtk): tetra (six VTK_TETRA per leaf, the paper's split: cracks at level jumps), voxel (one VTK_VOXEL per leaf), "
+    cmd->add_option("--cells", a->cells, "Cells (.vtu/.vtk/.vtkhdf): tetra (six VTK_TETRA per leaf, the paper's split: cracks at level jumps), voxel (one VTK_VOXEL per leaf), "
                                        "conforming (crack-free VTK_TETRA, hanging nodes shared) or delaunay (CGAL Delaunay of the AMR nodes) (default tetra)");
     cmd->add_option("--eps", a->eps, "Threshold: a wavelet file is re-thresholded when this is larger than its own; "
                                      "a volume is encoded with it (default: the file's own; 1e-2 for a volume)");
@@ -171,7 +177,7 @@ void addConvertCommand(CLI::App& app) {
     cmd->add_option("--region", a->region, "Convert only the AMR leaves that meet this box, X0,X1,Y0,Y1,Z0,Z1 in world coordinates "
                                            "(2-D: X0,X1,Y0,Y1); a WABBIT file is read only there (memory and time follow the region). "
                                            ".hdf5/.vdb/.htg cover the rest of the domain with the coarsest cells (default: all)");
-    cmd->add_option("--compression", a->compression, ".vtu block compression: zlib, lz4 or none (default zlib)");
+    cmd->add_option("--compression", a->compression, ".vtu block compression, .vtkhdf dataset filter (shuffle + deflate; lz4 needs HDF5's LZ4 plugin): zlib, lz4 or none (default zlib)");
     cmd->add_option("--compression-level", a->compressionLevel, "1 (fast) .. 9 (small); 0: VTK's default (default 1)")->check(CLI::Range(0, 9));
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) a conversion predicted to need more, e.g. 8G (default: available memory)");
     cmd->add_flag("--check", a->check, "Validate the AMR tree with isComplete (slow) and report it");
@@ -213,6 +219,10 @@ void addConvertCommand(CLI::App& app) {
             const std::string pvd = stem + ".pvd";
             writePvd(pvd, steps);
             out["collection"] = pvd;
+        } else if (ext == ".vtkhdf") {
+            const std::string series = a->output + ".series";  // ParaView's file-series JSON
+            writeFileSeries(series, steps);
+            out["collection"] = series;
         }
         emit(a->common, out);
     });

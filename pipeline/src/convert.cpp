@@ -22,6 +22,7 @@
 #include "wavamr/io/htg.h"
 #include "wavamr/io/vdb_export.h"
 #include "wavamr/io/vtk_mesh.h"
+#include "wavamr/io/vtkhdf.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/io/wabbit_export.h"
 #include "wavamr/pipeline/figures.h"
@@ -117,6 +118,8 @@ struct OutputFormat {
     std::function<void(const ConvertOptions&)> validate;
     /// Everything after the node set: predict the memory, evaluate, write.
     std::function<void(ConvertJob&)> write;
+    /// A cell mesh over the AMR nodes (.vtu, .vtk, .vtkhdf), not an AMR hierarchy.
+    bool mesh = false;
 };
 
 void writeVtkFormat(ConvertJob& job);
@@ -135,10 +138,17 @@ void validateVdb(const ConvertOptions& a) {
     if (a.vdbResolution < 2 || a.vdbResolution > 4096) throw InputError("--vdb-resolution must be in 2..4096");
 }
 
+void validateVtkHdf(const ConvertOptions& a) {
+    findCellKind(a.cells);
+    if (parseVtkHdfCompression(a.compression) == VtkHdfCompression::Lz4 && !vtkHdfLz4Available())
+        throw InputError(fileMessage(a.output, "--compression lz4 needs HDF5's LZ4 filter plugin (Debian: hdf5-filter-plugin); use zlib or none"));
+}
+
 const std::vector<OutputFormat>& outputFormats() {
     static const std::vector<OutputFormat> formats = {
-        {".vtu", "vtu", [](const ConvertOptions& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat},
-        {".vtk", "vtk", [](const ConvertOptions& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat},
+        {".vtu", "vtu", [](const ConvertOptions& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat, true},
+        {".vtk", "vtk", [](const ConvertOptions& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat, true},
+        {".vtkhdf", "vtkhdf", validateVtkHdf, writeVtkFormat, true},
         {".hdf5", "chombo", validateChombo, writeChomboFormat},
         {".vdb", "vdb", validateVdb, writeVdbFormat},
         {".htg", "htg", [](const ConvertOptions&) {}, writeHtgFormat},
@@ -153,7 +163,7 @@ const OutputFormat& findFormat(const std::string& path, const std::string& name)
     for (const OutputFormat& f : outputFormats()) {
         if (name.empty() ? ext == f.extension : name == f.name) {
             // The VTK mesh writers pick the layout by extension; the AMR exports do not care.
-            if (!name.empty() && ext != f.extension && (name == "vtu" || name == "vtk"))
+            if (!name.empty() && ext != f.extension && f.mesh)
                 throw InputError(fileMessage(path, "--format " + name + " needs a " + f.extension + " output"));
             return f;
         }
@@ -194,13 +204,19 @@ void writeVtkFormat(ConvertJob& job) {
     const std::int64_t meshBytes = predictMeshBytes(job.nodes.count(), cells, type) + (kind.workBytes ? kind.workBytes(job) : 0);
     // The legacy writer exports the cells to VTK's legacy layout (npts, ids...
     // in 64-bit) and byte-swaps it in part: about 1.5 such copies (measured).
-    const std::int64_t legacyCopy =
-        extensionOf(a.output) == ".vtk" ? cells * (nodesPerCellOf(type) + 1) * 8 * 3 / 2 : 0;
+    const bool vtkhdf = extensionOf(a.output) == ".vtkhdf";
+    std::int64_t writerCopy = extensionOf(a.output) == ".vtk" ? cells * (nodesPerCellOf(type) + 1) * 8 * 3 / 2 : 0;
+    VtkHdfWriteOptions ho;
+    if (vtkhdf) {
+        ho.compression = parseVtkHdfCompression(a.compression);
+        ho.compressionLevel = a.compressionLevel;
+        writerCopy = vtkHdfWriteWorkBytes(cells, true, ho);
+    }
     // Values: straight from the blocks (8 bytes a node) or the sparse inverse.
     const std::int64_t valueStage = job.wabbit ? 8 * job.nodes.count() : nodeValuesWorkBytes(job.nodes, job.field.grid);
     MemoryPlan plan;
     plan.add("values", valueStage);
-    plan.add("mesh", meshBytes + legacyCopy);
+    plan.add("mesh", meshBytes + writerCopy);
     job.figures["predicted_mesh_bytes"] = meshBytes;
     job.figures["predicted_peak_bytes"] = plan.peak();
     job.figures["predicted_peak_stage"] = plan.peakStage();
@@ -223,18 +239,23 @@ void writeVtkFormat(ConvertJob& job) {
     job.figures["mesh_bytes"] = mesh.bytes();
 
     job.log.begin();
-    VtkWriteOptions wo;
-    wo.compression = parseVtkCompression(a.compression);
-    wo.compressionLevel = a.compressionLevel;
-    wo.progress = [&](double p) { job.progress(65, 100, p); return false; };
-    writeVtkMesh(a.output, mesh, wo);
+    if (vtkhdf) {
+        ho.progress = [&](double p) { job.progress(65, 100, p); return false; };
+        writeVtkHdfMesh(a.output, mesh, ho);
+    } else {
+        VtkWriteOptions wo;
+        wo.compression = parseVtkCompression(a.compression);
+        wo.compressionLevel = a.compressionLevel;
+        wo.progress = [&](double p) { job.progress(65, 100, p); return false; };
+        writeVtkMesh(a.output, mesh, wo);
+    }
     job.log.end("write");
 
     job.figures["cell_type"] = cellTypeName(mesh.cellType);
     job.figures["cells"] = mesh.cellCount();
     job.figures["mesh_points"] = mesh.nodeCount();
     job.figures["wide_ids"] = mesh.wideIds();
-    if (extensionOf(a.output) == ".vtu") {
+    if (extensionOf(a.output) == ".vtu" || vtkhdf) {
         job.figures["compression"] = a.compression;
         job.figures["compression_level"] = a.compressionLevel;
     }
@@ -451,7 +472,7 @@ nlohmann::json convertField(LoadedField loaded, const ConvertOptions& a, nlohman
         job.figures["complete"] = ok;
         if (!ok) throw RuntimeError("internal error: the AMR tree fails isComplete: " + why);
     }
-    const bool meshFormat = std::string(format.name) == "vtu" || std::string(format.name) == "vtk";
+    const bool meshFormat = format.mesh;
     if (loaded.region) {
         // Only the leaves that meet the region; the block and octree formats
         // describe a tree over the whole grid, so the rest of it is covered by

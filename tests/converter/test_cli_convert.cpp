@@ -137,6 +137,81 @@ TEST_F(ConvertFixture, VtkReadersFindTheCellsCountsAndValues) {
     EXPECT_NE(vtkCheck(expectation(p("w.vtu"), j, p("ref.npy"), "zlib", 1)), 0);
 }
 
+// .vtkhdf: VTK 9.1's vtkHDFReader finds the same mesh as the .vtu reader, cell
+// for cell, for every cell kind and compression, on a padded, a periodic and a
+// 2-D grid; the values equal the decoded field at every point (vtk_check.py).
+TEST_F(ConvertFixture, VtkHdfIsTheVtuCellForCell) {
+    struct Grid {
+        std::array<int, 3> dims;
+        const char* periodic;
+    };
+    const auto compare = [&](const std::string& triples) {
+        return std::system(("/usr/bin/python3 " + sourceDir() + "/tests/interop/vtkhdf_compare.py " + triples).c_str());
+    };
+    for (const Grid& g : {Grid{{40, 30, 20}, "none"}, Grid{{32, 24, 16}, "x"}, Grid{{45, 38, 1}, "none"}}) {
+        const std::string vol = volume("g.npy", g.dims);
+        ASSERT_EQ(runWavamr("encode " + vol + " -o " + p("g.wlt.h5") + " --eps 1e-3 --periodic " + g.periodic).status, 0);
+        ASSERT_EQ(runWavamr("decode " + p("g.wlt.h5") + " -o " + p("ref.npy") + " --dtype float64").status, 0);
+        const bool flat = g.dims[2] == 1;
+        std::string pairs, triples;
+        for (const char* cells : {"tetra", "voxel", "conforming", "delaunay"}) {
+            if (flat && std::string(cells) != "tetra" && std::string(cells) != "voxel") continue;
+            const std::string vtu = p(std::string(cells) + ".vtu");
+            const json jv = convert(p("g.wlt.h5") + " -o " + vtu + " --cells " + cells);
+            for (const char* comp : {"zlib", "lz4", "none"}) {
+                const std::string hdf = p(std::string(cells) + "_" + comp + ".vtkhdf");
+                const json jh = convert(p("g.wlt.h5") + " -o " + hdf + " --cells " + cells + " --compression " + comp);
+                ASSERT_FALSE(jh.is_null());
+                EXPECT_EQ(jh["cells"], jv["cells"]);
+                EXPECT_EQ(jh["mesh_points"], jv["mesh_points"]);
+                EXPECT_EQ(jh["compression"], comp);
+                EXPECT_EQ(jh["bytes"].get<long long>(), (long long)fs::file_size(hdf));
+                triples += " " + hdf + " " + vtu + " " + comp;
+                if (std::string(cells) == "tetra" || std::string(cells) == "voxel") pairs += " " + expectation(hdf, jh, p("ref.npy"), comp);
+            }
+        }
+        EXPECT_EQ(compare(triples), 0) << triples;
+        EXPECT_EQ(vtkCheck(pairs), 0) << pairs;
+    }
+    // The comparison does fail on a different mesh and on the wrong filter.
+    EXPECT_NE(compare(p("voxel_zlib.vtkhdf") + " " + p("tetra.vtu") + " zlib"), 0);
+    EXPECT_NE(compare(p("tetra_zlib.vtkhdf") + " " + p("tetra.vtu") + " lz4"), 0);
+    EXPECT_EQ(temporaryFilesIn(dir), 0);
+}
+
+// .vtkhdf bytes do not depend on the thread count (no times in the file), and a
+// time series of .vtkhdf steps gets ParaView's .vtkhdf.series listing them.
+TEST_F(ConvertFixture, VtkHdfSameBytesAndSeries) {
+    const std::string vol = volume("v.npy", {48, 40, 36});
+    ASSERT_EQ(runWavamr("encode " + vol + " -o " + p("f.wlt.h5") + " --eps 3e-4").status, 0);
+    for (const char* comp : {"zlib", "none"}) {
+        const json ja = convert(p("f.wlt.h5") + " -o " + p("t1.vtkhdf") + " --threads 1 --compression " + comp);
+        const json jb = convert(p("f.wlt.h5") + " -o " + p("t2.vtkhdf") + " --threads 2 --compression " + comp);
+        ASSERT_FALSE(ja.is_null());
+        EXPECT_EQ(slurp(p("t1.vtkhdf")), slurp(p("t2.vtkhdf"))) << comp;
+    }
+    const std::string vol2 = volume("v2.npy", {33, 33, 17});
+    ASSERT_EQ(runWavamr("encode " + vol2 + " -o " + p("s_0010.wlt.h5") + " --eps 1e-3").status, 0);
+    ASSERT_EQ(runWavamr("encode " + vol2 + " -o " + p("s_0020.wlt.h5") + " --eps 1e-2").status, 0);
+    RunResult r = runWavamr("convert " + p("s_0010.wlt.h5") + " " + p("s_0020.wlt.h5") + " -o " + p("ts.vtkhdf") + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json series = json::parse(std::ifstream(p("ts.vtkhdf.series")));
+    EXPECT_EQ(series["file-series-version"], "1.0");
+    ASSERT_EQ(series["files"].size(), 2u);
+    for (const auto& f : series["files"]) EXPECT_TRUE(fs::exists(dir / f["name"].get<std::string>())) << f.dump();
+    EXPECT_EQ(json::parse(r.out)["collection"], p("ts.vtkhdf.series"));
+
+    // Without HDF5's LZ4 plugin (an empty plugin path), lz4 is refused before any work.
+    fs::create_directories(dir / "no_plugins");
+    ::setenv("HDF5_PLUGIN_PATH", (dir / "no_plugins").c_str(), 1);
+    RunResult noLz4 = runWavamr("convert " + p("f.wlt.h5") + " -o " + p("lz4.vtkhdf") + " --compression lz4");
+    ::unsetenv("HDF5_PLUGIN_PATH");
+    EXPECT_EQ(noLz4.status, 2) << noLz4.err;
+    EXPECT_NE(noLz4.err.find("hdf5-filter-plugin"), std::string::npos) << noLz4.err;
+    EXPECT_FALSE(fs::exists(p("lz4.vtkhdf")));
+    EXPECT_EQ(temporaryFilesIn(dir), 0);
+}
+
 // A larger --eps re-thresholds the file: the kept set is the one encode makes
 // at that eps; a smaller one is refused with a warning and ignored.
 TEST_F(ConvertFixture, LargerEpsRethresholdsSmallerIsIgnored) {

@@ -40,7 +40,7 @@ TEST_F(MemoryFixture, OverTheLimitIsRefusedWithThePredictionTheLimitAndARemedy) 
     ASSERT_EQ(std::system(("/usr/bin/python3 " + wavamr::test::sourceDir() + "/tests/io/make_wabbit.py " + wabbit + " 3 new 0 full").c_str()), 0);
     const std::vector<std::pair<std::string, std::string>> cases = {
         {p("c.wlt.h5"), "out.vtu"}, {p("c.wlt.h5"), "out.vtk"}, {p("c.wlt.h5"), "out.hdf5"}, {p("c.wlt.h5"), "out.vdb"},
-        {p("c.wlt.h5"), "out.htg"}, {wabbit, "out.vtu"},          {wabbit, "out.hdf5"},
+        {p("c.wlt.h5"), "out.htg"}, {p("c.wlt.h5"), "out.vtkhdf"}, {wabbit, "out.vtu"}, {wabbit, "out.hdf5"},
     };
     for (const auto& [input, output] : cases) {
         SCOPED_TRACE(input + " -> " + output);
@@ -72,7 +72,7 @@ TEST_F(MemoryFixture, OverTheLimitIsRefusedWithThePredictionTheLimitAndARemedy) 
 // a field large enough that the stages dominate the process's own baseline.
 TEST_F(MemoryFixture, PredictionAgreesWithTheMeasuredPeak) {
     ASSERT_EQ(runWavamr("sample convection --n 96 -o " + p("c.wlt.h5") + " --eps 1e-3").status, 0);
-    for (const std::string out : {"out.vtu", "out.hdf5", "out.vdb", "out.htg"}) {
+    for (const std::string out : {"out.vtu", "out.vtkhdf", "out.hdf5", "out.vdb", "out.htg"}) {
         SCOPED_TRACE(out);
         const RunResult r = runWavamr("convert " + p("c.wlt.h5") + " -o " + p(out) + " --json");
         ASSERT_EQ(r.status, 0) << r.err;
@@ -125,7 +125,7 @@ TEST_F(MemoryFixture, SparseFieldsAtHugeResolutionConvertToEveryFormatIn512M) {
         const json sj = json::parse(s.out);
         EXPECT_GT(sj["details_kept"].get<long long>(), 500);
         EXPECT_LT(sj["details_kept"].get<long long>(), 5000);
-        for (const std::string out : {"out.vtu", "out.vtk", "out.hdf5", "out.vdb", "out.htg"}) {
+        for (const std::string out : {"out.vtu", "out.vtk", "out.vtkhdf", "out.hdf5", "out.vdb", "out.htg"}) {
             SCOPED_TRACE(out);
             const RunResult r = runWavamr("convert " + field + " -o " + p(out) + " --max-memory 512M --json");
             ASSERT_EQ(r.status, 0) << r.err;

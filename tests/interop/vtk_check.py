@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Opens a mesh written by `wavamr convert` with VTK's own readers and checks it.
 
-usage: vtk_check.py MESH.vtu|MESH.vtk EXPECT.json [MESH2 EXPECT2 ...]
+usage: vtk_check.py MESH.vtu|MESH.vtk|MESH.vtkhdf EXPECT.json [MESH2 EXPECT2 ...]
 
 EXPECT.json holds: reference (a .npy decoded by `wavamr decode --dtype float64`,
 shape (nz, ny, nx) without unit axes), field, cell_type (VTK name), cells,
@@ -56,6 +56,8 @@ def check(path: str, expect_path: str) -> None:
     if path.endswith(".vtu"):
         check_header(path, e.get("compression", "zlib"))
         reader = vtk.vtkXMLUnstructuredGridReader()
+    elif path.endswith(".vtkhdf"):
+        reader = vtk.vtkHDFReader()
     else:
         reader = vtk.vtkUnstructuredGridReader()
     reader.SetFileName(path)
