@@ -12,6 +12,9 @@ endif()
 option(WAVAMR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WAVAMR_BUILD_BENCHMARKS "Build the benchmarks in bench/" OFF)
 option(WAVAMR_USE_CGAL "Build the CGAL Delaunay tetrahedralisation backend" ON)
+# wavamr-mpi (MPI + parallel HDF5, docs/mpi.md): AUTO builds it when both are
+# found, ON requires them, OFF never builds it. The serial build is unchanged.
+set(WAVAMR_WITH_MPI AUTO CACHE STRING "Build wavamr-mpi: AUTO, ON or OFF")
 
 add_compile_options(-Wall -Wextra)
 
@@ -40,6 +43,23 @@ foreach(module wavelet samples amr tetra io render pipeline converter)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+set(WAVAMR_HAVE_MPI OFF)
+if(NOT WAVAMR_WITH_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(WAVAMR_HDF5_MPI IMPORTED_TARGET hdf5-openmpi)
+  endif()
+  if(MPI_FOUND AND WAVAMR_HDF5_MPI_FOUND)
+    set(WAVAMR_HAVE_MPI ON)
+    add_subdirectory(mpi)
+  elseif(WAVAMR_WITH_MPI STREQUAL "ON")
+    message(FATAL_ERROR "WAVAMR_WITH_MPI=ON needs MPI (Debian: mpi-default-dev) and the parallel HDF5 (libhdf5-openmpi-dev)")
+  else()
+    message(STATUS "wavamr-mpi not built: MPI or the parallel HDF5 (hdf5-openmpi) not found")
+  endif()
+endif()
 
 if(WAVAMR_BUILD_TESTS)
   enable_testing()

@@ -344,7 +344,7 @@ std::vector<std::size_t> regionBlocks(const WabbitData& d, const WabbitRegion& r
     return out;
 }
 
-WabbitData readOne(const std::string& path, const WabbitRegion* region) {
+WabbitData readOne(const std::string& path, const WabbitRegion* region, const std::vector<std::size_t>* chosen = nullptr) {
     Layout layout = readLayout(path);
     WabbitData& d = layout.d;
     const RawFile& r = layout.r;
@@ -353,7 +353,12 @@ WabbitData readOne(const std::string& path, const WabbitRegion* region) {
     const int ghosts = d.ghosts;
     // The blocks to read, in file order (all, or the region's).
     std::vector<std::size_t> pick;
-    if (region) {
+    if (chosen) {
+        pick = *chosen;
+        for (std::size_t k = 0; k < pick.size(); ++k)
+            if (pick[k] >= d.blocks.size() || (k > 0 && pick[k] <= pick[k - 1]))
+                throw InputError(fileMessage(path, "internal error: the blocks to read are not ascending indices of the file's blocks"));
+    } else if (region) {
         pick = regionBlocks(d, *region);
         if (pick.empty())
             throw InputError(fileMessage(path, "--region: no block of the file meets the region (the tree is pruned there, or the region is outside the domain)"));
@@ -481,6 +486,10 @@ WabbitShape wabbitShape(const std::string& path, const WabbitRegion* region) {
     if (region) s.blocks = std::int64_t(regionBlocks(readLayout(path).d, *region).size());
     return s;
 }
+
+WabbitData wabbitLayout(const std::string& path) { return std::move(readLayout(path).d); }
+
+WabbitData readWabbitBlocks(const std::string& path, const std::vector<std::size_t>& blocks) { return readOne(path, nullptr, &blocks); }
 
 WabbitData readWabbit(const std::vector<std::string>& paths, const WabbitRegion* region) {
     if (paths.empty()) throw InputError("no WABBIT file given");

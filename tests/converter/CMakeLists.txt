@@ -10,3 +10,14 @@ set_tests_properties(interop_report PROPERTIES TIMEOUT 600)
 add_test(NAME interop_report_field
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/interop/report_field_check.py $<TARGET_FILE:wavamr> ${CMAKE_CURRENT_BINARY_DIR}/interop_report_field)
 set_tests_properties(interop_report_field PROPERTIES TIMEOUT 300)
+# wavamr-mpi under mpirun (-np 1, 2, 3) against the serial conversion; a corrupt
+# input exits 2 on every rank; one HDF5 per process (ldd). Skipped, visibly,
+# only where the MPI converter is not built (WAVAMR_WITH_MPI, docs/mpi.md).
+if(WAVAMR_HAVE_MPI)
+  add_test(NAME mpi_convert
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/interop/mpi_check.py $<TARGET_FILE:wavamr> $<TARGET_FILE:wavamr-mpi> ${CMAKE_CURRENT_BINARY_DIR}/mpi_convert)
+  set_tests_properties(mpi_convert PROPERTIES TIMEOUT 600)
+else()
+  add_test(NAME mpi_convert COMMAND sh -c "echo 'mpi_convert: SKIPPED: wavamr-mpi is not built (MPI or the parallel HDF5 missing; see docs/mpi.md)'; exit 77")
+  set_tests_properties(mpi_convert PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -107,6 +107,17 @@ bool isWabbitFile(const std::string& path);
 ///         region holds no block.
 WabbitData readWabbit(const std::vector<std::string>& paths, const WabbitRegion* region = nullptr);
 
+/// The blocks of @p path placed and checked as readWabbit does, without their
+/// values (`values` empty): tree codes, levels and coordinates only, O(blocks).
+/// @throws InputError as readWabbit.
+WabbitData wabbitLayout(const std::string& path);
+
+/// Reads only the blocks of @p path whose indices in the file are @p blocks
+/// (ascending), by hyperslabs of runs of consecutive blocks: one rank's share
+/// of an MPI conversion. The grid is the whole file's; the shared-node check
+/// covers the blocks read. @throws InputError as readWabbit.
+WabbitData readWabbitBlocks(const std::string& path, const std::vector<std::size_t>& blocks);
+
 /// The field on the uniform fine grid (component @p component): finer blocks as
 /// stored, coarser blocks prolongated by the order-4 interpolating subdivision
 /// that WABBIT's CDF40 wavelet (and wavamr's order 4) uses; empty space (pruned

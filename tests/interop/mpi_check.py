@@ -1,0 +1,113 @@
+#!/usr/bin/python3
+"""wavamr-mpi against the serial wavamr, under mpirun (ctest mpi_convert).
+
+usage: mpi_check.py WAVAMR WAVAMR_MPI WORKDIR
+
+- Makes a synthetic WABBIT file (`wavamr sample wabbit-shell`, two levels, 1408
+  blocks of 4^3 cells) and a 2-D one; converts each serially to .vtu (voxel and tetra) and
+  with `mpirun -np P wavamr-mpi convert` for P = 1, 2, 3 (3 does not divide the
+  block count: an odd split) to .vtkhdf.
+- Each .vtkhdf is compared with the serial .vtu by vtkhdf_compare.py: P = 1 cell
+  for cell; P > 1 the same (position, value, level) node set and the same cells
+  as sets of node positions, the partition counts in the file, VTK 9.1's reader.
+- The --json figures: per-rank blocks add up to the file's, shares differ by at
+  most one block, peak RSS and bytes per rank present.
+- A corrupt input exits 2 on every rank (each rank's status recorded by a shell
+  around it), the message printed once, no output file or temporary left.
+- The trap: wavamr-mpi loads the parallel HDF5 and no VTK, wavamr the serial
+  HDF5 only (ldd).
+Exit 0 when everything holds.
+"""
+import glob
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+MPIRUN = ["mpirun", "--allow-run-as-root", "--oversubscribe"]
+
+
+def fail(msg):
+    print("mpi_check: FAIL: " + msg)
+    sys.exit(1)
+
+
+def run(cmd, **kw):
+    r = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    return r
+
+
+def main():
+    wavamr, wmpi, work = (os.path.abspath(a) for a in sys.argv[1:4])
+    os.makedirs(work, exist_ok=True)
+    os.chdir(work)
+    for f in glob.glob("*"):
+        os.remove(f)
+
+    # The trap: one HDF5 per process.
+    libs_mpi = run(["ldd", wmpi]).stdout
+    libs_ser = run(["ldd", wavamr]).stdout
+    if "libhdf5_openmpi" not in libs_mpi or "libhdf5_serial" in libs_mpi or "libvtk" in libs_mpi:
+        fail("wavamr-mpi must load the parallel HDF5 and no VTK:\n" + libs_mpi)
+    if "libhdf5_openmpi" in libs_ser:
+        fail("wavamr loads the parallel HDF5:\n" + libs_ser)
+
+    cases = [("w3.h5", ["sample", "wabbit-shell", "--level", "4", "--bs", "4"], 1408),
+             ("w2.h5", ["sample", "wabbit-shell", "--level", "5", "--bs", "4", "--dim", "2"], None)]
+    for name, make, nblocks in cases:
+        r = run([wavamr] + make + ["-o", name, "--json"])
+        if r.returncode != 0:
+            fail("wavamr sample: " + r.stderr)
+        blocks = json.loads(r.stdout)["blocks"]
+        if nblocks and blocks != nblocks:
+            fail("%s has %d blocks, expected %d" % (name, blocks, nblocks))
+        triples = {}
+        for cells in ("voxel", "tetra"):
+            vtu = "%s_%s.vtu" % (name, cells)
+            r = run([wavamr, "convert", name, "-o", vtu, "--cells", cells])
+            if r.returncode != 0:
+                fail("serial convert: " + r.stderr)
+            for P in (1, 2, 3):
+                out = "%s_%s_%d.vtkhdf" % (name, cells, P)
+                r = run(MPIRUN + ["-np", str(P), wmpi, "convert", name, "-o", out, "--cells", cells, "--json"])
+                if r.returncode != 0:
+                    fail("mpirun -np %d: %s" % (P, r.stderr))
+                j = json.loads(r.stdout)
+                if j["ranks"] != P or len(j["per_rank"]) != P:
+                    fail("figures of %d ranks: %s" % (P, j["ranks"]))
+                shares = [p["blocks"] for p in j["per_rank"]]
+                if sum(shares) != blocks or max(shares) - min(shares) > 1:
+                    fail("shares %s of %d blocks" % (shares, blocks))
+                for p in j["per_rank"]:
+                    if p["peak_rss_bytes"] <= 0 or p["bytes_read"] <= 0 or p["bytes_written"] <= 0:
+                        fail("per-rank figures missing: %s" % p)
+                if j["bytes"] != os.path.getsize(out):
+                    fail("bytes %d, the file has %d" % (j["bytes"], os.path.getsize(out)))
+                triples.setdefault(P, []).extend([out, vtu, "zlib"])
+        for P, t in sorted(triples.items()):
+            r = run(["/usr/bin/python3", os.path.join(HERE, "vtkhdf_compare.py"), "--parts", str(P)] + t)
+            print(r.stdout, end="")
+            if r.returncode != 0:
+                fail("vtkhdf_compare --parts %d: %s%s" % (P, r.stdout, r.stderr))
+
+    # A corrupt input: status 2 on every rank, one message, nothing left.
+    with open("bad.h5", "wb") as f:
+        f.write(b"\x89HDF\r\n\x1a\n" + b"not really HDF5" * 10)
+    status = "status.txt"
+    r = run(MPIRUN + ["-np", "3", "sh", "-c", '"$0" convert bad.h5 -o bad.vtkhdf; echo $? >> ' + status, wmpi])
+    codes = open(status).read().split()
+    if codes != ["2", "2", "2"]:
+        fail("a corrupt input gave the statuses %s, expected 2 on each of 3 ranks" % codes)
+    if r.stderr.count("wavamr-mpi:") != 1 or "bad.h5" not in r.stderr:
+        fail("the message should name bad.h5 once:\n" + r.stderr)
+    if os.path.exists("bad.vtkhdf") or glob.glob(".*tmp*"):
+        fail("a file was left behind")
+    r = run(MPIRUN + ["-np", "2", wmpi, "convert", "w3.h5", "-o", "x.vtkhdf", "--cells", "conforming"])
+    if r.returncode != 2 or r.stderr.count("wavamr-mpi:") != 1 or "conforming" not in r.stderr:
+        fail("--cells conforming should be refused once with status 2: %d %s" % (r.returncode, r.stderr))
+    print("mpi_check: OK")
+
+
+if __name__ == "__main__":
+    main()
