@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Strong scaling of wavamr-mpi on synthetic WABBIT files (issue 12's benchmark).
 
-usage: run_mpi.py WAVAMR WAVAMR_MPI WORKDIR [--levels 7 8] [--ranks 1 2] [--cells voxel] [--out bench/results/mpi.json]
+usage: run_mpi.py WAVAMR WAVAMR_MPI WORKDIR [--levels 7 8] [--ranks 1 2] [--cells voxel] [--threads T] [--out bench/results/mpi.json]
 
 For each level J: `wavamr sample wabbit-shell --level J --bs 16 --radius 0.1
 --width 0.002` (the files of bench/sparse), then in one run, side by side:
@@ -38,6 +38,7 @@ def main():
     p.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
     p.add_argument("--cells", default="voxel")
     p.add_argument("--compression", default="zlib")
+    p.add_argument("--threads", type=int, default=0, help="threads per process, serial and per rank (0: all cores)")
     p.add_argument("--out", default=None)
     a = p.parse_args()
     os.makedirs(a.work, exist_ok=True)
@@ -48,11 +49,11 @@ def main():
         if not os.path.exists(src):
             subprocess.run([a.wavamr, "sample", "wabbit-shell", "--level", str(J), "--bs", "16", "--radius", "0.1", "--width", "0.002",
                             "-o", src], check=True, capture_output=True)
-        rec = {"level": J, "file_bytes": os.path.getsize(src), "cells": a.cells, "compression": a.compression, "runs": []}
+        rec = {"level": J, "threads": a.threads, "file_bytes": os.path.getsize(src), "cells": a.cells, "compression": a.compression, "runs": []}
         out = os.path.join(a.work, "s.vtkhdf")
         t = time.time()
         r = subprocess.run(["/usr/bin/time", "-f", "PEAK %M", a.wavamr, "convert", src, "-o", out, "--cells", a.cells,
-                            "--compression", a.compression, "--json"], capture_output=True, text=True, env=env)
+                            "--compression", a.compression, "--threads", str(a.threads), "--json"], capture_output=True, text=True, env=env)
         if r.returncode != 0:
             sys.exit("serial convert failed: " + r.stderr[-2000:])
         j = json.loads(r.stdout)
@@ -64,7 +65,8 @@ def main():
             out = os.path.join(a.work, "p%d.vtkhdf" % P)
             t = time.time()
             r = subprocess.run(MPIRUN + ["-np", str(P), "/usr/bin/time", "-f", "PEAK %M", a.wavamr_mpi, "convert", src, "-o", out,
-                                         "--cells", a.cells, "--compression", a.compression, "--json"], capture_output=True, text=True)
+                                         "--cells", a.cells, "--compression", a.compression, "--threads", str(a.threads), "--json"],
+                               capture_output=True, text=True)
             if r.returncode != 0:
                 sys.exit("mpirun -np %d failed: %s" % (P, r.stderr[-2000:]))
             wall = time.time() - t

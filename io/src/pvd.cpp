@@ -9,23 +9,12 @@
 
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
+#include "xml_util.h"
 
 namespace wavamr {
 
 namespace {
-std::string xmlEscape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        switch (c) {
-            case '&': o += "&amp;"; break;
-            case '<': o += "&lt;"; break;
-            case '>': o += "&gt;"; break;
-            case '"': o += "&quot;"; break;
-            default: o += c;
-        }
-    }
-    return o;
-}
+using detail::xmlEscape;
 }  // namespace
 
 namespace {

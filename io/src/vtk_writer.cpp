@@ -28,22 +28,6 @@
 
 namespace wavamr {
 
-VtkCompression parseVtkCompression(const std::string& name) {
-    if (name == "zlib") return VtkCompression::Zlib;
-    if (name == "lz4") return VtkCompression::Lz4;
-    if (name == "none") return VtkCompression::None;
-    throw InputError("unknown compression '" + name + "' (expected zlib, lz4 or none)");
-}
-
-const char* vtkCompressionName(VtkCompression c) {
-    switch (c) {
-        case VtkCompression::Zlib: return "zlib";
-        case VtkCompression::Lz4: return "lz4";
-        case VtkCompression::None: return "none";
-    }
-    return "?";
-}
-
 bool isVtkMeshPath(const std::string& path) {
     const std::string e = extensionOf(path);
     return e == ".vtu" || e == ".vtk";

@@ -19,22 +19,6 @@ constexpr H5Z_filter_t kLz4Filter = 32004;  // HDF5's registered id of the LZ4 f
 
 }  // namespace
 
-VtkHdfCompression parseVtkHdfCompression(const std::string& name) {
-    if (name == "zlib") return VtkHdfCompression::Zlib;
-    if (name == "lz4") return VtkHdfCompression::Lz4;
-    if (name == "none") return VtkHdfCompression::None;
-    throw InputError("unknown compression '" + name + "' (expected zlib, lz4 or none)");
-}
-
-const char* vtkHdfCompressionName(VtkHdfCompression c) {
-    switch (c) {
-        case VtkHdfCompression::Zlib: return "zlib";
-        case VtkHdfCompression::Lz4: return "lz4";
-        case VtkHdfCompression::None: return "none";
-    }
-    return "?";
-}
-
 bool vtkHdfLz4Available() {
     h5::Silence quiet;
     if (H5Zfilter_avail(kLz4Filter) <= 0) return false;
@@ -103,11 +87,11 @@ struct Writer {
         h5::Handle space(checkId(H5Screate_simple(rank, dims, nullptr), "the dataspace of " + name), h5::Handle::DataspaceK);
         h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), h5::Handle::PlistK);
         H5Pset_obj_track_times(dcpl.id(), 0);  // same input, same bytes
-        if (compress && options.compression != VtkHdfCompression::None && rows > 0) {
+        if (compress && options.compression != VtkCompression::None && rows > 0) {
             const hsize_t chunk[2] = {hsize_t(std::min<std::int64_t>(rows, std::max<std::int64_t>(1, options.chunkElements))), dims[1]};
             check(H5Pset_chunk(dcpl.id(), rank, chunk), "the chunk layout of " + name);
             check(H5Pset_shuffle(dcpl.id()), "the shuffle filter of " + name);
-            if (options.compression == VtkHdfCompression::Zlib)
+            if (options.compression == VtkCompression::Zlib)
                 check(H5Pset_deflate(dcpl.id(), unsigned(std::clamp(options.compressionLevel, 1, 9))), "the deflate filter of " + name);
             else
                 check(H5Pset_filter(dcpl.id(), kLz4Filter, H5Z_FLAG_MANDATORY, 0, nullptr), "the LZ4 filter of " + name);
@@ -254,12 +238,12 @@ std::int64_t vtkHdfWriteWorkBytes(std::int64_t cells, bool wideIds, const VtkHdf
     std::int64_t bytes = batch * (wideIds ? 8 : 4) + batch;  // Offsets and Types batches
     // HDF5's chunk cache (1 MiB a dataset, one open at a time) and the filter's
     // in and out buffers of the largest chunk (Points: 12 bytes a row).
-    if (o.compression != VtkHdfCompression::None) bytes += (1 << 20) + 3 * std::max<std::int64_t>(1, o.chunkElements) * 12;
+    if (o.compression != VtkCompression::None) bytes += (1 << 20) + 3 * std::max<std::int64_t>(1, o.chunkElements) * 12;
     return bytes + (2 << 20);  // HDF5's metadata cache
 }
 
 void writeVtkHdfMesh(const std::string& path, const CellMesh& mesh, const VtkHdfWriteOptions& options) {
-    if (options.compression == VtkHdfCompression::Lz4 && !vtkHdfLz4Available())
+    if (options.compression == VtkCompression::Lz4 && !vtkHdfLz4Available())
         throw InputError(fileMessage(path, "--compression lz4 needs HDF5's LZ4 filter plugin (Debian: hdf5-filter-plugin); use zlib or none"));
     AtomicOutput out(path);
     h5::Silence quiet;  // failures become our messages

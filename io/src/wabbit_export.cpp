@@ -24,6 +24,7 @@
 #include "decoded_grid.h"
 #include "export_util.h"
 #include "wabbit_source.h"
+#include "xml_util.h"
 #include "wavamr/amr/levels.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
@@ -682,21 +683,6 @@ std::string makeHtgPlan(const WabbitData& d, HtgPlan& h) {
     return "";
 }
 
-/// @p text with XML's special characters escaped (an attribute value).
-std::string xmlEscaped(const std::string& text) {
-    std::string out;
-    for (const char c : text) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
-}
-
 /// Writes @p v's raw bytes.
 template <class T>
 void put(std::ofstream& out, const std::vector<T>& v) {
@@ -759,7 +745,7 @@ HtgExportFigures exportWabbitHtg(const WabbitData& d, const std::string& path, c
         offset[q] = at;
         at += 8 + sizes[q];
     }
-    const std::string name = xmlEscaped(d.fieldNames[std::size_t(component)]);
+    const std::string name = detail::xmlEscape(d.fieldNames[std::size_t(component)]);
     auto array = [&](const char* type, const char* nm, std::uint64_t tuples, int q) {
         return std::string("      <DataArray type=\"") + type + "\" Name=\"" + nm + "\" NumberOfTuples=\"" + std::to_string(tuples) +
                "\" format=\"appended\" offset=\"" + std::to_string(offset[q]) + "\"/>\n";

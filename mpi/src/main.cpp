@@ -1,6 +1,6 @@
 // wavamr-mpi: the MPI converter (docs/mpi.md).
 //
-//   mpirun -np P wavamr-mpi convert IN.h5 -o OUT.vtkhdf [--cells voxel|tetra]
+//   mpirun -np P wavamr-mpi convert IN.h5 -o OUT.vtkhdf|OUT.pvtu [--cells voxel|tetra]
 //          [--compression zlib|lz4|none] [--compression-level N] [--json]
 //
 // Its own executable, linked with the parallel HDF5 (libhdf5_openmpi) and no
@@ -19,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -33,6 +34,7 @@
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/vtkhdf.h"
+#include "wavamr/io/vtu_piece.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/parallel.h"
 
@@ -100,6 +102,39 @@ struct Args {
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+/// The piece of rank @p r beside @p output: STEM_R.vtu.
+std::string pieceName(const std::string& output, int r) {
+    const std::string ext = wavamr::extensionOf(output);
+    return output.substr(0, output.size() - ext.size()) + "_" + std::to_string(r) + ".vtu";
+}
+
+/// .pvtu output: each rank writes its piece to a temporary name, rank 0 the
+/// .pvtu; only when all have succeeded are they renamed (pieces first).
+int writePieces(const Args& a, const wavamr::CellMesh& mesh, double& seconds, long long& bytes) {
+    using namespace wavamr;
+    const auto t = Clock::now();
+    std::unique_ptr<AtomicOutput> piece, list;
+    int status = together([&] {
+        piece = std::make_unique<AtomicOutput>(pieceName(a.output, rank));
+        writeVtuPiece(piece->tempPath(), mesh);
+        bytes = fileBytes(piece->tempPath());
+        if (rank == 0) {
+            list = std::make_unique<AtomicOutput>(a.output);
+            std::vector<std::string> names;
+            for (int r = 0; r < ranks; ++r) names.push_back(std::filesystem::path(pieceName(a.output, r)).filename().string());
+            writePvtu(list->tempPath(), mesh, names);
+        }
+    });
+    if (status) return status;
+    status = together([&] { piece->commit(); });
+    if (status) return status;
+    status = together([&] {
+        if (rank == 0) list->commit();
+    });
+    seconds = since(t);
+    return status;
+}
+
 int convert(const Args& a) {
     using namespace wavamr;
     const auto t0 = Clock::now();
@@ -117,10 +152,11 @@ int convert(const Args& a) {
         if (a.cells != "voxel" && a.cells != "tetra")
             throw InputError("--cells: wavamr-mpi writes voxel or tetra cells ('" + a.cells +
                              "': the conforming and Delaunay meshes need the neighbours' levels, not exchanged yet; use the serial wavamr)");
-        if (!isVtkHdfPath(a.output)) throw InputError(fileMessage(a.output, "wavamr-mpi writes .vtkhdf (one partition per rank)"));
-        wo.compression = parseVtkHdfCompression(a.compression);
+        if (!isVtkHdfPath(a.output) && extensionOf(a.output) != ".pvtu")
+            throw InputError(fileMessage(a.output, "wavamr-mpi writes .vtkhdf (one partition per rank) or .pvtu (one .vtu piece per rank)"));
+        wo.compression = parseVtkCompression(a.compression);
         wo.compressionLevel = a.compressionLevel;
-        if (wo.compression == VtkHdfCompression::Lz4 && !vtkHdfLz4Available())
+        if (wo.compression == VtkCompression::Lz4 && !vtkHdfLz4Available())
             throw InputError(fileMessage(a.output, "--compression lz4 needs HDF5's LZ4 filter plugin (Debian: hdf5-filter-plugin); use zlib or none"));
         checkOutputPath(a.output);
         if (!isWabbitFile(a.input)) throw InputError(fileMessage(a.input, "not a WABBIT file (wavamr-mpi reads WABBIT files)"));
@@ -184,6 +220,10 @@ int convert(const Args& a) {
     parts.wideIds = anyWide != 0;
     parts.fieldName = layout.fieldNames.front();
 
+    if (extensionOf(a.output) == ".pvtu") {
+        status = writePieces(a, mesh, tWrite, bytesWritten);
+        if (status) return status;
+    } else {
     // The temporary file beside the output: named by rank 0, renamed by it at the end.
     std::unique_ptr<AtomicOutput> out;
     std::string temp;
@@ -231,6 +271,7 @@ int convert(const Args& a) {
         if (rank == 0) out->commit();
     });
     if (status) return status;
+    }
 
     // Figures, gathered on rank 0.
     const double seconds = since(t0);
@@ -238,7 +279,7 @@ int convert(const Args& a) {
     const auto peak = gather(peakRss()), inBytes = gather(bytesRead), outBytes = gather(bytesWritten);
     const auto blocks = gather((long long)pick.size());
     if (rank == 0 && a.json) {
-        long long peakMax = 0, peakSum = 0, cellSum = 0;
+        long long peakMax = 0, peakSum = 0, cellSum = 0, pieceBytes = 0;
         double secMax = 0, secSum = 0;
         for (int r = 0; r < ranks; ++r) {
             peakMax = std::max(peakMax, peak[std::size_t(r)]);
@@ -246,7 +287,9 @@ int convert(const Args& a) {
             secMax = std::max(secMax, sec[std::size_t(r)]);
             secSum += sec[std::size_t(r)];
             cellSum += cells[std::size_t(r)];
+            pieceBytes += outBytes[std::size_t(r)];
         }
+        const bool pvtu = extensionOf(a.output) == ".pvtu";
         json perRank = json::array();
         for (int r = 0; r < ranks; ++r)
             perRank.push_back({{"rank", r}, {"blocks", blocks[std::size_t(r)]}, {"nodes", nodes[std::size_t(r)]}, {"cells", cells[std::size_t(r)]},
@@ -260,8 +303,8 @@ int convert(const Args& a) {
                         {"blocks", (long long)layout.blocks.size()},
                         {"cells", cellSum},
                         {"cell_type", cellTypeName(mesh.cellType)},
-                        {"compression", a.compression},
-                        {"bytes", fileBytes(a.output)},
+                        {"compression", pvtu ? std::string("none") : a.compression},
+                        {"bytes", fileBytes(a.output) + (pvtu ? pieceBytes : 0)},  // .pvtu: with its pieces
                         {"seconds", secMax},
                         {"imbalance", secSum > 0 ? secMax / (secSum / ranks) : 1.0},
                         {"peak_rss_bytes_max", peakMax},
@@ -284,7 +327,8 @@ int main(int argc, char** argv) {
     Args a;
     CLI::App* cmd = app.add_subcommand("convert", "Convert a WABBIT file: each rank reads its share of the blocks and writes its partition");
     cmd->add_option("input", a.input, "WABBIT file (HDF5)")->required();
-    cmd->add_option("-o,--output", a.output, "Output .vtkhdf (VTKHDF 1.0 UnstructuredGrid, one partition per rank)")->required();
+    cmd->add_option("-o,--output", a.output, "Output .vtkhdf (VTKHDF 1.0 UnstructuredGrid, one partition per rank) or .pvtu "
+                                              "(one OUT_RANK.vtu piece per rank, raw binary)")->required();
     cmd->add_option("--cells", a.cells, "voxel (one VTK_VOXEL per leaf cell) or tetra (six VTK_TETRA per leaf cell) (default voxel)");
     cmd->add_option("--compression", a.compression, "zlib, lz4 or none (default zlib)");
     cmd->add_option("--compression-level", a.compressionLevel, "deflate level 1..9 (default 1)")->check(CLI::Range(1, 9));

@@ -140,7 +140,7 @@ void validateVdb(const ConvertOptions& a) {
 
 void validateVtkHdf(const ConvertOptions& a) {
     findCellKind(a.cells);
-    if (parseVtkHdfCompression(a.compression) == VtkHdfCompression::Lz4 && !vtkHdfLz4Available())
+    if (parseVtkCompression(a.compression) == VtkCompression::Lz4 && !vtkHdfLz4Available())
         throw InputError(fileMessage(a.output, "--compression lz4 needs HDF5's LZ4 filter plugin (Debian: hdf5-filter-plugin); use zlib or none"));
 }
 
@@ -208,7 +208,7 @@ void writeVtkFormat(ConvertJob& job) {
     std::int64_t writerCopy = extensionOf(a.output) == ".vtk" ? cells * (nodesPerCellOf(type) + 1) * 8 * 3 / 2 : 0;
     VtkHdfWriteOptions ho;
     if (vtkhdf) {
-        ho.compression = parseVtkHdfCompression(a.compression);
+        ho.compression = parseVtkCompression(a.compression);
         ho.compressionLevel = a.compressionLevel;
         writerCopy = vtkHdfWriteWorkBytes(cells, true, ho);
     }

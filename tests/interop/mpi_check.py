@@ -85,7 +85,20 @@ def main():
                 if j["bytes"] != os.path.getsize(out):
                     fail("bytes %d, the file has %d" % (j["bytes"], os.path.getsize(out)))
                 triples.setdefault(P, []).extend([out, vtu, "zlib"])
-        for P, t in sorted(triples.items()):
+            # .pvtu: one raw .vtu piece per rank, written without VTK.
+            P = 3 if cells == "voxel" else 2
+            out = "%s_%s_%d.pvtu" % (name, cells, P)
+            r = run(MPIRUN + ["-np", str(P), wmpi, "convert", name, "-o", out, "--cells", cells, "--json"])
+            if r.returncode != 0:
+                fail("mpirun -np %d .pvtu: %s" % (P, r.stderr))
+            pieces = sorted(glob.glob(out[:-5] + "_*.vtu"))
+            if len(pieces) != P:
+                fail("%d pieces of %s, expected %d" % (len(pieces), out, P))
+            if json.loads(r.stdout)["bytes"] != os.path.getsize(out) + sum(os.path.getsize(x) for x in pieces):
+                fail(".pvtu bytes do not count its pieces")
+            triples.setdefault(("pvtu", P), []).extend([out, vtu, "none"])
+        for key, t in triples.items():
+            P = key[1] if isinstance(key, tuple) else key
             r = run(["/usr/bin/python3", os.path.join(HERE, "vtkhdf_compare.py"), "--parts", str(P)] + t)
             print(r.stdout, end="")
             if r.returncode != 0:

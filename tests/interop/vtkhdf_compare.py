@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Checks a .vtkhdf written by `wavamr convert` against the .vtu of the same conversion.
 
-usage: vtkhdf_compare.py [--parts P] MESH.vtkhdf MESH.vtu COMPRESSION [MESH2.vtkhdf MESH2.vtu COMPRESSION2 ...]
+usage: vtkhdf_compare.py [--parts P] MESH.vtkhdf|MESH.pvtu MESH.vtu COMPRESSION [MESH2 MESH2.vtu COMPRESSION2 ...]
 
-Reads the .vtkhdf with VTK 9.1's vtkHDFReader and the .vtu with
+Reads the .vtkhdf with VTK 9.1's vtkHDFReader (a .pvtu of P pieces with
+vtkXMLPUnstructuredGridReader, its layout unchecked) and the .vtu with
 vtkXMLUnstructuredGridReader (VTK's own readers, no wavamr code) and checks:
 - the HDF5 layout with h5py: /VTKHDF Version [1, 0] and Type "UnstructuredGrid",
   the partition count (P, default 1), every dataset's filter (zlib: shuffle
@@ -84,8 +85,17 @@ def cell_keys(grid):
 
 
 def compare(hdf, vtu, compression, parts):
-    total_points = check_layout(hdf, compression, parts)
-    a = read(vtk.vtkHDFReader(), hdf)
+    if hdf.endswith(".pvtu"):
+        pr = vtk.vtkXMLPUnstructuredGridReader()
+        pr.SetFileName(hdf)
+        pr.UpdateInformation()
+        if pr.GetNumberOfPieces() != parts:
+            fail("%s lists %d pieces, expected %d" % (hdf, pr.GetNumberOfPieces(), parts))
+        a = read(pr, hdf)
+        total_points = a.GetNumberOfPoints()
+    else:
+        total_points = check_layout(hdf, compression, parts)
+        a = read(vtk.vtkHDFReader(), hdf)
     b = read(vtk.vtkXMLUnstructuredGridReader(), vtu)
     if a.GetNumberOfCells() != b.GetNumberOfCells():
         fail("%d cells, the .vtu has %d" % (a.GetNumberOfCells(), b.GetNumberOfCells()))

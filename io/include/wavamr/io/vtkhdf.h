@@ -30,21 +30,19 @@
 #include <string>
 
 #include "wavamr/amr/mesh.h"
+#include "wavamr/io/vtk_mesh.h"
 #include "wavamr/parallel.h"
 
 namespace wavamr {
 
-/// Dataset compression of .vtkhdf files.
-enum class VtkHdfCompression { None, Zlib, Lz4 };
-/// "none", "zlib" or "lz4". @throws InputError otherwise.
-VtkHdfCompression parseVtkHdfCompression(const std::string& name);
-const char* vtkHdfCompressionName(VtkHdfCompression c);
 /// True when HDF5 can encode with the LZ4 filter (the plugin is installed).
 bool vtkHdfLz4Available();
 
 /// Options of writeVtkHdfMesh().
 struct VtkHdfWriteOptions {
-    VtkHdfCompression compression = VtkHdfCompression::Zlib;  ///< Default zlib (shuffle + deflate).
+    /// Dataset filters (the names of the .vtu's, parseVtkCompression): zlib (shuffle
+    /// + deflate), lz4 (shuffle + LZ4) or none (contiguous). Default zlib.
+    VtkCompression compression = VtkCompression::Zlib;
     int compressionLevel = 1;             ///< deflate level 1..9 (zlib only). Default 1.
     std::int64_t chunkElements = 1 << 16; ///< chunk length in rows when compressed. Default 65536.
     ProgressCallback progress;            ///< optional progress (0..100); returning true stops the write.
