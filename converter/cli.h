@@ -6,9 +6,11 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "wavamr/parallel.h"
 #include "wavamr/pipeline/memory.h"
+#include "wavamr/wavelet/field.h"
 
 namespace wavamr::cli {
 
@@ -38,9 +40,12 @@ class Progress {
 public:
     Progress(const Common& c, std::string label);
     ~Progress();
-    /// Callback for library functions; never interrupts.
+    /// Callback for library functions: asks them to stop only where the test
+    /// hook WAVAMR_TEST_STOP_AT_PERCENT=P is set and the work reached P percent
+    /// (the interrupt path: the library throws "interrupted", exit 1, no file left).
     ProgressCallback callback();
-    void update(double percent);
+    /// Draws the bar; returns true where the work should stop (see callback()).
+    bool update(double percent);
 private:
     bool enabled_;
     bool shown_ = false;
@@ -58,7 +63,25 @@ private:
 
 // Memory figures (peakRssBytes, availableMemoryBytes, ...): wavamr/pipeline/memory.h.
 
-/// "xyz", "xz", "all", "none" -> per-axis flags. @throws InputError.
+/// Option validator: a finite number in [lo, hi] (CLI::Range lets NaN through
+/// and prints its bounds with six decimals). CLI11 then names the option:
+/// "--step: 1e-09 is not in [0.001, 100]" (exit 2).
+CLI::Validator finiteIn(double lo, double hi);
+/// Option validator: a finite number > lo and <= hi.
+CLI::Validator finiteAbove(double lo, double hi);
+/// Largest --threads (more than any machine this runs on; TBB's own cap applies below it).
+constexpr int kMaxThreads = 4096;
+
+/// Refuses (InputError, exit 2, naming @p input) a field that the wavelet file
+/// cannot hold: a finite input whose details overflowed to infinity (values
+/// near +-1.8e308: a prediction sums several of them). Encode's own decode
+/// would reject the file it wrote otherwise.
+void requireRepresentable(const WaveletField& f, const std::string& input);
+
+/// Refuses (InputError, exit 2) an output that is one of the inputs; see io/atomic_file.h.
+void refuseOverwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option = "-o");
+
+/// "xyz", "xz", "all", "none" -> per-axis flags; an axis named twice is refused. @throws InputError.
 std::array<bool, 3> parseAxes(const std::string& s);
 /// "X,Y,Z" (or "X,Y", "X") -> dims. @throws InputError.
 std::array<int, 3> parseDims(const std::string& s);

@@ -27,7 +27,8 @@ void addCompareCommand(CLI::App& app) {
     cmd->add_option("a", a->a, "First image (.png)")->required();
     cmd->add_option("b", a->b, "Second image (.png)")->required();
     cmd->add_option("--diff", a->diff, "Write a false-colour image of the per-pixel difference (.png)");
-    cmd->add_option("--threshold", a->threshold, "A pixel differs when a channel differs by more than this, in 0..255 (default 4)");
+    cmd->add_option("--threshold", a->threshold, "A pixel differs when a channel differs by more than this, in 0..255 (default 4)")
+        ->check(finiteIn(0, 255));
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         Stopwatch total;
@@ -35,6 +36,7 @@ void addCompareCommand(CLI::App& app) {
         if (!a->diff.empty()) {
             if (extensionOf(a->diff) != ".png") throw InputError(fileMessage(a->diff, "--diff writes a .png image"));
             checkOutputPath(a->diff);
+            refuseOverwrite(a->diff, {a->a, a->b}, "--diff");
         }
         const PixelImage A = readPng(a->a), B = readPng(a->b);
         if (A.width != B.width || A.height != B.height)

@@ -104,7 +104,8 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         ConvertOptions co = convertOptions(*a);
         validateConvert(co);
         checkOutputPath(a->output);
-        if (a->eps < 0 || !std::isfinite(a->eps)) throw InputError("--eps must be a positive number");
+        refuseOverwrite(a->output, a->inputs);
+        if (a->eps < 0 || !std::isfinite(a->eps)) throw InputError("--eps must be a number >= 0");
         std::optional<Region> region;
         if (!a->region.empty()) region = parseRegion(a->region);
         co.maxMemory = a->maxMemory.empty() ? availableMemoryBytes() : parseByteSize(a->maxMemory);
@@ -131,7 +132,7 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         lo.encode.norm = parseNorm(a->norm);
         lo.encode.periodic = parseAxes(a->periodic);
         lo.encode.maxLevels = a->levels;
-        lo.encode.progress = [&](double p) { bar.update(15.0 * p / 100.0); return false; };
+        lo.progress = [&](double p) { return bar.update(15.0 * p / 100.0); };  // the encoding of a volume input
         lo.eps = a->eps;
         lo.maxLevel = a->maxLevel;
         lo.region = region;
@@ -139,6 +140,7 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         StageLog log(&figures);
         lo.log = &log;
         LoadedField loaded = loadField(a->input, lo);
+        requireRepresentable(loaded.field, a->input);
         figures = convertField(std::move(loaded), co, std::move(figures));
         figures["seconds"] = total.seconds();
         return figures;
@@ -153,19 +155,20 @@ void addConvertCommand(CLI::App& app) {
                                                ".vdb (OpenVDB) or .htg (VTK HyperTreeGrid)")->required();
     cmd->add_option("--format", a->format, "Output format whatever the extension: vtu, vtk, chombo, vdb, htg (default: from the extension)");
     cmd->add_option("--centering", a->centering, "Chombo: cell (values at cell centres) or node (data_centering 7) (default cell)");
-    cmd->add_option("--box-efficiency", a->boxEfficiency, "Chombo: box clustering efficiency, tagged/box cells (default 0.7)");
+    cmd->add_option("--box-efficiency", a->boxEfficiency, "Chombo: box clustering efficiency, tagged/box cells, in (0, 1] (default 0.7)")
+        ->check(finiteAbove(0, 1));
     cmd->add_option("--via", a->via, "WABBIT to Chombo or OpenVDB levels: blocks (values read from the blocks, the blocks are the boxes: "
                                      "memory is the file's values), field (through the wavelet field), "
                                      "or auto (blocks where the tree allows: no holes; Chombo also 2:1 graded) (default auto)")
         ->check(CLI::IsMember({"auto", "blocks", "field"}));
-    cmd->add_option("--max-box-size", a->maxBoxSize, "Chombo: largest box side in cells, 0 for no limit (default 0)");
+    cmd->add_option("--max-box-size", a->maxBoxSize, "Chombo: largest box side in cells, 0 for no limit (default 0)")->check(finiteIn(0, 1 << 24));
     cmd->add_option("--vdb", a->vdb, "OpenVDB: levels (one grid per AMR level) or single (one resampled grid) (default levels)");
-    cmd->add_option("--vdb-resolution", a->vdbResolution, "OpenVDB single: voxels along the longest axis (default 256)");
-    cmd->add_option("--vdb-threshold", a->vdbThreshold, "OpenVDB single: active where |u| > T*||u|| (default: the field's eps)");
+    cmd->add_option("--vdb-resolution", a->vdbResolution, "OpenVDB single: voxels along the longest axis, 1..65536 (default 256)")->check(finiteIn(1, 65536));
+    cmd->add_option("--vdb-threshold", a->vdbThreshold, "OpenVDB single: active where |u| > T*||u||, T in [0, 1] (default: the field's eps)")->check(finiteIn(0, 1));
     cmd->add_option("--cells", a->cells, "Cells (.vtu/.vtk): tetra (six VTK_TETRA per leaf, the paper's split: cracks at level jumps), voxel (one VTK_VOXEL per leaf), "
                                        "conforming (crack-free VTK_TETRA, hanging nodes shared) or delaunay (CGAL Delaunay of the AMR nodes) (default tetra)");
     cmd->add_option("--eps", a->eps, "Threshold: a wavelet file is re-thresholded when this is larger than its own; "
-                                     "a volume is encoded with it (default: the file's own; 1e-2 for a volume)");
+                                     "a volume is encoded with it, in [0, 1] (default: the file's own; 1e-2 for a volume)")->check(finiteIn(0, 1));
     cmd->add_option("--max-level", a->maxLevel, "Keep no detail finer than this level: the finest cells are of this level "
                                                 "(memory and time follow the levels a view can show) (default: all)")->check(CLI::Range(0, 30));
     cmd->add_option("--region", a->region, "Convert only the AMR leaves that meet this box, X0,X1,Y0,Y1,Z0,Z1 in world coordinates "
@@ -176,12 +179,12 @@ void addConvertCommand(CLI::App& app) {
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) a conversion predicted to need more, e.g. 8G (default: available memory)");
     cmd->add_flag("--check", a->check, "Validate the AMR tree with isComplete (slow) and report it");
     cmd->add_option("--order", a->order, "Volume input: wavelet order 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
-    cmd->add_option("--norm", a->norm, "Volume input: scale ||u||, max or l2 (default max)");
+    cmd->add_option("--norm", a->norm, "Volume input: scale ||u||, max or l2 (default max)")->check(CLI::IsMember({"max", "l2"}));
     cmd->add_option("--periodic", a->periodic, "Volume input: periodic axes, e.g. xyz, xz, all, none (default none)");
-    cmd->add_option("--levels", a->levels, "Volume input: cap on the levels of each axis");
+    cmd->add_option("--levels", a->levels, "Volume input: cap on the levels of each axis, 1..30 (default: as many as fit)")->check(finiteIn(1, 30));
     cmd->add_option("--dims", a->dims, ".raw input only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw input only: sample type");
-    cmd->add_option("--endian", a->endian, ".raw input only: little or big");
+    cmd->add_option("--endian", a->endian, ".raw input only: little or big")->check(CLI::IsMember({"little", "big"}));
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         if (a->inputs.size() == 1) {
@@ -191,29 +194,37 @@ void addConvertCommand(CLI::App& app) {
         }
         // A time series: one output per step, named <stem>_<step><ext>, and a
         // ParaView collection <stem>.pvd carrying each step's time.
+        // All or nothing: the steps written stay only once every step and
+        // the collection are written (RemoveUnlessKept, also on SIGINT/SIGTERM).
         outputFormatName(a->output, a->format);
         checkOutputPath(a->output);
         const std::string ext = extensionOf(a->output);
         const std::string stem = a->output.substr(0, a->output.size() - ext.size());
         std::vector<SeriesStep> steps = seriesSteps(a->inputs);
+        const bool collection = ext == ".vtu" || ext == ".vtk";
+        for (SeriesStep& st : steps) st.output = stem + "_" + st.label + ext;
+        for (const SeriesStep& st : steps) refuseOverwrite(st.output, a->inputs);
+        if (collection) refuseOverwrite(stem + ".pvd", a->inputs);
         nlohmann::json all = nlohmann::json::array();
         const std::string finalOutput = a->output;
+        std::vector<RemoveUnlessKept> written;
         for (SeriesStep& st : steps) {
             a->input = st.input;
-            a->output = stem + "_" + st.label + ext;
+            a->output = st.output;
             nlohmann::json f = convertOne(a);
-            st.output = a->output;
+            written.emplace_back(st.output);
             all.push_back({{"input", st.input}, {"output", st.output}, {"time", st.time}, {"bytes", f["bytes"]},
                            {"sigma", f["sigma"]}, {"sigma_amr", f["sigma_amr"]}, {"cells", f.value("cells", nlohmann::json())},
                            {"seconds", f["seconds"]}});
         }
         a->output = finalOutput;
         nlohmann::json out = {{"steps", all}};
-        if (ext == ".vtu" || ext == ".vtk") {
+        if (collection) {
             const std::string pvd = stem + ".pvd";
             writePvd(pvd, steps);
             out["collection"] = pvd;
         }
+        for (RemoveUnlessKept& w : written) w.keep();
         emit(a->common, out);
     });
 }

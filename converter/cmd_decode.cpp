@@ -32,7 +32,7 @@ void addDecodeCommand(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("decode", "Inverse-transform a wavelet file onto its uniform grid (.npy)");
     cmd->add_option("input", a->input, "Wavelet file (*.wlt.h5)")->required();
     cmd->add_option("-o,--output", a->output, "Output .npy, shape (nz, ny, nx) as the input (not written with --plan)");
-    cmd->add_option("--level", a->level, "Decode onto the grid of this level (default: the finest)");
+    cmd->add_option("--level", a->level, "Decode onto the grid of this level, 0..30 (default: the finest)")->check(finiteIn(0, 30));
     cmd->add_option("--region", a->region, "Only the level's points of the smallest box of its grid that holds this box, "
                                            "X0,X1,Y0,Y1,Z0,Z1 in world coordinates (2-D: X0,X1,Y0,Y1); --json gives its origin");
     cmd->add_option("--dtype", a->dtype, "float32 or float64 (default float32)")->check(CLI::IsMember({"float32", "float64"}));
@@ -46,6 +46,7 @@ void addDecodeCommand(CLI::App& app) {
             if (a->output.empty()) throw InputError("decode: -o OUT.npy is required (or --plan)");
             if (extensionOf(a->output) != ".npy") throw InputError(fileMessage(a->output, "decode writes .npy files only"));
             checkOutputPath(a->output);
+            refuseOverwrite(a->output, {a->input});
         }
         const WaveletField f = readWaveletFile(a->input);
         if (a->level > f.grid.maxLevel())

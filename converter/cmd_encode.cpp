@@ -66,6 +66,7 @@ void warnQuantisation(const EncodeArgs& a, const std::string& dtype, const Wavel
 
 /// Writes the field to the output and adds the figures every encode reports.
 void writeField(const EncodeArgs& a, const WaveletField& f, double tRead, double tEncode, const Stopwatch& total, nlohmann::json& j) {
+    requireRepresentable(f, a.input);
     Stopwatch writeTime;
     writeWaveletFile(a.output, f);
     j["input"] = a.input;
@@ -105,13 +106,14 @@ void addEncodeCommand(CLI::App& app) {
                                          "or a *.wlt.h5 (re-thresholded at --eps when that is larger than its own)")->required();
     cmd->add_option("-o,--output", a->output, "Output wavelet file (*.wlt.h5)")->required();
     CLI::Option* orderOption = cmd->add_option("--order", a->order, "Wavelet order: 2, 4 or 6 (default 4; a *.wlt.h5 input keeps its own)")->check(CLI::IsMember({2, 4, 6}));
-    cmd->add_option("--eps", a->eps, "Relative threshold: keep |d| > eps*||u|| (default 1e-2; 0 for a WABBIT or *.wlt.h5 input: every detail kept)");
-    cmd->add_option("--norm", a->norm, "Scale ||u||: max or l2 (root mean square) (default max)");
+    cmd->add_option("--eps", a->eps, "Relative threshold: keep |d| > eps*||u|| (default 1e-2; 0 for a WABBIT or *.wlt.h5 input: every detail kept), in [0, 1]")
+        ->check(finiteIn(0, 1));
+    cmd->add_option("--norm", a->norm, "Scale ||u||: max or l2 (root mean square) (default max)")->check(CLI::IsMember({"max", "l2"}));
     cmd->add_option("--periodic", a->periodic, "Periodic axes: e.g. xyz, xz, all, none (default none)");
-    cmd->add_option("--levels", a->levels, "Cap on the levels of each axis (default: as many as fit)");
+    cmd->add_option("--levels", a->levels, "Cap on the levels of each axis, 1..30 (default: as many as fit)")->check(finiteIn(1, 30));
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw only: uint8 int8 uint16 int16 uint32 int32 float32 float64");
-    cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
+    cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)")->check(CLI::IsMember({"little", "big"}));
     cmd->add_flag("--check", a->check, "Also decode and report the max and RMS error against the input");
     cmd->add_option("--array", a->array, ".vti only: point-data array to read (default: the active scalars)");
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) an encode predicted to need more, e.g. 4G (default: available memory)");
@@ -123,6 +125,7 @@ void addEncodeCommand(CLI::App& app) {
         if (extensionOf(a->output) != ".h5" || a->output.size() < 7 || a->output.compare(a->output.size() - 7, 7, ".wlt.h5") != 0)
             throw InputError(fileMessage(a->output, "the output of encode must end in .wlt.h5"));
         checkOutputPath(a->output);
+        refuseOverwrite(a->output, {a->input});
         const bool fieldInput = isWaveletFile(a->input) || isWabbitFile(a->input);
         // A field (wavelet file, solver blocks) may be kept as it is: --eps 0.
         if (!(a->eps > 0) && !(fieldInput && a->eps == 0))

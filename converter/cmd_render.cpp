@@ -93,31 +93,35 @@ void addRenderCommand(CLI::App& app) {
     cmd->add_option("--method", a->method, "wavelet (direct summation, *.wlt.h5 only), uniform (trilinear on the volume or the decoded field) or amr (default: wavelet for fields, uniform for volumes)");
     cmd->add_option("--size", a->size, "Image size WxH, each 1..16384 (default 500x500)");
     cmd->add_option("--projection", a->projection, "perspective or orthographic (default perspective)");
-    cmd->add_option("--azimuth", a->azimuth, "Camera azimuth in degrees, as vtkCamera::Azimuth (default 0)");
-    cmd->add_option("--elevation", a->elevation, "Camera elevation in degrees, as vtkCamera::Elevation (default 0)");
-    cmd->add_option("--zoom", a->zoom, "Zoom factor, as vtkCamera::Zoom (default 1)");
-    cmd->add_option("--view-angle", a->viewAngle, "Vertical view angle in degrees (default 30)");
+    cmd->add_option("--azimuth", a->azimuth, "Camera azimuth in degrees, as vtkCamera::Azimuth (default 0)")->check(finiteIn(-1e6, 1e6));
+    cmd->add_option("--elevation", a->elevation, "Camera elevation in degrees, as vtkCamera::Elevation (default 0)")->check(finiteIn(-1e6, 1e6));
+    cmd->add_option("--zoom", a->zoom, "Zoom factor, as vtkCamera::Zoom, in (0, 1e6] (default 1)")->check(finiteAbove(0, 1e6));
+    cmd->add_option("--view-angle", a->viewAngle, "Vertical view angle in degrees, in (0, 179] (default 30)")->check(finiteAbove(0, 179));
     cmd->add_option("--tf", a->tf, "Transfer function: a preset MAP[:RAMP] (maps grayscale viridis coolwarm hot rainbow; ramps linear quadratic constant tent step) or a .json file (default viridis)");
     cmd->add_option("--range", a->range, "Data range LO,HI of a preset (default: the data's range)");
-    cmd->add_option("--density", a->density, "Preset opacity: peak extinction = DENSITY / largest side of the box, i.e. the optical depth across it (default 10)");
+    cmd->add_option("--density", a->density, "Preset opacity: peak extinction = DENSITY / largest side of the box, i.e. the optical depth across it, in [0, 1e9] (default 10)")
+        ->check(finiteIn(0, 1e9));
     cmd->add_option("--background", a->background, "Background colour R,G,B in [0,1] (or 0..255) (default 0,0,0)");
     cmd->add_flag("--alpha", a->alpha, "Write RGBA (straight alpha, no background) instead of RGB");
-    cmd->add_option("--coarse", a->coarse, "wavelet: coarse mesh of the level closest to N points per axis (default 64)");
+    cmd->add_option("--coarse", a->coarse, "wavelet: coarse mesh of the level closest to N points per axis, 1..65536 (default 64)")->check(finiteIn(1, 65536));
     cmd->add_option("--max-level", a->maxLevel, "keep no detail finer than this level; uniform on a field: trilinear on that level's grid (default: all)")->check(CLI::Range(0, 30));
     cmd->add_option("--region", a->region, "Render only this box, X0,X1,Y0,Y1,Z0,Z1 in world coordinates (2-D: X0,X1,Y0,Y1): the camera frames it, "
                                            "rays cross only it; amr builds the tree of its leaves, a WABBIT file is read only there (default: all)");
-    cmd->add_option("--coarse-level", a->coarseLevel, "wavelet: use this level as the coarse mesh instead of --coarse");
-    cmd->add_option("--scaling-cutoff", a->scalingCutoff, "wavelet: support cutoff of the scaling functions in level spacings; 0 exact (default 0; the paper used 1)");
-    cmd->add_option("--wavelet-cutoff", a->waveletCutoff, "wavelet: support cutoff of the wavelets; 0 exact (default 0; the paper used 2)");
+    cmd->add_option("--coarse-level", a->coarseLevel, "wavelet: use this level as the coarse mesh instead of --coarse, 0..30")->check(finiteIn(0, 30));
+    cmd->add_option("--scaling-cutoff", a->scalingCutoff, "wavelet: support cutoff of the scaling functions in level spacings, in [0, 1000]; 0 exact (default 0; the paper used 1)")
+        ->check(finiteIn(0, 1000));
+    cmd->add_option("--wavelet-cutoff", a->waveletCutoff, "wavelet: support cutoff of the wavelets, in [0, 1000]; 0 exact (default 0; the paper used 2)")->check(finiteIn(0, 1000));
     cmd->add_flag("--screen-space", a->screenSpace, "wavelet: skip wavelets whose support projects below --screen-space-pixels pixels");
-    cmd->add_option("--screen-space-pixels", a->screenSpacePixels, "wavelet: pixel threshold of --screen-space (default 1)");
+    cmd->add_option("--screen-space-pixels", a->screenSpacePixels, "wavelet: pixel threshold of --screen-space, in (0, 1e6] (default 1)")->check(finiteAbove(0, 1e6));
     cmd->add_flag("--plain-trilinear", a->plainTrilinear, "amr: trilinear from each leaf's own corners only (seams on faces shared with finer leaves), to measure what the hanging-node terms change");
-    cmd->add_option("--step", a->step, "Step length as a fraction of the local level's spacing (default 0.5)");
+    cmd->add_option("--step", a->step, "Step length as a fraction of the local level's spacing, in [0.001, 100] "
+                                       "(smaller steps cost time without changing the image) (default 0.5)")
+        ->check(finiteIn(1e-3, 100));
     cmd->add_flag("--fixed-step", a->fixedStep, "Same step everywhere (--step times the finest spacing) instead of adaptive steps");
-    cmd->add_option("--min-transmittance", a->minTransmittance, "Early ray termination below this transmittance; 0 never (default 1e-3)");
+    cmd->add_option("--min-transmittance", a->minTransmittance, "Early ray termination below this transmittance, in [0, 1); 0 never (default 1e-3)")->check(finiteIn(0, 1));
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw only: uint8 int8 uint16 int16 uint32 int32 float32 float64");
-    cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
+    cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)")->check(CLI::IsMember({"little", "big"}));
     addCommon(cmd, a->common);
     cmd->callback([a]() {
         ThreadScope threads(a->common.threads);
@@ -125,6 +129,8 @@ void addRenderCommand(CLI::App& app) {
         // Options first, so that bad usage fails before any work.
         if (extensionOf(a->output) != ".png") throw InputError(fileMessage(a->output, "render writes .png images"));
         checkOutputPath(a->output);
+        refuseOverwrite(a->output, {a->input});
+        if (extensionOf(a->tf) == ".json" || std::filesystem::is_regular_file(a->tf)) refuseOverwrite(a->output, {a->tf});
         ViewOptions view;
         parseSize(a->size, view.width, view.height);
         view.projection = parseProjection(a->projection);

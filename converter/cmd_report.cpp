@@ -54,9 +54,9 @@ void addReportCommand(CLI::App& app) {
     cmd->add_option("--eps", a->eps, "Comma-separated thresholds (default 1e-3,1e-2,5e-2)");
     cmd->add_option("--formats", a->formats, "Comma-separated: tetra, voxel, conforming, delaunay, chombo, vdb, htg");
     cmd->add_option("--renderers", a->renderers, "Comma-separated: wavelet, amr, vtk-pt, vtk-rc, vtk-zs (VTK's mappers)");
-    cmd->add_option("--budget", a->budget, "Seconds each child run may take (default 300)");
-    cmd->add_option("--memory-limit", a->memoryLimit, "Bytes each child run may use (default: 3/4 of available memory)");
-    cmd->add_option("--order", a->order, "Wavelet order of a volume's encoding (default 4)");
+    cmd->add_option("--budget", a->budget, "Seconds each child run may take, in (0, 1e7] (default 300)")->check(finiteAbove(0, 1e7));
+    cmd->add_option("--memory-limit", a->memoryLimit, "Bytes each child run may use, 0: 3/4 of available memory (default 0)")->check(finiteIn(0, 1.2e18));
+    cmd->add_option("--order", a->order, "Wavelet order of a volume's encoding: 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
     cmd->add_option("--region", a->region, "Restrict every child run and the reference to this box, X0,X1,Y0,Y1,Z0,Z1 in world "
                                            "coordinates (2-D: X0,X1,Y0,Y1), as convert/render --region");
     cmd->add_option("--max-level", a->maxLevel, "Keep no detail finer than this level in every child run; the reference of a field "
@@ -64,9 +64,10 @@ void addReportCommand(CLI::App& app) {
     cmd->add_option("--periodic", a->periodic, "Periodic axes (default none)");
     cmd->add_option("--size", a->size, "Image size WxH (default 400x400)");
     cmd->add_option("--tf", a->tf, "Transfer function of every rendering: a preset or a .json file (see render --help)");
-    cmd->add_option("--azimuth", a->azimuth, "Camera azimuth in degrees (see render --help)");
-    cmd->add_option("--elevation", a->elevation, "Camera elevation in degrees (see render --help)");
-    cmd->add_option("--target-psnr", a->targetPsnr, "Also find the largest eps whose wavelet rendering keeps this PSNR (dB)");
+    cmd->add_option("--azimuth", a->azimuth, "Camera azimuth in degrees (see render --help)")->check(finiteIn(-1e6, 1e6));
+    cmd->add_option("--elevation", a->elevation, "Camera elevation in degrees (see render --help)")->check(finiteIn(-1e6, 1e6));
+    cmd->add_option("--target-psnr", a->targetPsnr, "Also find the largest eps whose wavelet rendering keeps this PSNR (dB), in [0, 1000]; 0: not asked (default 0)")
+        ->check(finiteIn(0, 1000));
     cmd->add_flag("--stability", a->stability, "Add the stability sections (boundaries, eps sweep, jumps, integers, tiny grids, VTK limits)");
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw only: sample type");
@@ -78,6 +79,10 @@ void addReportCommand(CLI::App& app) {
             throw InputError(fileMessage(a->input, "cannot open the file"));
         const fs::path parent = fs::path(a->output).has_parent_path() ? fs::path(a->output).parent_path() : fs::path(".");
         if (!fs::is_directory(parent, ec)) throw InputError(fileMessage(a->output, "folder '" + parent.string() + "' does not exist"));
+        // The report writes a folder of files: an existing file there, or the input itself, is refused.
+        if (fs::exists(a->output, ec) && !fs::is_directory(a->output, ec))
+            throw InputError(fileMessage(a->output, "exists and is not a folder (the report is a folder: index.html, images, tables)"));
+        refuseOverwrite(a->output, {a->input});
         const char* env = std::getenv("WAVAMR_SCRIPTS_DIR");
         const std::string script = std::string(env ? env : WAVAMR_SCRIPTS_DIR) + "/report/report.py";
         if (!fs::exists(script, ec)) throw RuntimeError("the report script " + script + " is missing (set WAVAMR_SCRIPTS_DIR)");

@@ -151,16 +151,18 @@ void addSampleCommand(CLI::App& app) {
         ->check(CLI::IsMember({"float32", "float64"}));
     cmd->add_option("--qn", a->qn, "hydrogen: quantum numbers N,L,M (default 4,2,0)");
     cmd->add_flag("--real", a->real, "hydrogen: real orbital (cos/sin of m*phi) rather than |psi_nlm|^2");
-    cmd->add_option("--box", a->box, "hydrogen: cube edge in Bohr radii (default 5*N^2+10)");
+    cmd->add_option("--box", a->box, "hydrogen: cube edge in Bohr radii, in (0, 1e6] (default 5*N^2+10)")->check(finiteAbove(0, 1e6));
     cmd->add_option("--seed", a->seed, "convection: random seed (default 1)");
     cmd->add_flag("--bounded", a->bounded, "convection: bounded side walls instead of periodic x and y");
-    cmd->add_option("--edge-width", a->edgeWidth, "convection: tanh width of layers and plume surfaces, in grid spacings (default 1)");
-    cmd->add_option("--plumes", a->plumes, "convection: plumes per unit wall area on each wall (default 12)");
+    cmd->add_option("--edge-width", a->edgeWidth, "convection: tanh width of layers and plume surfaces, in grid spacings, in (0, 1e4] (default 1)")
+        ->check(finiteAbove(0, 1e4));
+    cmd->add_option("--plumes", a->plumes, "convection: plumes per unit wall area on each wall, in [0, 1e4] (default 12)")->check(finiteIn(0, 1e4));
     a->widthOption = cmd->add_option("--width", a->width, "gaussian: standard deviation on the unit cube (default 0.15); "
-                                                          "wabbit-shell: shell width (default 0.05)");
+                                                          "wabbit-shell: shell width (default 0.05); in (0, 100]")
+                       ->check(finiteAbove(0, 100));
     cmd->add_option("--order", a->order, ".wlt.h5: wavelet order 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
-    cmd->add_option("--eps", a->eps, ".wlt.h5: relative threshold (default 1e-2)");
-    cmd->add_option("--norm", a->norm, ".wlt.h5: max or l2 (default max; top-down: max only)");
+    cmd->add_option("--eps", a->eps, ".wlt.h5: relative threshold, in (0, 1] (default 1e-2)")->check(finiteAbove(0, 1));
+    cmd->add_option("--norm", a->norm, ".wlt.h5: max or l2 (default max; top-down: max only)")->check(CLI::IsMember({"max", "l2"}));
     cmd->add_flag("--sparse", a->sparse, ".wlt.h5: top-down sparse sampling, never dense (the default past 2^24 points)");
     cmd->add_flag("--dense", a->dense, ".wlt.h5: sample the dense volume and encode it, whatever the size");
     cmd->add_option("--margin", a->margin, "top-down: candidate cells around each refined detail (default 2)")->check(CLI::Range(1, 8));
@@ -170,7 +172,7 @@ void addSampleCommand(CLI::App& app) {
     cmd->add_option("--min-level", a->minLevel, "wabbit-shell: coarsest block level (default 1)")->check(CLI::Range(0, 20));
     cmd->add_option("--bs", a->bs, "wabbit-shell: cells per block per axis (default 16)")->check(CLI::Range(2, 4096));
     cmd->add_option("--ghosts", a->ghosts, "wabbit-shell: ghost layers stored around each block (default 0)")->check(CLI::Range(0, 64));
-    cmd->add_option("--radius", a->radius, "wabbit-shell: sphere radius in the unit cube (default 0.3)");
+    cmd->add_option("--radius", a->radius, "wabbit-shell: sphere radius in the unit cube, in (0, 1] (default 0.3)")->check(finiteAbove(0, 1));
     cmd->add_option("--dim", a->dim, "wabbit-shell: 2 or 3 (default 3)")->check(CLI::IsMember({2, 3}));
     addCommon(cmd, a->common);
     cmd->callback([a]() {

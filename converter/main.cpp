@@ -1,13 +1,24 @@
 // wavamr: wavelet-adaptive fields to AMR files, and a reference renderer.
 // Thin by design (DESIGN.md): parse arguments, call the library, print figures.
 // Exit status: 0 success, 1 runtime failure, 2 bad usage or bad input.
+#include <signal.h>
+
 #include <iostream>
 #include <new>
 
 #include "commands.h"
 #include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+#include "wavamr/io/quiet.h"
 
 int main(int argc, char** argv) {
+    // Library messages become ours or nothing (docs/reliability.md); temporaries
+    // go on SIGINT/SIGTERM; a file-size limit (ulimit -f) makes writes fail with
+    // EFBIG, reported as any failed write, instead of killing the process.
+    wavamr::quietLibraryMessages();
+    wavamr::installTemporaryCleanup();
+    struct sigaction xfsz {};
+    if (::sigaction(SIGXFSZ, nullptr, &xfsz) == 0 && xfsz.sa_handler == SIG_DFL) ::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"wavamr: convert wavelet-adaptive fields to AMR files and render them", "wavamr"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "wavamr 0.1.0");

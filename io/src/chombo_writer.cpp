@@ -48,14 +48,14 @@ std::vector<int> boxInts(const Box& b, int dim) {
 void writeCompoundAttr(hid_t obj, const char* name, const h5::Handle& type, const std::vector<int>& v) {
     h5::Handle space(H5Screate(H5S_SCALAR), h5::Handle::DataspaceK);
     h5::Handle attr(H5Acreate2(obj, name, type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), h5::Handle::AttributeK);
-    if (!attr.valid() || H5Awrite(attr.id(), type.id(), v.data()) < 0) throw RuntimeError(std::string("cannot write attribute ") + name);
+    if (!attr.valid() || H5Awrite(attr.id(), type.id(), v.data()) < 0) throw RuntimeError(std::string("cannot write attribute ") + name + h5::causeSuffix());
 }
 
 h5::Handle makeGroup(hid_t loc, const std::string& name) {
     h5::Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), h5::Handle::PlistK);
     H5Pset_obj_track_times(gcpl.id(), 0);  // no modification times: byte-identical files
     h5::Handle g(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT), h5::Handle::GroupK);
-    if (!g.valid()) throw RuntimeError("cannot create HDF5 group " + name);
+    if (!g.valid()) throw RuntimeError("cannot create HDF5 group " + name + h5::causeSuffix());
     return g;
 }
 
@@ -129,7 +129,7 @@ void writeLevelData(const std::string& path, hid_t group, std::size_t level, con
         H5Sselect_hyperslab(file.id(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
         h5::Handle mem(H5Screate_simple(1, &count, nullptr), h5::Handle::DataspaceK);
         if (H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mem.id(), file.id(), H5P_DEFAULT, buf.data()) < 0)
-            throw RuntimeError(fileMessage(path, "cannot write the data of Chombo level " + std::to_string(level)));
+            throw RuntimeError(fileMessage(path, "cannot write the data of Chombo level " + std::to_string(level) + h5::causeSuffix()));
         written += m;
         buf.erase(buf.begin(), buf.begin() + m);
     };
@@ -147,6 +147,7 @@ void writeLevelData(const std::string& path, hid_t group, std::size_t level, con
     flush(true);
     if (written != total) throw RuntimeError(fileMessage(path, "internal error: Chombo level " + std::to_string(level) + " wrote " +
                                                                  std::to_string(written) + " of " + std::to_string(total) + " values"));
+    ds.closeChecked("the data of Chombo level " + std::to_string(level));
 }
 
 void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNesting, const ChomboFill* fill, std::int64_t batch) {
@@ -172,9 +173,7 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
     }
 
     AtomicOutput out(path);
-    {
-        h5::File file = h5::File::create(out.tempPath());
-        const hid_t root = file.id();
+    h5::writeFile(out.tempPath(), path, [&](const hid_t root) {
         h5::writeAttr(root, "num_levels", int(f.levels.size()));
         h5::writeAttr(root, "num_components", nc);
         h5::writeAttr(root, "iteration", f.iteration);
@@ -216,7 +215,8 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
                 H5Pset_obj_track_times(dcpl.id(), 0);
                 h5::Handle ds(H5Dcreate2(g.id(), "boxes", boxType.id(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT), h5::Handle::DatasetK);
                 if (!ds.valid() || (n && H5Dwrite(ds.id(), boxType.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, boxes.data()) < 0))
-                    throw RuntimeError(fileMessage(path, "cannot write boxes"));
+                    throw RuntimeError(fileMessage(path, "cannot write boxes" + h5::causeSuffix()));
+                ds.closeChecked("the boxes of level " + std::to_string(l));
             }
             writeLevelData(path, g.id(), l, L, D, f.nodeCentred, nc, fill, batch);
             std::vector<std::int64_t> offsets(1, 0);
@@ -230,8 +230,7 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
             h5::writeAttr(da.id(), "comps", nc);
             h5::writeAttr(da.id(), "objectType", std::string("FArrayBox"));
         }
-        file.close();
-    }
+    });
     out.commit();
 }
 

@@ -13,7 +13,17 @@ template <> hid_t nativeType<std::int64_t>() { return H5T_NATIVE_INT64; }
 template <> hid_t nativeType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 }  // namespace
 
+namespace {
+// HDF5's atexit handler closes the files still open; one whose write failed
+// (disk full) cannot be closed, and closing it again at exit crashes in
+// H5F__close_cb (HDF5 1.10). Every file wavamr writes is closed, or given up
+// after a failure, before exit, so the handler is not wanted. Effective only
+// before the first HDF5 call: hence a static initialiser of this library.
+const int kNoAtexit = (H5dont_atexit(), 0);
+}  // namespace
+
 Silence::Silence() {
+    (void)kNoAtexit;
     H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
@@ -27,6 +37,22 @@ Handle& Handle::operator=(Handle&& o) noexcept {
         o.id_ = -1;
     }
     return *this;
+}
+
+void Handle::closeChecked(const std::string& what) {
+    if (id_ < 0) return;
+    const hid_t id = release();
+    herr_t st = 0;
+    switch (kind_) {
+        case FileK: st = H5Fclose(id); break;
+        case GroupK: st = H5Gclose(id); break;
+        case DatasetK: st = H5Dclose(id); break;
+        case DataspaceK: st = H5Sclose(id); break;
+        case DatatypeK: st = H5Tclose(id); break;
+        case AttributeK: st = H5Aclose(id); break;
+        case PlistK: st = H5Pclose(id); break;
+    }
+    if (st < 0) throw RuntimeError("cannot write " + what + causeSuffix());
 }
 
 void Handle::close() {
@@ -43,11 +69,58 @@ void Handle::close() {
     id_ = -1;
 }
 
+namespace {
+herr_t collectCause(unsigned, const H5E_error2_t* e, void* data) {
+    auto* out = static_cast<std::pair<std::string, std::string>*>(data);
+    const std::string desc = e->desc ? e->desc : "";
+    // The sec2 driver: "... errno = 28, error message = 'No space left on device', ..."
+    const std::string tag = "error message = '";
+    const auto at = desc.find(tag);
+    if (at != std::string::npos && out->first.empty()) {
+        const auto end = desc.find('\'', at + tag.size());
+        out->first = desc.substr(at + tag.size(), end == std::string::npos ? std::string::npos : end - at - tag.size());
+    }
+    if (!desc.empty() && out->second.empty()) out->second = desc;  // walked upward: the innermost first
+    return 0;
+}
+}  // namespace
+
+std::string errorCause() {
+    std::pair<std::string, std::string> found;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collectCause, &found);
+    return !found.first.empty() ? found.first : found.second;
+}
+
+std::string causeSuffix() {
+    const std::string c = errorCause();
+    return c.empty() ? std::string() : ": " + c;
+}
+
+std::string withFile(const std::string& shownAs, const std::string& message) {
+    return message.compare(0, shownAs.size() + 1, shownAs + ":") == 0 ? message : fileMessage(shownAs, message);
+}
+
 File File::create(const std::string& path) {
     File f;
-    f.h_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), Handle::FileK);
-    if (!f.h_.valid()) throw RuntimeError(fileMessage(path, "cannot create the HDF5 file"));
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), Handle::PlistK);
+    // Semi: closing the file with objects still open fails instead of leaving
+    // it open behind our back; finish() closes every object first.
+    H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI);
+    f.h_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), Handle::FileK);
+    if (!f.h_.valid()) throw RuntimeError(fileMessage(path, "cannot create the HDF5 file" + causeSuffix()));
     return f;
+}
+
+void File::finish(const std::string& shownAs) {
+    if (!h_.valid()) return;
+    const hid_t id = h_.id();
+    if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) {
+        const std::string cause = causeSuffix();
+        h_.close();
+        throw RuntimeError(fileMessage(shownAs, "cannot write the file (HDF5 flush failed)" + cause));
+    }
+    h_.release();  // closed here with its status checked
+    if (H5Fclose(id) < 0) throw RuntimeError(fileMessage(shownAs, "cannot write the file (HDF5 close failed)" + causeSuffix()));
 }
 
 File File::open(const std::string& path) {
@@ -86,8 +159,9 @@ namespace {
 void writeAttrRaw(hid_t obj, const char* name, hid_t type, const void* data, hsize_t n, bool scalar) {
     Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), Handle::DataspaceK);
     Handle attr(H5Acreate2(obj, name, type, space.id(), H5P_DEFAULT, H5P_DEFAULT), Handle::AttributeK);
-    if (!attr.valid() || H5Awrite(attr.id(), type, data) < 0)
-        throw RuntimeError(std::string("cannot write HDF5 attribute ") + name);
+    if (!space.valid() || !attr.valid() || H5Awrite(attr.id(), type, data) < 0)
+        throw RuntimeError(std::string("cannot write HDF5 attribute ") + name + causeSuffix());
+    attr.closeChecked(std::string("HDF5 attribute ") + name);
 }
 }  // namespace
 
@@ -188,7 +262,8 @@ void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const
     }
     Handle ds(H5Dcreate2(loc, name, nativeType<T>(), space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT), Handle::DatasetK);
     if (!ds.valid() || (total > 0 && H5Dwrite(ds.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0))
-        throw RuntimeError(std::string("cannot write HDF5 dataset ") + name);
+        throw RuntimeError(std::string("cannot write HDF5 dataset ") + name + causeSuffix());
+    ds.closeChecked(std::string("HDF5 dataset ") + name);
 }
 template void writeDataset<double>(hid_t, const char*, const std::vector<double>&, const std::vector<hsize_t>&);
 template void writeDataset<float>(hid_t, const char*, const std::vector<float>&, const std::vector<hsize_t>&);

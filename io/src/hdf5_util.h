@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "wavamr/error.h"
+
 namespace wavamr::h5 {
 
 /// Turns off HDF5's own error printing while alive.
@@ -35,10 +37,27 @@ public:
     hid_t id() const { return id_; }
     bool valid() const { return id_ >= 0; }
     void close();
+    /// Closes with the status checked: a dataset's close writes its last
+    /// buffered bytes. @throws RuntimeError("cannot write WHAT: CAUSE").
+    void closeChecked(const std::string& what);
+    /// Gives up ownership without closing.
+    hid_t release() {
+        const hid_t id = id_;
+        id_ = -1;
+        return id;
+    }
 private:
     hid_t id_ = -1;
     Kind kind_ = FileK;
 };
+
+/// The cause of the last HDF5 failure on this thread's error stack: the
+/// system's message where the file driver gave one ("File too large", "No
+/// space left on device"), else HDF5's innermost description; "" when the
+/// stack is empty. Read it right after the failing call.
+std::string errorCause();
+/// ": CAUSE" of errorCause(), or "" when there is none.
+std::string causeSuffix();
 
 class File {
 public:
@@ -47,9 +66,20 @@ public:
     static File openChecked(const std::string& path);         ///< InputError: missing / not HDF5 / unreadable
     hid_t id() const { return h_.id(); }
     void close() { h_.close(); }
+    /// Flushes and closes the file, checking both. @throws RuntimeError("@p shownAs: ...: CAUSE").
+    void finish(const std::string& shownAs);
 private:
     Handle h_;
 };
+
+/// Writes a new HDF5 file: creates @p tempPath, calls @p body with its root
+/// group, then flushes and closes it with every status checked. A failure
+/// anywhere (a RuntimeError of the body, a failed flush or close) is rethrown
+/// as RuntimeError naming @p shownAs (the final file) with the cause; the
+/// caller's AtomicOutput then removes the temporary. HDF5's error printing is
+/// off meanwhile.
+template <class Body>
+void writeFile(const std::string& tempPath, const std::string& shownAs, Body&& body);
 
 bool hasAttr(hid_t obj, const char* name);
 bool hasLink(hid_t loc, const std::string& path);
@@ -71,5 +101,21 @@ void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const
 /// Reads a whole dataset converted to T. @param shape [out] its dims, if given.
 template <class T>
 std::vector<T> readDataset(const std::string& file, hid_t loc, const std::string& name, std::vector<hsize_t>* shape = nullptr);
+
+/// Adds the file's name to a message that does not start with it.
+std::string withFile(const std::string& shownAs, const std::string& message);
+
+template <class Body>
+void writeFile(const std::string& tempPath, const std::string& shownAs, Body&& body) {
+    Silence quiet;
+    File file = File::create(tempPath);
+    try {
+        body(file.id());
+    } catch (const std::exception& e) {
+        file.close();  // a failed close is expected here; the temporary is removed by the caller
+        throw RuntimeError(withFile(shownAs, e.what()));
+    }
+    file.finish(shownAs);
+}
 
 }  // namespace wavamr::h5

@@ -4,6 +4,7 @@
 #include "wavamr/io/htg.h"
 
 #include <algorithm>
+#include <cerrno>
 
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
@@ -17,6 +18,7 @@
 #include "export_util.h"
 #include "wavamr/amr/levels.h"
 #include "wavamr/io/atomic_file.h"
+#include "vtk_messages.h"
 
 namespace wavamr {
 
@@ -206,10 +208,16 @@ HtgExportFigures exportHtg(const WaveletField& field, const AmrTree& tree, const
     samples.release();  // every value is in VTK's array now
 
     AtomicOutput out(path);
-    vtkNew<vtkXMLHyperTreeGridWriter> writer;
-    writer->SetInputData(htg);
-    writer->SetFileName(out.tempPath().c_str());
-    if (writer->Write() != 1 || writer->GetErrorCode() != 0) throw RuntimeError(fileMessage(path, "VTK could not write the HyperTreeGrid"));
+    {
+        VtkMessages messages;
+        vtkNew<vtkXMLHyperTreeGridWriter> writer;
+        writer->SetInputData(htg);
+        writer->SetFileName(out.tempPath().c_str());
+        errno = 0;
+        const int ok = writer->Write();
+        const int err = errno;
+        if (ok != 1 || writer->GetErrorCode() != 0) out.fail(vtkWriteFailure(writer->GetErrorCode(), err, messages.firstError()));
+    }
     out.commit();
     fig.bytes = fileBytes(path);
     report(100);

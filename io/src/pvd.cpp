@@ -40,9 +40,9 @@ void writePvdCollection(const std::string& path, const std::vector<std::pair<dou
     os << "  </Collection>\n</VTKFile>\n";
     AtomicOutput out(path);
     {
-        std::ofstream f(out.tempPath());
-        f << os.str();
-        if (!f) throw RuntimeError(fileMessage(path, "write failed"));
+        CheckedFile f(out.tempPath(), path);
+        f.write(os.str());
+        f.close();
     }
     out.commit();
 }

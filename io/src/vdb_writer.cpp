@@ -2,6 +2,9 @@
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <mutex>
 
 #include "wavamr/error.h"
@@ -29,16 +32,33 @@ openvdb::FloatGrid::Ptr makeGrid(const std::string& path, const std::string& nam
     return grid;
 }
 
+/// openvdb::io::File::write does not check its stream after writing: a full
+/// disk leaves a truncated file and no error. This archive writes the same
+/// bytes (the seekable layout File writes) into a stream we own and check.
+class CheckedArchive : public openvdb::io::Archive {
+public:
+    void writeTo(std::ostream& os, const openvdb::GridCPtrVec& grids) const { Archive::write(os, grids, /*seekable=*/true); }
+};
+
 void writeGrids(const std::string& path, const openvdb::GridPtrVec& out, const VdbOptions& options) {
     AtomicOutput tmp(path);
+    errno = 0;
+    std::ofstream os(tmp.tempPath(), std::ios::out | std::ios::binary | std::ios::trunc);
+    if (!os) tmp.fail(std::string("cannot create the file: ") + std::strerror(errno ? errno : EIO));
+    std::string failure;
     try {
-        openvdb::io::File file(tmp.tempPath());
-        file.setCompression(options.blosc ? openvdb::io::COMPRESS_BLOSC : openvdb::io::COMPRESS_ZIP);
-        file.write(out);
-        file.close();
-    } catch (const openvdb::Exception& e) {
-        throw RuntimeError(fileMessage(path, std::string("OpenVDB: ") + e.what()));
+        CheckedArchive archive;
+        archive.setCompression(options.blosc ? openvdb::io::COMPRESS_BLOSC : openvdb::io::COMPRESS_ZIP);
+        archive.writeTo(os, openvdb::GridCPtrVec(out.begin(), out.end()));
+        os.flush();
+    } catch (const std::exception& e) {
+        failure = std::string("OpenVDB: ") + e.what();
     }
+    const int err = errno;
+    const bool streamFailed = !os;
+    os.close();
+    if (!failure.empty()) tmp.fail(failure);
+    if (streamFailed || !os) throw RuntimeError(writeFailureMessage(path, err));  // tmp's destructor removes the temporary
     tmp.commit();
 }
 

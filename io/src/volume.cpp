@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -203,20 +204,23 @@ void writeNpy(const std::string& path, const std::vector<double>& values, std::a
     dict += '\n';
     AtomicOutput out(path);
     {
-        std::ofstream f(out.tempPath(), std::ios::binary);
-        if (!f) throw RuntimeError(fileMessage(path, "cannot create the file"));
+        CheckedFile f(out.tempPath(), path);
         const unsigned short hl = (unsigned short)dict.size();
-        f.write("\x93NUMPY\x01\x00", 8);
-        f.put(char(hl & 0xff));
-        f.put(char(hl >> 8));
-        f.write(dict.data(), std::streamsize(dict.size()));
+        const char head[10] = {'\x93', 'N', 'U', 'M', 'P', 'Y', '\x01', '\x00', char(hl & 0xff), char(hl >> 8)};
+        f.write(head, sizeof head);
+        f.write(dict);
         if (float64) {
-            f.write(reinterpret_cast<const char*>(values.data()), std::streamsize(values.size() * 8));
+            f.write(values.data(), values.size() * 8);
         } else {
-            std::vector<float> fl(values.begin(), values.end());
-            f.write(reinterpret_cast<const char*>(fl.data()), std::streamsize(fl.size() * 4));
+            // In pieces: no second copy of the whole volume.
+            std::vector<float> fl;
+            for (std::size_t first = 0; first < values.size(); first += (std::size_t(1) << 18)) {
+                const std::size_t end = std::min(values.size(), first + (std::size_t(1) << 18));
+                fl.assign(values.begin() + std::ptrdiff_t(first), values.begin() + std::ptrdiff_t(end));
+                f.write(fl.data(), fl.size() * 4);
+            }
         }
-        if (!f) throw RuntimeError(fileMessage(path, "write failed (disk full?)"));
+        f.close();
     }
     out.commit();
 }

@@ -114,11 +114,9 @@ void writeRaw(const std::string& path, const std::vector<double>& values, const 
     else throw InputError(fileMessage(path, "unknown raw sample type '" + dtype + "' (expected one of " + kRawTypes + ")"));
     AtomicOutput out(path);
     {
-        std::ofstream f(out.tempPath(), std::ios::binary);
-        if (!f) throw RuntimeError(fileMessage(path, "cannot create the file"));
-        f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        CheckedFile f(out.tempPath(), path);
+        f.write(bytes.data(), bytes.size());
         f.close();
-        if (!f) throw RuntimeError(fileMessage(path, "write failed (disk full?)"));
     }
     out.commit();
 }

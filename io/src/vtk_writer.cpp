@@ -19,12 +19,14 @@
 #include <zlib.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <vector>
 
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/vtk_mesh.h"
+#include "vtk_messages.h"
 
 namespace wavamr {
 
@@ -194,6 +196,9 @@ void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteO
 
     int ok = 0;
     unsigned long error = 0;
+    VtkMessages messages;
+    errno = 0;
+    int err = 0;
     if (ext == ".vtu") {
         vtkNew<vtkXMLUnstructuredGridWriter> w;
         w->SetFileName(out.tempPath().c_str());
@@ -214,6 +219,7 @@ void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteO
             w->SetCompressionLevel(options.compressionLevel);
         if (options.progress) w->AddObserver(vtkCommand::ProgressEvent, progress);
         ok = w->Write();
+        err = errno;
         error = w->GetErrorCode();
     } else {
         vtkNew<vtkUnstructuredGridWriter> w;
@@ -226,11 +232,10 @@ void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteO
         if (!mesh.wideIds()) w->SetFileVersion(vtkUnstructuredGridWriter::VTK_LEGACY_READER_VERSION_4_2);
         if (options.progress) w->AddObserver(vtkCommand::ProgressEvent, progress);
         ok = w->Write();
+        err = errno;
         error = w->GetErrorCode();
     }
-    if (!ok || error != vtkErrorCode::NoError)
-        throw RuntimeError(fileMessage(path, std::string("VTK could not write the file: ") +
-                                                 vtkErrorCode::GetStringFromErrorCode(error)));
+    if (!ok || error != vtkErrorCode::NoError) out.fail(vtkWriteFailure(error, err, messages.firstError()));
     out.commit();
 }
 

@@ -699,10 +699,10 @@ std::string xmlEscaped(const std::string& text) {
 
 /// Writes @p v's raw bytes.
 template <class T>
-void put(std::ofstream& out, const std::vector<T>& v) {
+void put(CheckedFile& out, const std::vector<T>& v) {
     const std::uint64_t n = v.size() * sizeof(T);
-    out.write(reinterpret_cast<const char*>(&n), sizeof n);
-    out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(n));
+    out.write(&n, sizeof n);
+    out.write(v.data(), std::size_t(n));
 }
 
 }  // namespace
@@ -777,9 +777,8 @@ HtgExportFigures exportWabbitHtg(const WabbitData& d, const std::string& path, c
 
     AtomicOutput tmp(path);
     {
-        std::ofstream out(tmp.tempPath(), std::ios::binary);
-        if (!out) throw RuntimeError(fileMessage(path, "cannot create the file"));
-        out << xml;
+        CheckedFile out(tmp.tempPath(), path);
+        out.write(xml);
         put(out, coords[0]);
         put(out, coords[1]);
         put(out, coords[2]);
@@ -788,7 +787,7 @@ HtgExportFigures exportWabbitHtg(const WabbitData& d, const std::string& path, c
         put(out, treeIds);
         put(out, h.depth);
         const std::uint64_t valueBytes = sizes[7];
-        out.write(reinterpret_cast<const char*>(&valueBytes), sizeof valueBytes);
+        out.write(&valueBytes, sizeof valueBytes);
         // The values: tree after tree, depth after depth, the pieces' cells in
         // breadth-first (Morton) order; boxes filled in parallel batches.
         const BoxValues values(d, h.plan, component, false);
@@ -822,7 +821,7 @@ HtgExportFigures exportWabbitHtg(const WabbitData& d, const std::string& path, c
                                         }
                             });
                             for (const auto& o : cells) {
-                                out.write(reinterpret_cast<const char*>(o.data()), std::streamsize(o.size() * sizeof(double)));
+                                out.write(o.data(), o.size() * sizeof(double));
                                 written += std::int64_t(o.size());
                             }
                         }
@@ -831,9 +830,8 @@ HtgExportFigures exportWabbitHtg(const WabbitData& d, const std::string& path, c
                 }
         if (written != h.vertices) throw RuntimeError(fileMessage(path, "internal error: " + std::to_string(written) + " values for " +
                                                                             std::to_string(h.vertices) + " vertices"));
-        out << "\n  </AppendedData>\n</VTKFile>\n";
+        out.write(std::string("\n  </AppendedData>\n</VTKFile>\n"));
         out.close();
-        if (!out) throw RuntimeError(fileMessage(path, "cannot write the file (disk full?)"));
     }
     tmp.commit();
     HtgExportFigures fig;

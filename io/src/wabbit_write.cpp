@@ -228,7 +228,7 @@ void writeSlab(hid_t ds, const std::vector<hsize_t>& shape, hsize_t first, hsize
     h5::Handle mem(H5Screate_simple(int(cnt.size()), cnt.data(), nullptr), h5::Handle::DataspaceK);
     if (H5Sselect_hyperslab(file.id(), H5S_SELECT_SET, start.data(), nullptr, cnt.data(), nullptr) < 0 ||
         H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem.id(), file.id(), H5P_DEFAULT, data) < 0)
-        throw RuntimeError("cannot write blocks " + std::to_string(first) + ".." + std::to_string(first + count - 1));
+        throw RuntimeError("cannot write blocks " + std::to_string(first) + ".." + std::to_string(first + count - 1) + h5::causeSuffix());
 }
 
 }  // namespace
@@ -277,9 +277,7 @@ WabbitWriteSummary writeWabbit(const std::string& path, const std::vector<Wabbit
     for (int a = 0; a < D; ++a) h[std::size_t(a)] = o.domain[std::size_t(a)] / double(fineCells[std::size_t(a)]);
 
     AtomicOutput out(path);
-    {
-        h5::File file = h5::File::create(out.tempPath());
-        const hid_t root = file.id();
+    h5::writeFile(out.tempPath(), path, [&](const hid_t root) {
         std::vector<hsize_t> shape{hsize_t(N)};
         for (int a = 0; a < D; ++a) shape.push_back(hsize_t(n));
         h5::Handle space(H5Screate_simple(int(shape.size()), shape.data(), nullptr), h5::Handle::DataspaceK);
@@ -345,6 +343,7 @@ WabbitWriteSummary writeWabbit(const std::string& path, const std::vector<Wabbit
             level[std::size_t(k)] = b.level;
             ids[std::size_t(k)] = int(k);
         }
+        ds.closeChecked("dataset 'blocks'");
         h5::writeDataset(root, "coords_origin", origin, {hsize_t(N), hsize_t(D)});
         h5::writeDataset(root, "coords_spacing", spacing, {hsize_t(N), hsize_t(D)});
         h5::writeDataset(root, "block_treecode_num", tc, {hsize_t(N)});
@@ -352,7 +351,7 @@ WabbitWriteSummary writeWabbit(const std::string& path, const std::vector<Wabbit
         h5::writeDataset(root, "refinement_status", zeros, {hsize_t(N)});
         h5::writeDataset(root, "procs", zeros, {hsize_t(N)});
         h5::writeDataset(root, "lgt_ids", ids, {hsize_t(N)});
-    }
+    });
     out.commit();
 
     WabbitWriteSummary sum;

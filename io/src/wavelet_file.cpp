@@ -19,9 +19,7 @@ constexpr int kVersion = 1;
 
 void writeWaveletFile(const std::string& path, const WaveletField& f) {
     AtomicOutput out(path);
-    {
-        h5::File file = h5::File::create(out.tempPath());
-        const hid_t root = file.id();
+    h5::writeFile(out.tempPath(), path, [&](const hid_t root) {
         const GridHierarchy& g = f.grid;
         h5::writeAttr(root, "format", std::string(kFormat));
         h5::writeAttr(root, "version", kVersion);
@@ -52,8 +50,7 @@ void writeWaveletFile(const std::string& path, const WaveletField& f) {
         h5::writeDataset(root, "group_offset", f.groupOffset, {hsize_t(f.groupOffset.size())});
         h5::writeDataset(root, "detail_index", f.index, {hsize_t(f.index.size())});
         h5::writeDataset(root, "detail_value", f.value, {hsize_t(f.value.size())});
-        file.close();
-    }
+    });
     out.commit();
 }
 

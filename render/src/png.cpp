@@ -22,8 +22,21 @@ using File = std::unique_ptr<std::FILE, FileCloser>;
 // libpng reports errors through longjmp unless given handlers; ours record
 // the message and longjmp back into the function that set the jump buffer.
 struct ErrorState {
-    char message[256] = "";
+    char message[512] = "";
+    bool failedWrite = false;
 };
+
+void writeToFile(png_structp png, png_bytep data, png_size_t n) {
+    auto* f = static_cast<CheckedFile*>(png_get_io_ptr(png));
+    auto* st = static_cast<ErrorState*>(png_get_error_ptr(png));
+    try {
+        f->write(data, n);
+    } catch (const std::exception& e) {
+        st->failedWrite = true;
+        std::snprintf(st->message, sizeof st->message, "%s", e.what());
+    }
+    if (st->failedWrite) png_longjmp(png, 1);  // outside the handler: no exception object skipped
+}
 void onError(png_structp png, png_const_charp msg) {
     auto* st = static_cast<ErrorState*>(png_get_error_ptr(png));
     std::snprintf(st->message, sizeof st->message, "%s", msg);
@@ -44,8 +57,7 @@ void writePng(const std::string& path, const PixelImage& image) {
     }
     AtomicOutput out(path);
     {
-        File f(std::fopen(out.tempPath().c_str(), "wb"));
-        if (!f) throw InputError(fileMessage(path, "cannot create the file"));
+        CheckedFile f(out.tempPath(), path);
         ErrorState st;
         png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &st, onError, onWarning);
         png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -55,9 +67,12 @@ void writePng(const std::string& path, const PixelImage& image) {
         }
         if (setjmp(png_jmpbuf(png))) {
             png_destroy_write_struct(&png, &info);
+            if (st.failedWrite) throw RuntimeError(st.message);  // already "PATH: cannot write the file: CAUSE"
             throw RuntimeError(fileMessage(path, std::string("writing the PNG failed: ") + st.message));
         }
-        png_init_io(png, f.get());
+        // Our own write functions, so that every write is checked: a failed
+        // one becomes png_error (a longjmp back here) with the system's cause.
+        png_set_write_fn(png, &f, writeToFile, [](png_structp) {});
         png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8, colorType, PNG_INTERLACE_NONE,
                      PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
         png_write_info(png, info);
@@ -66,7 +81,7 @@ void writePng(const std::string& path, const PixelImage& image) {
             png_write_row(png, const_cast<png_bytep>(&image.pixels[std::size_t(y) * stride]));
         png_write_end(png, nullptr);
         png_destroy_write_struct(&png, &info);
-        if (std::fflush(f.get()) != 0 || std::ferror(f.get())) throw RuntimeError(fileMessage(path, "write failed (disk full?)"));
+        f.close();
     }
     out.commit();
 }

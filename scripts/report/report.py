@@ -67,6 +67,13 @@ def available_memory():
     return 8 << 30
 
 
+def within_own_limit(limit):
+    """@p limit (bytes) capped by this process's own address-space limit."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    own = [x for x in (soft, hard) if x != resource.RLIM_INFINITY]
+    return int(min([limit] + own))
+
+
 class Runner:
     """Runs commands in child processes with a time and memory limit."""
 
@@ -80,7 +87,8 @@ class Runner:
 
         def limits():
             if limit > 0:
-                resource.setrlimit(resource.RLIMIT_AS, (int(limit), int(limit)))
+                # A child may not raise the limit this process runs under (ulimit -v).
+                resource.setrlimit(resource.RLIMIT_AS, (within_own_limit(limit),) * 2)
             os.setsid()
 
         t0 = time.monotonic()
@@ -90,6 +98,8 @@ class Runner:
                                preexec_fn=limits, env=env)
         except subprocess.TimeoutExpired:
             return False, None, "over the time budget (%.0f s)" % (timeout or self.budget), time.monotonic() - t0
+        except (OSError, subprocess.SubprocessError, MemoryError) as e:
+            return False, None, "could not start (%s)" % (e,), time.monotonic() - t0
         dt = time.monotonic() - t0
         self.log.write(p.stderr[-4000:])
         if p.returncode != 0:
@@ -150,7 +160,7 @@ def main(argv):
     for sub in ("", "files", "img", "charts"):
         os.makedirs(os.path.join(out, sub), exist_ok=True)
     log = open(os.path.join(out, "report.log"), "w")
-    memory = a.memory_limit or 0.75 * available_memory()
+    memory = within_own_limit(a.memory_limit or 0.75 * available_memory())
     R = Runner(a.budget, memory, log)
     W = a.wavamr
     eps_list = [float(e) for e in a.eps.split(",") if e]
@@ -610,5 +620,26 @@ def page(report, cols, out):
     return "\n".join(parts)
 
 
+def guarded_main(argv):
+    """main() with the failures a user can cause turned into one line and exit
+    status 2 instead of a traceback: a memory limit too small for the report
+    itself (ulimit -v; the measured runs have their own limit), an output that
+    cannot be written (an existing file, a read-only folder)."""
+    try:
+        return main(argv)
+    except MemoryError:
+        sys.stderr.write("wavamr report: out of memory: the report script does not fit this process's memory limit "
+                         "(ulimit -v); raise it (--memory-limit limits the measured runs)\n")
+    except ImportError as e:
+        sys.stderr.write("wavamr report: cannot load the Python module %s (%s; under a memory limit, raise it)\n"
+                         % (e.name or "", e))
+    except OSError as e:
+        sys.stderr.write("wavamr report: %s: %s\n" % (e.filename or "", e.strerror or e))
+    except KeyboardInterrupt:
+        sys.stderr.write("wavamr report: interrupted\n")
+        return 130
+    return 2
+
+
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(guarded_main(sys.argv[1:]))

@@ -9,7 +9,7 @@ using wavamr::test::ScratchDir;
 
 TEST(CliInputs, BadVolumesExitTwoWithoutOutput) {
     const std::string bin = wavamr::test::wavamrBinary();
-    if (bin.empty()) GTEST_SKIP() << "WAVAMR_BINARY is not set (run through ctest)";
+    if (bin.empty() || !std::filesystem::exists(bin)) GTEST_FAIL() << "the wavamr executable is missing: '" << bin << "' (build the wavamr target)";
     ScratchDir dir("cli");
     wavamr::test::writeBytes(dir.file("short.raw"), std::vector<unsigned char>(100, 1));
     wavamr::test::writeText(dir.file("junk.vti"), "<nope/>");
@@ -40,7 +40,7 @@ TEST(CliInputs, BadVolumesExitTwoWithoutOutput) {
 
 TEST(CliInputs, ArrayOptionPicksTheVtiArray) {
     const std::string bin = wavamr::test::wavamrBinary();
-    if (bin.empty()) GTEST_SKIP() << "WAVAMR_BINARY is not set (run through ctest)";
+    if (bin.empty() || !std::filesystem::exists(bin)) GTEST_FAIL() << "the wavamr executable is missing: '" << bin << "' (build the wavamr target)";
     ScratchDir dir("cli");
     const std::string vti = dir.file("two.vti");
     wavamr::test::runPython(dir, "import vtk\n"

@@ -208,7 +208,7 @@ TEST(WabbitWrite, MemoryFollowsBlocksAndBadInputIsRejected) {
 
 TEST(WabbitWrite, SampleCommandWritesTheShell) {
     const std::string bin = wavamr::test::wavamrBinary();
-    if (bin.empty()) GTEST_SKIP() << "WAVAMR_BINARY is not set";
+    if (bin.empty() || !std::filesystem::exists(bin)) GTEST_FAIL() << "the wavamr executable is missing: '" << bin << "' (build the wavamr target)";
     ScratchDir dir("wabbit_write");
     const std::string path = dir.file("shell.h5");
     std::string out;

@@ -271,7 +271,7 @@ std::string readBytes(const std::string& path) {
 class AmrRenderCli : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (!fs::exists(binary())) GTEST_SKIP() << "the wavamr executable is not built: " << binary();
+        if (!fs::exists(binary())) GTEST_FAIL() << "the wavamr executable is not built: " << binary() << " (build the wavamr target)";
         dir_ = fs::path(::testing::TempDir()) / "wavamr_amr_render_cli";
         fs::create_directories(dir_);
     }

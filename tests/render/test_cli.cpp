@@ -60,7 +60,7 @@ protected:
     }
     static std::string path(const std::string& name) { return (dir_ / name).string(); }
     void SetUp() override {
-        if (!fs::exists(binary())) GTEST_SKIP() << "the wavamr executable is not built: " << binary();
+        if (!fs::exists(binary())) GTEST_FAIL() << "the wavamr executable is not built: " << binary() << " (build the wavamr target)";
     }
     static fs::path dir_;
 };

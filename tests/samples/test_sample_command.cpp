@@ -20,7 +20,7 @@ class SampleCommand : public ::testing::Test {
 protected:
     void SetUp() override {
         bin_ = wavamr::test::wavamrBinary();
-        if (bin_.empty()) GTEST_SKIP() << "WAVAMR_BINARY is not set (run through ctest)";
+        if (bin_.empty() || !std::filesystem::exists(bin_)) GTEST_FAIL() << "the wavamr executable is missing: '" << bin_ << "' (build the wavamr target)";
     }
     /// Runs `wavamr ARGS`, returns the exit status; output in out_.
     int wavamr(const std::string& args) { return runCommand("'" + bin_ + "' " + args, &out_); }
