@@ -8,7 +8,9 @@
 // processes with time and memory limits, so a failing run is recorded, not fatal.
 #include <unistd.h>
 
+#include <algorithm>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -83,6 +85,44 @@ void addReportCommand(CLI::App& app) {
         if (fs::exists(a->output, ec) && !fs::is_directory(a->output, ec))
             throw InputError(fileMessage(a->output, "exists and is not a folder (the report is a folder: index.html, images, tables)"));
         refuseOverwrite(a->output, {a->input});
+        // The lists and the size are read by the script; checked here so that
+        // a typo is one line and exit 2, not a failed run per child.
+        auto items = [](const std::string& s) {
+            std::vector<std::string> out;
+            std::size_t pos = 0;
+            while (pos <= s.size()) {
+                const auto c = s.find(',', pos);
+                const std::string item = s.substr(pos, c == std::string::npos ? std::string::npos : c - pos);
+                if (!item.empty()) out.push_back(item);  // the script skips empty items too
+                if (c == std::string::npos) break;
+                pos = c + 1;
+            }
+            return out;
+        };
+        for (const std::string& e : items(a->eps)) {
+            char* end = nullptr;
+            const double v = std::strtod(e.c_str(), &end);
+            if (e.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0) || v > 1)
+                throw InputError("--eps: '" + a->eps + "' is not a comma-separated list of thresholds in (0, 1]");
+        }
+        {
+            const auto x = a->size.find_first_of("xX");
+            bool ok = x != std::string::npos;
+            for (const std::string& t : {a->size.substr(0, x), x == std::string::npos ? std::string() : a->size.substr(x + 1)}) {
+                char* end = nullptr;
+                const long v = std::strtol(t.c_str(), &end, 10);
+                ok = ok && !t.empty() && *end == '\0' && v >= 1 && v <= 16384;
+            }
+            if (!ok) throw InputError("--size: '" + a->size + "' is not WxH with each side in 1..16384");
+        }
+        const std::vector<std::string> knownFormats = {"tetra", "voxel", "conforming", "delaunay", "chombo", "vdb", "htg"};
+        for (const std::string& f : items(a->formats))
+            if (std::find(knownFormats.begin(), knownFormats.end(), f) == knownFormats.end())
+                throw InputError("--formats: unknown format '" + f + "' (expected tetra, voxel, conforming, delaunay, chombo, vdb, htg)");
+        const std::vector<std::string> knownRenderers = {"wavelet", "amr", "vtk-pt", "vtk-rc", "vtk-zs"};
+        for (const std::string& r : items(a->renderers))
+            if (std::find(knownRenderers.begin(), knownRenderers.end(), r) == knownRenderers.end())
+                throw InputError("--renderers: unknown renderer '" + r + "' (expected wavelet, amr, vtk-pt, vtk-rc, vtk-zs)");
         const char* env = std::getenv("WAVAMR_SCRIPTS_DIR");
         const std::string script = std::string(env ? env : WAVAMR_SCRIPTS_DIR) + "/report/report.py";
         if (!fs::exists(script, ec)) throw RuntimeError("the report script " + script + " is missing (set WAVAMR_SCRIPTS_DIR)");

@@ -167,7 +167,7 @@ void addSampleCommand(CLI::App& app) {
     cmd->add_flag("--dense", a->dense, ".wlt.h5: sample the dense volume and encode it, whatever the size");
     cmd->add_option("--margin", a->margin, "top-down: candidate cells around each refined detail (default 2)")->check(CLI::Range(1, 8));
     cmd->add_option("--refine-factor", a->refineFactor, "top-down: refine below details above this times eps ||u|| (default 0.1)")
-        ->check(CLI::Range(1e-6, 1.0));
+        ->check(finiteIn(1e-6, 1.0));
     cmd->add_option("--level", a->level, "wabbit-shell: finest block level J (default 4)")->check(CLI::Range(0, 20));
     cmd->add_option("--min-level", a->minLevel, "wabbit-shell: coarsest block level (default 1)")->check(CLI::Range(0, 20));
     cmd->add_option("--bs", a->bs, "wabbit-shell: cells per block per axis (default 16)")->check(CLI::Range(2, 4096));

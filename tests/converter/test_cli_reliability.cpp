@@ -79,7 +79,11 @@ constexpr long long kLimit = 3000;  // bytes: every output below is larger
 
 }  // namespace
 
-TEST_F(Reliability, EveryOutputFormatFailsCleanlyWhenTheDiskIsFull) {
+/// Two shards of the output formats (each test under 10 s).
+struct FullDisk : Reliability, ::testing::WithParamInterface<int> {};
+INSTANTIATE_TEST_SUITE_P(Shards, FullDisk, ::testing::Range(0, 2));
+
+TEST_P(FullDisk, EveryOutputFormatFailsCleanly) {
     const std::string vol = volume();
     const std::string f = field();
     const RunResult shell = runWavamr("sample wabbit-shell -o '" + p("shell.h5") + "' --level 3 --bs 8");
@@ -108,11 +112,13 @@ TEST_F(Reliability, EveryOutputFormatFailsCleanlyWhenTheDiskIsFull) {
         {"convert '" + p("shell.h5") + "' -o '" + p("b.htg") + "' --via blocks", p("b.htg")},
         {"render '" + f + "' -o '" + p("r.png") + "' --size 96x96", p("r.png")},
     };
-    for (const Case& c : cases) {
+    for (std::size_t k = std::size_t(GetParam()); k < cases.size(); k += 2) {
+        const Case& c = cases[k];
         const auto before = listing();
         const RunResult r = runWavamr(c.args, kLimit);
         expectFailedWrite(r, c.output, before, listing(), c.args);
     }
+    if (GetParam() == 0) return;
     // compare --diff: a PNG of the difference.
     ASSERT_EQ(runWavamr("render '" + f + "' -o '" + p("a.png") + "' --size 96x96").status, 0);
     ASSERT_EQ(runWavamr("render '" + f + "' -o '" + p("b.png") + "' --size 96x96 --azimuth 30").status, 0);
@@ -205,7 +211,11 @@ TEST_F(Reliability, NoCommandWritesOntoItsInput) {
     EXPECT_EQ(r.status, 0) << r.err;
 }
 
-TEST_F(Reliability, OptionsOutOfRangeAreRefusedByName) {
+/// Three shards of the option cases (each test under 10 s).
+struct OptionRanges : Reliability, ::testing::WithParamInterface<int> {};
+INSTANTIATE_TEST_SUITE_P(Shards, OptionRanges, ::testing::Range(0, 3));
+
+TEST_P(OptionRanges, OutOfRangeIsRefusedByName) {
     const std::string vol = volume();
     const std::string f = field();
     const std::string out = " -o '" + p("x.wlt.h5") + "'";
@@ -252,8 +262,14 @@ TEST_F(Reliability, OptionsOutOfRangeAreRefusedByName) {
         {"compare '" + f + "' '" + f + "' --threshold nan", "--threshold"},
         {"report '" + vol + "' -o '" + p("rep") + "' --budget 0", "--budget"},
         {"report '" + vol + "' -o '" + p("rep") + "' --order 3", "--order"},
+        {"report '" + vol + "' -o '" + p("rep") + "' --eps 1e-3,abc", "--eps"},
+        {"report '" + vol + "' -o '" + p("rep") + "' --size 0x40", "--size"},
+        {"report '" + vol + "' -o '" + p("rep") + "' --formats tetra,vtx", "--formats"},
+        {"report '" + vol + "' -o '" + p("rep") + "' --renderers wavelet,raytrace", "--renderers"},
+        {"sample gaussian --n 17 -o '" + p("t.wlt.h5") + "' --sparse --refine-factor nan", "--refine-factor"},
     };
-    for (const Case& c : cases) {
+    for (std::size_t k = std::size_t(GetParam()); k < cases.size(); k += 3) {
+        const Case& c = cases[k];
         const auto before = listing();
         const RunResult r = runWavamr(c.args);
         EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
@@ -261,7 +277,9 @@ TEST_F(Reliability, OptionsOutOfRangeAreRefusedByName) {
         EXPECT_EQ(before, listing()) << c.args;
     }
     // The bounds themselves are accepted.
-    EXPECT_EQ(runWavamr("render '" + f + "' -o '" + p("ok.png") + "' --size 16x16 --step 0.001 --threads 1").status, 0);
+    if (GetParam() == 0) {
+        EXPECT_EQ(runWavamr("render '" + f + "' -o '" + p("ok.png") + "' --size 16x16 --step 0.001 --threads 1").status, 0);
+    }
 }
 
 TEST_F(Reliability, EncodeRefusesValuesWhoseDetailsOverflow) {
