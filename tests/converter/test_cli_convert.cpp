@@ -15,7 +15,8 @@ using nlohmann::json;
 
 namespace {
 
-std::string sourceDir() { return std::getenv("WAVAMR_SOURCE_DIR") ? std::getenv("WAVAMR_SOURCE_DIR") : "."; }
+/// The checkout (test_env.h: the environment, else the path CMake compiled in), so the test runs from any folder.
+std::string sourceDir() { return wavamr::test::sourceDir(); }
 
 std::string slurp(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
