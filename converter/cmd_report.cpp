@@ -8,7 +8,9 @@
 // processes with time and memory limits, so a failing run is recorded, not fatal.
 #include <unistd.h>
 
+#include <algorithm>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -54,9 +56,9 @@ void addReportCommand(CLI::App& app) {
     cmd->add_option("--eps", a->eps, "Comma-separated thresholds (default 1e-3,1e-2,5e-2)");
     cmd->add_option("--formats", a->formats, "Comma-separated: tetra, voxel, conforming, delaunay, chombo, vdb, htg");
     cmd->add_option("--renderers", a->renderers, "Comma-separated: wavelet, amr, vtk-pt, vtk-rc, vtk-zs (VTK's mappers)");
-    cmd->add_option("--budget", a->budget, "Seconds each child run may take (default 300)");
-    cmd->add_option("--memory-limit", a->memoryLimit, "Bytes each child run may use (default: 3/4 of available memory)");
-    cmd->add_option("--order", a->order, "Wavelet order of a volume's encoding (default 4)");
+    cmd->add_option("--budget", a->budget, "Seconds each child run may take, in (0, 1e7] (default 300)")->check(finiteAbove(0, 1e7));
+    cmd->add_option("--memory-limit", a->memoryLimit, "Bytes each child run may use, 0: 3/4 of available memory (default 0)")->check(finiteIn(0, 1.2e18));
+    cmd->add_option("--order", a->order, "Wavelet order of a volume's encoding: 2, 4 or 6 (default 4)")->check(CLI::IsMember({2, 4, 6}));
     cmd->add_option("--region", a->region, "Restrict every child run and the reference to this box, X0,X1,Y0,Y1,Z0,Z1 in world "
                                            "coordinates (2-D: X0,X1,Y0,Y1), as convert/render --region");
     cmd->add_option("--max-level", a->maxLevel, "Keep no detail finer than this level in every child run; the reference of a field "
@@ -64,9 +66,10 @@ void addReportCommand(CLI::App& app) {
     cmd->add_option("--periodic", a->periodic, "Periodic axes (default none)");
     cmd->add_option("--size", a->size, "Image size WxH (default 400x400)");
     cmd->add_option("--tf", a->tf, "Transfer function of every rendering: a preset or a .json file (see render --help)");
-    cmd->add_option("--azimuth", a->azimuth, "Camera azimuth in degrees (see render --help)");
-    cmd->add_option("--elevation", a->elevation, "Camera elevation in degrees (see render --help)");
-    cmd->add_option("--target-psnr", a->targetPsnr, "Also find the largest eps whose wavelet rendering keeps this PSNR (dB)");
+    cmd->add_option("--azimuth", a->azimuth, "Camera azimuth in degrees (see render --help)")->check(finiteIn(-1e6, 1e6));
+    cmd->add_option("--elevation", a->elevation, "Camera elevation in degrees (see render --help)")->check(finiteIn(-1e6, 1e6));
+    cmd->add_option("--target-psnr", a->targetPsnr, "Also find the largest eps whose wavelet rendering keeps this PSNR (dB), in [0, 1000]; 0: not asked (default 0)")
+        ->check(finiteIn(0, 1000));
     cmd->add_flag("--stability", a->stability, "Add the stability sections (boundaries, eps sweep, jumps, integers, tiny grids, VTK limits)");
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw only: sample type");
@@ -78,6 +81,48 @@ void addReportCommand(CLI::App& app) {
             throw InputError(fileMessage(a->input, "cannot open the file"));
         const fs::path parent = fs::path(a->output).has_parent_path() ? fs::path(a->output).parent_path() : fs::path(".");
         if (!fs::is_directory(parent, ec)) throw InputError(fileMessage(a->output, "folder '" + parent.string() + "' does not exist"));
+        // The report writes a folder of files: an existing file there, or the input itself, is refused.
+        if (fs::exists(a->output, ec) && !fs::is_directory(a->output, ec))
+            throw InputError(fileMessage(a->output, "exists and is not a folder (the report is a folder: index.html, images, tables)"));
+        refuseOverwrite(a->output, {a->input});
+        // The lists and the size are read by the script; checked here so that
+        // a typo is one line and exit 2, not a failed run per child.
+        auto items = [](const std::string& s) {
+            std::vector<std::string> out;
+            std::size_t pos = 0;
+            while (pos <= s.size()) {
+                const auto c = s.find(',', pos);
+                const std::string item = s.substr(pos, c == std::string::npos ? std::string::npos : c - pos);
+                if (!item.empty()) out.push_back(item);  // the script skips empty items too
+                if (c == std::string::npos) break;
+                pos = c + 1;
+            }
+            return out;
+        };
+        for (const std::string& e : items(a->eps)) {
+            char* end = nullptr;
+            const double v = std::strtod(e.c_str(), &end);
+            if (e.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0) || v > 1)
+                throw InputError("--eps: '" + a->eps + "' is not a comma-separated list of thresholds in (0, 1]");
+        }
+        {
+            const auto x = a->size.find_first_of("xX");
+            bool ok = x != std::string::npos;
+            for (const std::string& t : {a->size.substr(0, x), x == std::string::npos ? std::string() : a->size.substr(x + 1)}) {
+                char* end = nullptr;
+                const long v = std::strtol(t.c_str(), &end, 10);
+                ok = ok && !t.empty() && *end == '\0' && v >= 1 && v <= 16384;
+            }
+            if (!ok) throw InputError("--size: '" + a->size + "' is not WxH with each side in 1..16384");
+        }
+        const std::vector<std::string> knownFormats = {"tetra", "voxel", "conforming", "delaunay", "chombo", "vdb", "htg"};
+        for (const std::string& f : items(a->formats))
+            if (std::find(knownFormats.begin(), knownFormats.end(), f) == knownFormats.end())
+                throw InputError("--formats: unknown format '" + f + "' (expected tetra, voxel, conforming, delaunay, chombo, vdb, htg)");
+        const std::vector<std::string> knownRenderers = {"wavelet", "amr", "vtk-pt", "vtk-rc", "vtk-zs"};
+        for (const std::string& r : items(a->renderers))
+            if (std::find(knownRenderers.begin(), knownRenderers.end(), r) == knownRenderers.end())
+                throw InputError("--renderers: unknown renderer '" + r + "' (expected wavelet, amr, vtk-pt, vtk-rc, vtk-zs)");
         const char* env = std::getenv("WAVAMR_SCRIPTS_DIR");
         const std::string script = std::string(env ? env : WAVAMR_SCRIPTS_DIR) + "/report/report.py";
         if (!fs::exists(script, ec)) throw RuntimeError("the report script " + script + " is missing (set WAVAMR_SCRIPTS_DIR)");

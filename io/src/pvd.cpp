@@ -29,10 +29,9 @@ std::string relativeName(const std::filesystem::path& dir, const std::string& fi
 void writeText(const std::string& path, const std::string& text) {
     AtomicOutput out(path);
     {
-        std::ofstream f(out.tempPath());
-        f << text;
-        f.flush();
-        if (!f) throw RuntimeError(fileMessage(path, "write failed"));
+        CheckedFile f(out.tempPath(), path);
+        f.write(text);
+        f.close();
     }
     out.commit();
 }

@@ -60,10 +60,10 @@ struct Writer {
     std::int64_t totalRows = 0, doneRows = 0;
 
     void check(herr_t status, const std::string& what) const {
-        if (status < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to write " + what + " (disk full or not writable?)"));
+        if (status < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to write " + what + h5::causeSuffix()));
     }
     hid_t checkId(hid_t id, const std::string& what) const {
-        if (id < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to create " + what + " (disk full or not writable?)"));
+        if (id < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to create " + what + h5::causeSuffix()));
         return id;
     }
     void advance(std::int64_t rows) {
@@ -251,15 +251,15 @@ void writeVtkHdfMesh(const std::string& path, const CellMesh& mesh, const VtkHdf
         h5::Handle fcpl(H5Pcreate(H5P_FILE_CREATE), h5::Handle::PlistK);
         H5Pset_obj_track_times(fcpl.id(), 0);
         const hid_t id = H5Fcreate(out.tempPath().c_str(), H5F_ACC_TRUNC, fcpl.id(), H5P_DEFAULT);
-        if (id < 0) throw RuntimeError(fileMessage(path, "cannot create the HDF5 file"));
+        if (id < 0) throw RuntimeError(fileMessage(path, "cannot create the HDF5 file" + h5::causeSuffix()));
         try {
             detail::writeVtkHdfPartition(id, mesh, detail::VtkHdfLayout::single(mesh), options, H5P_DEFAULT, path);
-            if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to flush the file (disk full?)"));
+            if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to flush the file" + h5::causeSuffix()));
         } catch (...) {
             H5Fclose(id);
             throw;
         }
-        if (H5Fclose(id) < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to close the file (disk full?)"));
+        if (H5Fclose(id) < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to close the file" + h5::causeSuffix()));
     }
     out.commit();
 }

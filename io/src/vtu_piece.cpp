@@ -3,10 +3,10 @@
 
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 #include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
 #include "xml_util.h"
 
 namespace wavamr {
@@ -20,13 +20,9 @@ struct Appended {
     std::uint64_t bytes;
 };
 
-void check(std::ofstream& f, const std::string& path) {
-    if (!f) throw RuntimeError(fileMessage(path, "write failed (disk full or not writable?)"));
-}
-
 }  // namespace
 
-void writeVtuPiece(const std::string& path, const CellMesh& m) {
+void writeVtuPiece(const std::string& path, const CellMesh& m, const std::string& shownAs) {
     const std::int64_t nodes = m.nodeCount(), cells = m.cellCount(), npc = m.nodesPerCell;
     const bool wide = m.wideIds();
     const char* idType = wide ? "Int64" : "Int32";
@@ -59,17 +55,15 @@ void writeVtuPiece(const std::string& path, const CellMesh& m) {
       << "      <Points>\n" << element(3) << "      </Points>\n"
       << "      <Cells>\n" << element(4) << element(5) << element(6) << "      </Cells>\n"
       << "    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    if (!f) throw RuntimeError(fileMessage(path, "cannot create the file"));
-    const std::string head = x.str();
-    f.write(head.data(), std::streamsize(head.size()));
+    CheckedFile f(path, shownAs);
+    f.write(x.str());
     constexpr std::int64_t batch = 1 << 20;
     std::vector<char> buf;
     for (std::size_t i = 0; i < arrays.size(); ++i) {
         const std::uint64_t n = arrays[i].bytes;
-        f.write(reinterpret_cast<const char*>(&n), 8);
+        f.write(&n, 8);
         if (arrays[i].data) {
-            f.write(static_cast<const char*>(arrays[i].data), std::streamsize(n));
+            f.write(arrays[i].data, std::size_t(n));
         } else if (i == 5) {  // offsets: (c + 1) * npc
             for (std::int64_t c0 = 0; c0 < cells; c0 += batch) {
                 const std::int64_t c1 = std::min(cells, c0 + batch);
@@ -83,25 +77,21 @@ void writeVtuPiece(const std::string& path, const CellMesh& m) {
                         std::memcpy(buf.data() + (c - c0) * 4, &v, 4);
                     }
                 }
-                f.write(buf.data(), std::streamsize(buf.size()));
+                f.write(buf.data(), buf.size());
             }
         } else {  // types
             for (std::int64_t c0 = 0; c0 < cells; c0 += batch) {
                 const std::int64_t c1 = std::min(cells, c0 + batch);
                 buf.assign(std::size_t(c1 - c0), char(std::uint8_t(m.cellType)));
-                f.write(buf.data(), std::streamsize(buf.size()));
+                f.write(buf.data(), buf.size());
             }
         }
-        check(f, path);
     }
-    f << "\n  </AppendedData>\n</VTKFile>\n";
-    f.flush();
-    check(f, path);
+    f.write(std::string("\n  </AppendedData>\n</VTKFile>\n"));
     f.close();
-    if (f.fail()) throw RuntimeError(fileMessage(path, "write failed on close (disk full?)"));
 }
 
-void writePvtu(const std::string& path, const CellMesh& m, const std::vector<std::string>& pieces) {
+void writePvtu(const std::string& path, const CellMesh& m, const std::vector<std::string>& pieces, const std::string& shownAs) {
     const std::string name = detail::xmlEscape(m.fieldName);
     const char* idType = m.wideIds() ? "Int64" : "Int32";
     std::ostringstream x;
@@ -119,13 +109,9 @@ void writePvtu(const std::string& path, const CellMesh& m, const std::vector<std
       << "      <PDataArray type=\"UInt8\" Name=\"types\"/>\n    </PCells>\n";
     for (const std::string& p : pieces) x << "    <Piece Source=\"" << detail::xmlEscape(p) << "\"/>\n";
     x << "  </PUnstructuredGrid>\n</VTKFile>\n";
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    if (!f) throw RuntimeError(fileMessage(path, "cannot create the file"));
-    f << x.str();
-    f.flush();
-    check(f, path);
+    CheckedFile f(path, shownAs);
+    f.write(x.str());
     f.close();
-    if (f.fail()) throw RuntimeError(fileMessage(path, "write failed on close (disk full?)"));
 }
 
 }  // namespace wavamr

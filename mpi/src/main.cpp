@@ -116,13 +116,13 @@ int writePieces(const Args& a, const wavamr::CellMesh& mesh, double& seconds, lo
     std::unique_ptr<AtomicOutput> piece, list;
     int status = together([&] {
         piece = std::make_unique<AtomicOutput>(pieceName(a.output, rank));
-        writeVtuPiece(piece->tempPath(), mesh);
+        writeVtuPiece(piece->tempPath(), mesh, piece->target());
         bytes = fileBytes(piece->tempPath());
         if (rank == 0) {
             list = std::make_unique<AtomicOutput>(a.output);
             std::vector<std::string> names;
             for (int r = 0; r < ranks; ++r) names.push_back(std::filesystem::path(pieceName(a.output, r)).filename().string());
-            writePvtu(list->tempPath(), mesh, names);
+            writePvtu(list->tempPath(), mesh, names, a.output);
         }
     });
     if (status) return status;

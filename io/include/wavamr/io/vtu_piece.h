@@ -16,12 +16,13 @@
 namespace wavamr {
 
 /// Writes @p mesh as a .vtu to @p path (not atomic: the caller writes to a
-/// temporary name and renames). @throws RuntimeError when a write fails.
-void writeVtuPiece(const std::string& path, const CellMesh& mesh);
+/// temporary name and renames; @p shownAs is the name in messages).
+/// @throws RuntimeError when a write fails (the cause named).
+void writeVtuPiece(const std::string& path, const CellMesh& mesh, const std::string& shownAs);
 
 /// Writes the .pvtu at @p path listing @p pieces (names as written in the
 /// file, relative to its folder) for meshes like @p mesh (its field name and
 /// id width; the same for every piece). Not atomic. @throws RuntimeError.
-void writePvtu(const std::string& path, const CellMesh& mesh, const std::vector<std::string>& pieces);
+void writePvtu(const std::string& path, const CellMesh& mesh, const std::vector<std::string>& pieces, const std::string& shownAs);
 
 }  // namespace wavamr
