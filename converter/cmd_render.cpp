@@ -2,6 +2,10 @@
 #include <tbb/global_control.h>
 
 #include <time.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 
 #include <algorithm>
 #include <cmath>
@@ -40,8 +44,9 @@ struct RenderArgs {
                 background = "0,0,0", dims, dtype, endian = "little", region;
     double azimuth = 0, elevation = 0, zoom = 1, viewAngle = 30, density = 10, step = 0.5, minTransmittance = 1e-3;
     double scalingCutoff = 0, waveletCutoff = 0, screenSpacePixels = 1;
-    int coarse = 64, coarseLevel = -1, maxLevel = -1;
-    bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false;
+    int coarse = 64, coarseLevel = -1, maxLevel = -1, frames = 1;
+    double orbit = 360;
+    bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false, noSkip = false;
 };
 
 constexpr int kMaxSize = 16384;
@@ -76,6 +81,39 @@ void parseRange(const std::string& s, double& lo, double& hi) {
 }
 
 nlohmann::json vec(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+constexpr int kMaxFrames = 100000;
+
+/// Frame @p i of a --frames sequence: OUT.png -> OUT_0000.png (4 digits at least).
+std::string frameName(const std::string& output, int i) {
+    const std::filesystem::path p(output);
+    char num[16];
+    std::snprintf(num, sizeof num, "_%04d", i);
+    return (p.parent_path() / (p.stem().string() + num + p.extension().string())).string();
+}
+
+/// An executable named @p name on PATH, or "".
+std::string findOnPath(const std::string& name) {
+    const char* path = std::getenv("PATH");
+    if (!path) return {};
+    std::string dirs(path);
+    std::size_t b = 0;
+    while (b <= dirs.size()) {
+        const std::size_t e = std::min(dirs.find(':', b), dirs.size());
+        const std::filesystem::path cand = std::filesystem::path(e > b ? dirs.substr(b, e - b) : ".") / name;
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(cand, ec) && access(cand.c_str(), X_OK) == 0) return cand.string();
+        b = e + 1;
+    }
+    return {};
+}
+
+/// Quotes @p s for /bin/sh.
+std::string shellQuote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
 
 /// CPU time of the whole process (all threads), for timings on a shared machine.
 double processCpuSeconds() {
@@ -114,7 +152,11 @@ void addRenderCommand(CLI::App& app) {
     cmd->add_flag("--plain-trilinear", a->plainTrilinear, "amr: trilinear from each leaf's own corners only (seams on faces shared with finer leaves), to measure what the hanging-node terms change");
     cmd->add_option("--step", a->step, "Step length as a fraction of the local level's spacing (default 0.5)");
     cmd->add_flag("--fixed-step", a->fixedStep, "Same step everywhere (--step times the finest spacing) instead of adaptive steps");
+    cmd->add_flag("--no-empty-skip", a->noSkip, "Take every sample, also where the field's bounds meet only zero opacity (the image is the same: to measure what empty-space skipping saves)");
     cmd->add_option("--min-transmittance", a->minTransmittance, "Early ray termination below this transmittance; 0 never (default 1e-3)");
+    cmd->add_option("--frames", a->frames, "Turntable: render N frames in one process (setup paid once), azimuth advancing by --orbit / N per frame; "
+                                           "writes OUT_0000.png ... (and OUT.mp4 when ffmpeg is on PATH); --json gives the seconds of each frame (default 1)");
+    cmd->add_option("--orbit", a->orbit, "Turntable: degrees of azimuth the --frames sequence turns through, -36000..36000 (default 360)");
     cmd->add_option("--dims", a->dims, ".raw only: X,Y,Z");
     cmd->add_option("--dtype", a->dtype, ".raw only: uint8 int8 uint16 int16 uint32 int32 float32 float64");
     cmd->add_option("--endian", a->endian, ".raw only: little or big (default little)");
@@ -137,6 +179,9 @@ void addRenderCommand(CLI::App& app) {
         if (!(a->minTransmittance >= 0 && a->minTransmittance < 1)) throw InputError("--min-transmittance must be in [0, 1)");
         if (!(a->density >= 0) || !std::isfinite(a->density)) throw InputError("--density must be a number >= 0");
         if (a->screenSpace && !(a->screenSpacePixels > 0)) throw InputError("--screen-space-pixels must be positive");
+        if (a->frames < 1 || a->frames > kMaxFrames)
+            throw InputError("--frames must be in 1.." + std::to_string(kMaxFrames) + " (got " + std::to_string(a->frames) + ")");
+        if (!std::isfinite(a->orbit) || std::abs(a->orbit) > 36000) throw InputError("--orbit must be a number of degrees in -36000..36000");
         std::optional<Region> region;
         if (!a->region.empty()) region = parseRegion(a->region);
         const bool tfFile = extensionOf(a->tf) == ".json" || std::filesystem::is_regular_file(a->tf);
@@ -226,6 +271,7 @@ void addRenderCommand(CLI::App& app) {
             hi = field.inputMax;
             j["leaves"] = amr->leafCount();
             j["hanging_leaves"] = amr->hangingLeafCount();
+            j["hanging_terms_prepared"] = amr->hangingTermCount();
             j["amr_nodes"] = nodes.count();
             j["leaf_corners"] = amr->nodeCount();
             j["cropped_corners"] = amr->extraNodeCount();
@@ -292,20 +338,59 @@ void addRenderCommand(CLI::App& app) {
         const Box box = s.bounds();
         if (!tfFile) tf = presetTransferFunction(a->tf, lo, hi, a->density / std::max(box.largestSide(), 1e-300));
 
-        const Camera camera = cameraForBounds(box, view);
         RenderOptions ro;
         ro.stepFactor = a->step;
         ro.adaptive = !a->fixedStep;
         ro.minTransmittance = a->minTransmittance;
+        ro.skipEmpty = !a->noSkip;
         ro.progress = bar.callback();
+        // One frame, or a turntable: the same sampler, the camera turned about
+        // the view-up by orbit / frames per frame.
         RenderStats st;
-        Stopwatch renderTime;
-        const double cpu0 = processCpuSeconds();
-        const RadianceImage img = renderImage(s, camera, tf, ro, &st);
-        const double tRender = renderTime.seconds(), cpuRender = processCpuSeconds() - cpu0;
-        Stopwatch writeTime;
-        writePng(a->output, toPixels(img, background, a->alpha));
-        const double tWrite = writeTime.seconds();
+        Camera camera;
+        std::vector<double> frameSeconds, frameCpu;
+        std::vector<std::string> frameFiles;
+        double tWrite = 0;
+        for (int f = 0; f < a->frames; ++f) {
+            ViewOptions fv = view;
+            fv.azimuth = view.azimuth + a->orbit * double(f) / double(a->frames);
+            const Camera c = cameraForBounds(box, fv);
+            if (f == 0) camera = c;
+            RenderStats fs;
+            Stopwatch renderTime;
+            const double cpu0 = processCpuSeconds();
+            const RadianceImage img = renderImage(s, c, tf, ro, &fs);
+            frameSeconds.push_back(renderTime.seconds());
+            frameCpu.push_back(processCpuSeconds() - cpu0);
+            if (f == 0) st = fs;
+            const std::string name = a->frames == 1 ? a->output : frameName(a->output, f);
+            if (a->frames > 1) checkOutputPath(name);
+            Stopwatch writeTime;
+            writePng(name, toPixels(img, background, a->alpha));
+            tWrite += writeTime.seconds();
+            frameFiles.push_back(name);
+        }
+        const double tRender = frameSeconds.front(), cpuRender = frameCpu.front();
+        std::string movie;
+        if (a->frames > 1) {
+            const std::string ffmpeg = findOnPath("ffmpeg");
+            if (!ffmpeg.empty()) {
+                const std::filesystem::path op(a->output);
+                const std::string mp4 = (op.parent_path() / (op.stem().string() + ".mp4")).string();
+                const std::string tmp = (op.parent_path() / ("." + op.stem().string() + ".tmp.mp4")).string();
+                const std::string pattern = (op.parent_path() / (op.stem().string() + "_%04d" + op.extension().string())).string();
+                const std::string cmdline = shellQuote(ffmpeg) + " -loglevel error -y -framerate 25 -i " + shellQuote(pattern) +
+                                            " -c:v libx264 -pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 " + shellQuote(tmp) +
+                                            " </dev/null";
+                if (std::system(cmdline.c_str()) == 0 && std::filesystem::is_regular_file(tmp)) {
+                    std::filesystem::rename(tmp, mp4);
+                    movie = mp4;
+                } else {
+                    std::error_code ec;
+                    std::filesystem::remove(tmp, ec);
+                }
+            }
+        }
 
         j["input"] = a->input;
         j["output"] = a->output;
@@ -323,6 +408,8 @@ void addRenderCommand(CLI::App& app) {
         j["samples"] = st.samples;
         j["samples_per_ray"] = st.rays ? double(st.samples) / double(st.rays) : 0.0;
         j["terminated_rays"] = st.terminated;
+        j["skipped_samples"] = st.skipped;  // empty-space skipping: samples not taken (they had zero extinction)
+        j["region_queries"] = st.regionQueries;
         if (wavelet) {
             j["wavelets_summed"] = st.termsSummed;
             j["wavelets_per_sample"] = st.samples ? double(st.termsSummed) / double(st.samples) : 0.0;
@@ -334,7 +421,23 @@ void addRenderCommand(CLI::App& app) {
             j["leaf_lookups"] = st.termsVisited;  // octree descents
         }
         j["threads"] = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-        j["bytes"] = fileBytes(a->output);
+        j["bytes"] = fileBytes(frameFiles.front());
+        if (a->frames > 1) {
+            j["frames"] = a->frames;
+            j["orbit_degrees"] = a->orbit;
+            j["frame_files"] = frameFiles;
+            j["seconds_per_frame"] = frameSeconds;
+            j["cpu_seconds_per_frame"] = frameCpu;
+            double rest = 0, restCpu = 0;
+            for (std::size_t f = 1; f < frameSeconds.size(); ++f) {
+                rest += frameSeconds[f];
+                restCpu += frameCpu[f];
+            }
+            j["seconds_first_frame"] = frameSeconds.front();
+            j["seconds_frame_rest_mean"] = rest / double(frameSeconds.size() - 1);  // the per-frame figure: setup and first-touch paid
+            j["cpu_seconds_frame_rest_mean"] = restCpu / double(frameSeconds.size() - 1);
+            j["movie"] = movie.empty() ? nlohmann::json(nullptr) : nlohmann::json(movie);
+        }
         j["seconds_read"] = tRead;
         j["seconds_setup"] = tSetup;
         j["seconds_render"] = tRender;

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -19,6 +20,8 @@ constexpr double kNudge = 1e-6;  ///< fine cells: how far past a face span() loo
 AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::vector<double>& values,
                        const WaveletField& field, const AmrSamplerOptions& opt)
     : grid_(tree.grid), J_(tree.grid.maxLevel()) {
+    static std::atomic<std::uint64_t> samplers{0};
+    id_ = ++samplers;
     const GridHierarchy& g = grid_;
     for (int a = 0; a < 3; ++a)
         if (g.axis(a).size < 2)
@@ -44,12 +47,14 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
     cells_.resize(std::size_t(J_ + 1));
     refines_.resize(std::size_t(J_ + 1));
     levelStep_.resize(std::size_t(J_ + 1));
+    inverseStride_.resize(std::size_t(J_ + 1));
     for (int j = 0; j <= J_; ++j) {
         double step = INFINITY;
         for (int a = 0; a < 3; ++a) {
             stride_[std::size_t(j)][std::size_t(a)] = g.stride(a, j);
             cells_[std::size_t(j)][std::size_t(a)] = extent_[std::size_t(a)] / g.stride(a, j);
             refines_[std::size_t(j)][std::size_t(a)] = g.refines(a, j);
+            inverseStride_[std::size_t(j)][std::size_t(a)] = 1.0 / g.stride(a, j);  // a power of two: exact
             step = std::min(step, g.stride(a, j) * spacing_[std::size_t(a)]);
         }
         levelStep_[std::size_t(j)] = step;
@@ -81,6 +86,8 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
                 L.lo[2] = z;
                 L.level = std::uint8_t(j);
                 L.hanging = 0;
+                L.firstTerm = 0;
+                L.termCount = 0;
                 const auto& s = stride_[std::size_t(j)];
                 cellKeys[std::size_t(i)] = cellLinear(j, x / s[0], y / s[1], z / s[2]);
             }
@@ -109,6 +116,31 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
                 if (out.empty() || out.back() != parent) out.push_back(parent);  // siblings are often adjacent
             }
         }));
+    }
+    // The top table (see the header): leaves of levels <= topLevel_ fill the cells they cover.
+    {
+        const std::int64_t budget = std::max<std::int64_t>(4096, 2 * nleaves);
+        topLevel_ = 0;
+        auto cellsOf = [&](int j) { return std::int64_t(cells_[std::size_t(j)][0]) * cells_[std::size_t(j)][1] * cells_[std::size_t(j)][2]; };
+        while (topLevel_ < J_ && cellsOf(topLevel_ + 1) <= budget) ++topLevel_;
+        if (nleaves < std::numeric_limits<std::int32_t>::max()) {
+            top_.assign(std::size_t(cellsOf(topLevel_)), -1);
+            const auto& st = stride_[std::size_t(topLevel_)];
+            const auto& nt = cells_[std::size_t(topLevel_)];
+            parallelFor(0, levelOffset_[std::size_t(topLevel_ + 1)], [&](std::int64_t t) {
+                const Leaf& L = leaves_[std::size_t(t)];
+                const auto& s = stride_[L.level];
+                int c0[3], c1[3];
+                for (int a = 0; a < 3; ++a) {
+                    c0[a] = L.lo[a] / st[std::size_t(a)];
+                    c1[a] = (L.lo[a] + s[std::size_t(a)]) / st[std::size_t(a)];
+                }
+                for (int z = c0[2]; z < c1[2]; ++z)
+                    for (int y = c0[1]; y < c1[1]; ++y)
+                        for (int x = c0[0]; x < c1[0]; ++x)
+                            top_[std::size_t(x + std::int64_t(nt[0]) * (y + std::int64_t(nt[1]) * z))] = std::int32_t(t);
+            }, 256);
+        }
     }
     progress(15);
 
@@ -260,6 +292,50 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
         hanging += h;
     }, 2048);
     hangingLeaves_ = hanging;
+    progress(85);
+
+    // Per leaf: the hanging nodes' hats (two passes: count, then fill at the
+    // prefix offsets, so the order is the leaves' whatever the threads) and
+    // the bounds of the interpolant: a convex combination of the corner and
+    // hanging-node values (every finer grid point's value is a node's or the
+    // mean of its parents').
+    std::vector<std::int64_t> termCount(std::size_t(nleaves), 0);
+    parallelFor(0, nleaves, [&](std::int64_t t) {
+        const Leaf& L = leaves_[std::size_t(t)];
+        if (!L.hanging) return;
+        std::int64_t c = 0;
+        forEachHangingNode(L, [&](const std::int64_t*, int, std::int64_t) { ++c; });
+        termCount[std::size_t(t)] = c;
+    }, 256);
+    std::int64_t totalTerms = 0;
+    for (std::int64_t t = 0; t < nleaves; ++t) {
+        Leaf& L = leaves_[std::size_t(t)];
+        L.firstTerm = totalTerms;
+        L.termCount = std::int32_t(termCount[std::size_t(t)]);
+        totalTerms += termCount[std::size_t(t)];
+    }
+    std::vector<std::int64_t>().swap(termCount);
+    terms_.resize(std::size_t(totalTerms));
+    parallelFor(0, nleaves, [&](std::int64_t t) {
+        Leaf& L = leaves_[std::size_t(t)];
+        double mn = L.v[0], mx = L.v[0];
+        for (int c = 1; c < 8; ++c) {
+            mn = std::min(mn, L.v[c]);
+            mx = std::max(mx, L.v[c]);
+        }
+        std::int64_t k = L.firstTerm;
+        if (L.hanging)
+            forEachHangingNode(L, [&](const std::int64_t* p, int level, std::int64_t r) {
+                HangingTerm& h = terms_[std::size_t(k++)];
+                for (int a = 0; a < 3; ++a) h.centre[a] = std::int32_t(p[a]);
+                h.level = level;
+                h.surplus = surplus_[std::size_t(r)];
+                mn = std::min(mn, nodeValue_[std::size_t(r)]);
+                mx = std::max(mx, nodeValue_[std::size_t(r)]);
+            });
+        L.minValue = mn;
+        L.maxValue = mx;
+    }, 256);
     // From here on the registries are only looked up.
     nodeIndex_.dropKeys();
     for (KeyIndex& k : leafCells_) k.dropKeys();
@@ -279,7 +355,18 @@ std::int64_t AmrSampler::nodeIndex(std::int64_t x, std::int64_t y, std::int64_t 
 
 std::int64_t AmrSampler::locate(const double u[3], SampleCounters* counters) const {
     if (counters) ++counters->termsVisited;
-    for (int j = 0;; ++j) {
+    int j0 = 0;
+    if (!top_.empty()) {
+        const auto& s = stride_[std::size_t(topLevel_)];
+        const auto& n = cells_[std::size_t(topLevel_)];
+        std::int64_t c[3];
+        for (int a = 0; a < 3; ++a)
+            c[a] = std::clamp<std::int64_t>(std::int64_t(std::floor(u[a] / s[std::size_t(a)])), 0, n[std::size_t(a)] - 1);
+        const std::int32_t t = top_[std::size_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]))];
+        if (t >= 0) return t;
+        j0 = topLevel_ + 1;  // split there: a finer leaf
+    }
+    for (int j = j0;; ++j) {
         const auto& s = stride_[std::size_t(j)];
         const auto& n = cells_[std::size_t(j)];
         std::int64_t c[3];
@@ -292,7 +379,104 @@ std::int64_t AmrSampler::locate(const double u[3], SampleCounters* counters) con
     }
 }
 
+template <class Emit>
+void AmrSampler::forEachHangingNode(const Leaf& L, Emit&& emit) const {
+    // Level by level, the grid points on the leaf's boundary that are nodes of
+    // that level. A level with none ends the search: a boundary node's parents
+    // include one of the level below on the same face or edge (they are nodes).
+    const int j = L.level;
+    const auto& s = stride_[std::size_t(j)];
+    for (int jj = j + 1; jj <= J_; ++jj) {
+        const auto& sj = stride_[std::size_t(jj)];
+        const auto& ref = refines_[std::size_t(jj)];
+        const int n[3] = {s[0] / sj[0], s[1] / sj[1], s[2] / sj[2]};
+        bool found = false;
+        for (int mz = 0; mz <= n[2]; ++mz)
+            for (int my = 0; my <= n[1]; ++my) {
+                const bool face = mz == 0 || mz == n[2] || my == 0 || my == n[1];
+                const int dx = face ? 1 : n[0];
+                for (int mx = 0; mx <= n[0]; mx += dx) {
+                    const int m[3] = {mx, my, mz};
+                    std::int64_t p[3];
+                    bool odd = false;
+                    for (int a = 0; a < 3; ++a) {
+                        p[a] = L.lo[a] + std::int64_t(m[a]) * sj[std::size_t(a)];
+                        odd |= ref[std::size_t(a)] && ((p[a] / sj[std::size_t(a)]) & 1);
+                    }
+                    if (!odd) continue;
+                    const std::int64_t r = nodeIndex(p[0], p[1], p[2]);
+                    if (r < 0) continue;
+                    found = true;
+                    emit(p, jj, r);
+                }
+            }
+        if (!found) break;
+    }
+}
+
+std::int64_t AmrSampler::locateCached(const double u[3], SampleCounters* counters) const {
+    struct Cache {
+        std::uint64_t owner = 0;
+        std::int64_t leaf = -1;
+        double lo[3], hi[3];
+    };
+    thread_local Cache cache;
+    if (cache.owner == id_) {
+        bool in = true;
+        for (int a = 0; a < 3; ++a)
+            in &= u[a] >= cache.lo[a] &&
+                  (u[a] < cache.hi[a] || (u[a] == cache.hi[a] && cache.hi[a] == double(extent_[std::size_t(a)])));
+        if (in) return cache.leaf;
+    }
+    const std::int64_t t = locate(u, counters);
+    const Leaf& L = leaves_[std::size_t(t)];
+    const auto& s = stride_[L.level];
+    cache.owner = id_;
+    cache.leaf = t;
+    for (int a = 0; a < 3; ++a) {
+        cache.lo[a] = L.lo[a];
+        cache.hi[a] = double(L.lo[a]) + s[std::size_t(a)];
+    }
+    return t;
+}
+
 double AmrSampler::evaluate(const Leaf& L, const double u[3], SampleCounters* counters) const {
+    const int j = L.level;
+    const auto& s = stride_[std::size_t(j)];
+    double t[3], uc[3];
+    for (int a = 0; a < 3; ++a) {
+        t[a] = std::clamp((u[a] - L.lo[a]) / s[std::size_t(a)], 0.0, 1.0);
+        uc[a] = L.lo[a] + t[a] * s[std::size_t(a)];
+    }
+    const double* v = L.v;
+    const double c00 = v[0] + t[0] * (v[1] - v[0]);
+    const double c10 = v[2] + t[0] * (v[3] - v[2]);
+    const double c01 = v[4] + t[0] * (v[5] - v[4]);
+    const double c11 = v[6] + t[0] * (v[7] - v[6]);
+    const double c0 = c00 + t[1] * (c10 - c00);
+    const double c1 = c01 + t[1] * (c11 - c01);
+    double f = c0 + t[2] * (c1 - c0);
+    if (L.termCount == 0) return f;
+    // The hats of the leaf's hanging nodes (most are 0 away from the faces).
+    const HangingTerm* h = terms_.data() + L.firstTerm;
+    std::int64_t terms = 0;
+    double acc = 0.0;
+    for (std::int32_t i = 0; i < L.termCount; ++i) {
+        const double* inv = inverseStride_[std::size_t(h[i].level)].data();
+        const double wx = 1.0 - std::abs(uc[0] - double(h[i].centre[0])) * inv[0];
+        const double wy = 1.0 - std::abs(uc[1] - double(h[i].centre[1])) * inv[1];
+        const double wz = 1.0 - std::abs(uc[2] - double(h[i].centre[2])) * inv[2];
+        if (wx > 0 && wy > 0 && wz > 0) {
+            acc += (wx * wy * wz) * h[i].surplus;
+            ++terms;
+        }
+    }
+    if (counters) counters->termsSummed += terms;
+    return f + acc;
+}
+
+double AmrSampler::evaluateByLookup(const Leaf& L, const double u[3]) const {
+    SampleCounters* counters = nullptr;
     const int j = L.level;
     const auto& s = stride_[std::size_t(j)];
     double t[3];
@@ -357,6 +541,54 @@ double AmrSampler::valueAtFine(const std::array<double, 3>& uin) const {
     return evaluate(leaves_[std::size_t(locate(u, nullptr))], u, nullptr);
 }
 
+double AmrSampler::valueAtFineByLookup(const std::array<double, 3>& uin) const {
+    double u[3];
+    for (int a = 0; a < 3; ++a) u[a] = std::clamp(uin[std::size_t(a)], 0.0, double(extent_[std::size_t(a)]));
+    return evaluateByLookup(leaves_[std::size_t(locate(u, nullptr))], u);
+}
+
+void AmrSampler::leafBoundsAtFine(const std::array<double, 3>& uin, double& lo, double& hi) const {
+    double u[3];
+    for (int a = 0; a < 3; ++a) u[a] = std::clamp(uin[std::size_t(a)], 0.0, double(extent_[std::size_t(a)]));
+    const Leaf& L = leaves_[std::size_t(locate(u, nullptr))];
+    lo = L.minValue;
+    hi = L.maxValue;
+}
+
+bool AmrSampler::valueRegion(const RayContext& ctx, double t, ValueRegion& reg) const {
+    const Vec3 p = ctx.ray.at(t);
+    double u[3];
+    for (int a = 0; a < 3; ++a) {
+        u[a] = (p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)];
+        if (!(u[a] > 0 && u[a] < double(extent_[std::size_t(a)]))) return false;
+    }
+    const Leaf& L = leaves_[std::size_t(locateCached(u, nullptr))];
+    const auto& s = stride_[L.level];
+    double enter = -INFINITY, exit = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        const double lo = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * L.lo[a];
+        const double hi = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * (L.lo[a] + s[std::size_t(a)]);
+        const double d = ctx.ray.direction[a];
+        if (d == 0) {
+            if (!(p[a] > lo && p[a] < hi)) return false;
+            continue;
+        }
+        const double ta = (lo - ctx.ray.origin[a]) / d, tb = (hi - ctx.ray.origin[a]) / d;
+        enter = std::max(enter, std::min(ta, tb));
+        exit = std::min(exit, std::max(ta, tb));
+    }
+    // Strictly inside, by more than round-off: every sample point there is in this leaf.
+    const double margin = 1e-7 * levelStep_.back();
+    enter += margin;
+    exit -= margin;
+    if (!(enter < t && t < exit)) return false;
+    reg.enter = enter;
+    reg.exit = exit;
+    reg.lo = L.minValue;
+    reg.hi = L.maxValue;
+    return true;
+}
+
 double AmrSampler::value(Vec3 p) const {
     std::array<double, 3> u;
     for (int a = 0; a < 3; ++a)
@@ -372,7 +604,7 @@ Span AmrSampler::span(const RayContext& ctx, double t) const {
         u[a] = (p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)] + (d > 0 ? kNudge : d < 0 ? -kNudge : 0.0);
         u[a] = std::clamp(u[a], 0.0, double(extent_[std::size_t(a)]));
     }
-    const Leaf& L = leaves_[std::size_t(locate(u, nullptr))];
+    const Leaf& L = leaves_[std::size_t(locateCached(u, nullptr))];
     const auto& s = stride_[L.level];
     double exit = INFINITY;
     for (int a = 0; a < 3; ++a) {
@@ -386,21 +618,22 @@ Span AmrSampler::span(const RayContext& ctx, double t) const {
     return {exit, levelStep_[L.level]};
 }
 
-void AmrSampler::sample(const RayContext& ctx, double t0, double dt, int n, double* values,
+void AmrSampler::sample(const RayContext& ctx, double t0, double dt, std::int64_t first, int n, double* values,
                         SampleCounters& counters) const {
     const Leaf* L = nullptr;
     double lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
     for (int i = 0; i < n; ++i) {
-        const Vec3 p = ctx.ray.at(t0 + i * dt);
+        const Vec3 p = ctx.ray.at(t0 + double(first + i) * dt);
         double u[3];
         bool inside = true;
         for (int a = 0; a < 3; ++a) {
             u[a] = std::clamp((p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)], 0.0,
                               double(extent_[std::size_t(a)]));
-            inside &= u[a] >= lo[a] && u[a] <= hi[a];
+            // Half-open, as the descent: a point's leaf does not depend on the previous sample's.
+            inside &= u[a] >= lo[a] && (u[a] < hi[a] || (u[a] == hi[a] && hi[a] == double(extent_[std::size_t(a)])));
         }
         if (!inside) {
-            L = &leaves_[std::size_t(locate(u, &counters))];
+            L = &leaves_[std::size_t(locateCached(u, &counters))];
             const auto& s = stride_[L->level];
             for (int a = 0; a < 3; ++a) {
                 lo[a] = L->lo[a];
@@ -413,7 +646,9 @@ void AmrSampler::sample(const RayContext& ctx, double t0, double dt, int n, doub
 }
 
 std::int64_t AmrSampler::bytes() const {
-    std::int64_t b = std::int64_t(leaves_.size() * sizeof(Leaf)) + std::int64_t((nodeValue_.size() + surplus_.size()) * 8) +
+    std::int64_t b = std::int64_t(leaves_.size() * sizeof(Leaf)) + std::int64_t(terms_.size() * sizeof(HangingTerm)) +
+                     std::int64_t(top_.size() * sizeof(std::int32_t)) +
+                     std::int64_t((nodeValue_.size() + surplus_.size()) * 8) +
                      nodeIndex_.bytes();
     for (const auto& v : split_) b += v.bytes();
     for (const auto& v : leafCells_) b += v.bytes();

@@ -29,6 +29,7 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
     const double fixedStep = opt.stepFactor * sampler.finestStep();
     double t = t0;
     bool stopped = false;
+    const bool skip = opt.skipEmpty && tf.hasZeroIntervals();
     while (t < t1 && !stopped) {
         double end, step;
         if (opt.adaptive) {
@@ -50,9 +51,28 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
         const double len = end - t;
         const std::int64_t n = std::max<std::int64_t>(1, std::int64_t(std::ceil(len / step - 1e-9)));
         const double d = len / double(n);
-        for (std::int64_t i0 = 0; i0 < n && !stopped; i0 += kBatch) {
-            const int m = int(std::min<std::int64_t>(kBatch, n - i0));
-            sampler.sample(ctx, t + (double(i0) + 0.5) * d, d, m, values, counters);
+        const double base = t + 0.5 * d;  // sample i at base + i d, however the run is cut
+        std::int64_t i0 = 0;
+        while (i0 < n && !stopped) {
+            std::int64_t limit = std::min<std::int64_t>(n, i0 + kBatch);
+            if (skip) {
+                ValueRegion reg;
+                ++stats.regionQueries;
+                if (sampler.valueRegion(ctx, base + double(i0) * d, reg)) {
+                    // The samples i0..k-1 lie in the region's open interval.
+                    std::int64_t k = std::clamp<std::int64_t>(std::int64_t(std::ceil((reg.exit - base) / d)), i0 + 1, n);
+                    while (k > i0 + 1 && !(base + double(k - 1) * d < reg.exit)) --k;
+                    while (k < n && base + double(k) * d < reg.exit) ++k;
+                    if (tf.zeroOver(reg.lo, reg.hi)) {
+                        stats.skipped += k - i0;
+                        i0 = k;
+                        continue;
+                    }
+                    limit = std::min(limit, k);  // the next run starts in the next region
+                }
+            }
+            const int m = int(limit - i0);
+            sampler.sample(ctx, base, d, i0, m, values, counters);
             for (int i = 0; i < m; ++i) {
                 const double a = tf.extinction(values[i]);
                 if (a <= 0) continue;
@@ -70,6 +90,7 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
                     break;
                 }
             }
+            i0 = limit;
         }
         t = end;
     }
@@ -123,6 +144,8 @@ RadianceImage renderImage(const FieldSampler& sampler, const Camera& camera, con
             s.rays += tileStats[i].rays;
             s.terminated += tileStats[i].terminated;
             s.spans += tileStats[i].spans;
+            s.skipped += tileStats[i].skipped;
+            s.regionQueries += tileStats[i].regionQueries;
             s.samples += tileCounters[i].samples;
             s.termsSummed += tileCounters[i].termsSummed;
             s.termsSkipped += tileCounters[i].termsSkipped;

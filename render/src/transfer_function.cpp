@@ -176,6 +176,27 @@ TransferLookup::TransferLookup(const TransferFunction& tf) {
         ys.push_back(p[1]);
     }
     opacity_.build(xs, ys, 1);
+    // Zero intervals: below the first point if its extinction is 0, between
+    // consecutive points that are both 0, above the last point; merged.
+    auto add = [&](double a, double b) {
+        if (!zero_.empty() && zero_.back()[1] >= a) zero_.back()[1] = std::max(zero_.back()[1], b);
+        else zero_.push_back({a, b});
+    };
+    const std::size_t n = xs.size();
+    if (n > 0 && ys[0] == 0.0) add(-INFINITY, xs[0]);
+    for (std::size_t i = 0; i + 1 < n; ++i)
+        if (ys[i] == 0.0 && ys[i + 1] == 0.0 && xs[i + 1] > xs[i]) add(xs[i], xs[i + 1]);
+    if (n > 0 && ys[n - 1] == 0.0) add(xs[n - 1], INFINITY);
+}
+
+bool TransferLookup::zeroOver(double lo, double hi) const {
+    if (!(lo <= hi)) return false;  // also NaN
+    const double margin = 1e-9 * (std::max(std::abs(lo), std::abs(hi)) + (hi - lo)) + 1e-300;
+    lo -= margin;
+    hi += margin;
+    for (const auto& z : zero_)
+        if (z[0] <= lo && hi <= z[1]) return true;
+    return false;
 }
 
 void TransferLookup::evaluate(double v, Rgb& color, double& extinction) const {

@@ -50,9 +50,9 @@ double VolumeSampler::value(Vec3 p) const {
     return c0 + t[2] * (c1 - c0);
 }
 
-void VolumeSampler::sample(const RayContext& ctx, double t0, double dt, int n, double* values,
+void VolumeSampler::sample(const RayContext& ctx, double t0, double dt, std::int64_t first, int n, double* values,
                            SampleCounters& counters) const {
-    for (int i = 0; i < n; ++i) values[i] = value(ctx.ray.at(t0 + i * dt));
+    for (int i = 0; i < n; ++i) values[i] = value(ctx.ray.at(t0 + double(first + i) * dt));
     counters.samples += n;
 }
 

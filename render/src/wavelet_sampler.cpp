@@ -475,13 +475,13 @@ Span WaveletSampler::span(const RayContext& ctx, double t) const {
     return {end, levelStep_[std::size_t(level)]};
 }
 
-void WaveletSampler::sample(const RayContext& ctx, double t0, double dt, int n, double* values,
+void WaveletSampler::sample(const RayContext& ctx, double t0, double dt, std::int64_t first, int n, double* values,
                             SampleCounters& counters) const {
     std::vector<double> scratch(std::size_t(3 * maxCandidates_));
     std::vector<int> iscratch(std::size_t(3 * maxCandidates_));
     const GridHierarchy& g = field_.grid;
     for (int i = 0; i < n; ++i) {
-        const double t = t0 + i * dt;
+        const double t = t0 + double(first + i) * dt;
         const Vec3 p = ctx.ray.at(t);
         double u[3];
         for (int a = 0; a < 3; ++a)

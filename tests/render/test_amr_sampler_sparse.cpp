@@ -39,7 +39,10 @@ TEST(AmrSamplerSparse, HugeGridsHoldWhatExists) {
         const AmrSampler s(t, nodes, v, f);
         EXPECT_EQ(s.leafCount(), t.leafCount());
         EXPECT_GT(s.hangingLeafCount(), 0);
-        EXPECT_LE(s.bytes(), 120 * s.leafCount() + 60 * s.nodeCount() + 4096) << g.describe();
+        // Leaves (corner values, bounds), nodes, and the hanging hats prepared
+        // per leaf: a hanging node lies on the boundary of a few leaves only.
+        EXPECT_LE(s.hangingTermCount(), 8 * s.nodeCount()) << g.describe();
+        EXPECT_LE(s.bytes(), 144 * s.leafCount() + 60 * s.nodeCount() + 24 * s.hangingTermCount() + 4096) << g.describe();
         if (g.padded()) {
             EXPECT_GT(s.extraNodeCount(), 0);
             continue;  // corners past the input take the field's values: not linear

@@ -30,6 +30,12 @@
 ///
 /// Steps: per leaf, the leaf's smallest world spacing (its level's), so that
 /// coarse regions take few samples.
+///
+/// Speed: each leaf holds its corner values, its hanging nodes' hats
+/// (centre, widths, surplus: no look-up while sampling) and bounds of the
+/// interpolant over it, for the ray caster's empty-space skipping. A sample's
+/// leaf depends on its point only (half-open leaf boxes, as the descent), so
+/// the values do not depend on how a ray's samples are batched.
 
 #include <array>
 #include <cstdint>
@@ -69,17 +75,30 @@ public:
     Box bounds() const override { return bounds_; }
     double finestStep() const override { return levelStep_.back(); }
     Span span(const RayContext& ray, double t) const override;
-    void sample(const RayContext& ray, double t0, double dt, int n, double* values,
+    void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
                 SampleCounters& counters) const override;
 
     /// Value at world point @p p (clamped to the box).
     double value(Vec3 p) const;
     /// Value at fine-grid coordinates @p u (index units, clamped to the padded domain).
     double valueAtFine(const std::array<double, 3>& u) const;
+    /// The same value computed the way the sampler did before the hanging
+    /// terms were prepared per leaf: each hanging node found by hash look-ups
+    /// around u (kept as the reference for tests; slow).
+    double valueAtFineByLookup(const std::array<double, 3>& u) const;
+    /// Bounds [lo, hi] of the interpolant over the closed leaf that holds
+    /// fine coordinates @p u (the empty-space skipping bounds; for tests).
+    void leafBoundsAtFine(const std::array<double, 3>& u, double& lo, double& hi) const;
+    /// The leaf around ray.at(t): its open ray interval and value bounds (the
+    /// corner values and the hanging nodes' values: the interpolant in a leaf
+    /// is a convex combination of them).
+    bool valueRegion(const RayContext& ray, double t, ValueRegion& region) const override;
 
     std::int64_t leafCount() const { return std::int64_t(leaves_.size()); }
     /// Leaves with hanging nodes on their boundary (the ones that add terms).
     std::int64_t hangingLeafCount() const { return hangingLeaves_; }
+    /// Hanging-node terms prepared, summed over the leaves.
+    std::int64_t hangingTermCount() const { return std::int64_t(terms_.size()); }
     /// Distinct corner points of the (uncropped) leaves.
     std::int64_t nodeCount() const { return std::int64_t(nodeValue_.size()); }
     /// Corners not among the AMR nodes (cut off by cropping), evaluated from the field.
@@ -90,15 +109,33 @@ public:
 private:
     struct Leaf {
         double v[8];              ///< corner values, corner c = dx + 2 dy + 4 dz
+        double minValue, maxValue;///< bounds of the interpolant over the closed leaf
+        std::int64_t firstTerm;   ///< the leaf's hanging-node terms: [firstTerm, firstTerm + termCount) of terms_
+        std::int32_t termCount;
         std::int32_t lo[3];       ///< lower corner, fine index
         std::uint8_t level;
         std::uint8_t hanging;     ///< 1 if hanging nodes lie on the boundary (and conforming)
     };
+    /// A hanging node's hat, prepared once: centre (fine index, unwrapped
+    /// next to its leaf), level (its half-widths: the level's strides), surplus.
+    struct HangingTerm {
+        double surplus;
+        std::int32_t centre[3];
+        std::int32_t level;
+    };
     std::int64_t locate(const double u[3], SampleCounters* counters) const;
+    /// locate() through a one-leaf cache per thread (span, valueRegion and
+    /// sample ask for the same leaf in turn); the same leaf as locate().
+    std::int64_t locateCached(const double u[3], SampleCounters* counters) const;
     double evaluate(const Leaf& leaf, const double u[3], SampleCounters* counters) const;
+    double evaluateByLookup(const Leaf& leaf, const double u[3]) const;
+    /// Calls @p emit(centre, level, node) for each hanging node on @p leaf's boundary.
+    template <class Emit>
+    void forEachHangingNode(const Leaf& leaf, Emit&& emit) const;
     std::int64_t nodeIndex(std::int64_t x, std::int64_t y, std::int64_t z) const;  ///< -1 if not a node
 
     GridHierarchy grid_;
+    std::uint64_t id_ = 0;  ///< distinct per sampler built in this process (the leaf cache's key)
     int J_ = 0;
     Box bounds_;
     std::array<double, 3> origin_{}, inverseSpacing_{}, spacing_{};
@@ -108,12 +145,19 @@ private:
     std::vector<std::array<int, 3>> cells_;       ///< level-j cells per axis
     std::vector<std::array<bool, 3>> refines_;    ///< per level
     std::vector<double> levelStep_;               ///< world step per level
+    std::vector<std::array<double, 3>> inverseStride_;  ///< per level: 1 / stride
     /// Per level < J: the cells that have finer leaves (cell index x fastest over cells_).
     std::vector<KeyIndex> split_;
     /// Per level: the cells that are leaves; a cell's rank is its leaf's index within the level.
     std::vector<KeyIndex> leafCells_;
     std::vector<std::int64_t> levelOffset_;
     std::vector<Leaf> leaves_;
+    std::vector<HangingTerm> terms_;
+    /// The descent's shortcut: per cell of level topLevel_ (x fastest) the leaf
+    /// that covers it, or -1 where it is split. Its level is the finest whose
+    /// cells are at most max(4096, 2 x leaves): memory follows the leaves.
+    int topLevel_ = 0;
+    std::vector<std::int32_t> top_;
     KeyIndex nodeIndex_;                          ///< leaf corners, padded fine index (periodic wrapped)
     std::vector<double> nodeValue_, surplus_;
     std::int64_t hangingLeaves_ = 0, extraNodes_ = 0;

@@ -23,8 +23,12 @@ public:
     Box bounds() const override { return bounds_; }
     double finestStep() const override { return inner_.finestStep(); }
     Span span(const RayContext& ray, double t) const override { return inner_.span(ray, t); }
-    void sample(const RayContext& ray, double t0, double dt, int n, double* values, SampleCounters& counters) const override {
-        inner_.sample(ray, t0, dt, n, values, counters);
+    void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
+                SampleCounters& counters) const override {
+        inner_.sample(ray, t0, dt, first, n, values, counters);
+    }
+    bool valueRegion(const RayContext& ray, double t, ValueRegion& region) const override {
+        return inner_.valueRegion(ray, t, region);
     }
 
 private:

@@ -12,6 +12,13 @@
 /// extinction a_i and thickness d_i: equal to it to first order, exact for
 /// piecewise-constant a, and never above 1 however large a_i d_i is.
 /// A ray stops once its transmittance prod (1 - alpha_j) is below a threshold.
+///
+/// Empty-space skipping (RenderOptions::skipEmpty): before a run of samples the
+/// sampler is asked for the region around the next sample and bounds on the
+/// field there; when the transfer function's extinction is 0 over the bounds,
+/// the samples strictly inside the region are passed over. They are the same
+/// sample positions as without skipping and each would have had a_i = 0 (no
+/// contribution, transmittance unchanged), so the image is the same bytes.
 
 #include <cstdint>
 
@@ -33,6 +40,11 @@ struct RenderOptions {
     bool adaptive = true;
     /// Early ray termination once the transmittance is below this. 0: never. Default 1e-3.
     double minTransmittance = 1e-3;
+    /// Empty-space skipping: samples in a region whose value bounds
+    /// (FieldSampler::valueRegion) meet only zero extinction are not taken.
+    /// Exact: such samples would add nothing, so the image is the same bytes
+    /// with it on or off; only the sample count falls. Default true.
+    bool skipEmpty = true;
     ProgressCallback progress;  ///< optional progress (called from worker threads, serialised).
 };
 
@@ -45,6 +57,8 @@ struct RenderStats {
     std::int64_t termsVisited = 0;///< wavelet nodes looked at
     std::int64_t terminated = 0;  ///< rays stopped early by the transmittance threshold
     std::int64_t spans = 0;       ///< merged spans marched
+    std::int64_t skipped = 0;     ///< samples not taken by empty-space skipping
+    std::int64_t regionQueries = 0;///< value-region look-ups of empty-space skipping
 };
 
 /// Renders @p sampler seen by @p camera through @p tf. Parallel over 16x16

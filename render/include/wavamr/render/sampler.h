@@ -28,6 +28,18 @@ struct Span {
     double step = 0;  ///< world step length suited to the region's resolution (> 0)
 };
 
+/// A region of the field along a ray and bounds on the field's values in it
+/// (empty-space skipping: where the transfer function's extinction is 0 over
+/// [lo, hi], no sample in the region can contribute).
+struct ValueRegion {
+    /// Open interval of the ray parameter whose points lie strictly inside the
+    /// region (shrunk by a margin against round-off); enter < exit.
+    double enter = 0, exit = 0;
+    /// Bounds of the sampled field's values over the closed region: every
+    /// value sample() returns for a point in it lies in [lo, hi] up to round-off.
+    double lo = 0, hi = 0;
+};
+
 /// Work counters, summed over all samples (deterministic integers).
 struct SampleCounters {
     std::int64_t samples = 0;         ///< field evaluations
@@ -48,10 +60,21 @@ public:
     /// The region that the ray enters at parameter @p t (just past t) and its
     /// step length. @pre the point ray.at(t) is in or on bounds().
     virtual Span span(const RayContext& ray, double t) const = 0;
-    /// Values at the @p n points ray.at(t0 + i * dt), i = 0..n-1, into @p values.
+    /// Values at the @p n points ray.at(t0 + double(first + i) * dt), i = 0..n-1,
+    /// into @p values (the position of a sample depends on its index in the run
+    /// from t0 only, not on how the run is cut into calls).
     /// @param[in,out] counters incremented by the work done.
-    virtual void sample(const RayContext& ray, double t0, double dt, int n, double* values,
+    virtual void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
                         SampleCounters& counters) const = 0;
+    /// The region that holds the point ray.at(@p t) and its value bounds.
+    /// @return false where the sampler has none there (then nothing is skipped);
+    /// true only if ray.at(t) itself lies in (enter, exit). Default: false.
+    virtual bool valueRegion(const RayContext& ray, double t, ValueRegion& region) const {
+        (void)ray;
+        (void)t;
+        (void)region;
+        return false;
+    }
 };
 
 }  // namespace wavamr

@@ -47,6 +47,14 @@ public:
     /// Colour and extinction at data value @p v.
     void evaluate(double v, Rgb& color, double& extinction) const;
     double extinction(double v) const;
+    /// True when the extinction is 0 at every value of [@p lo, @p hi] (and a
+    /// little beyond: the interval is widened by 1e-9 of its magnitude, so that
+    /// a sample whose value is the bounded one up to round-off is covered too).
+    /// The ray caster's empty-space skipping asks it of a region's value bounds.
+    bool zeroOver(double lo, double hi) const;
+    /// Whether the extinction is 0 anywhere on an interval of positive length
+    /// (or below the first / above the last control point): skipping can help.
+    bool hasZeroIntervals() const { return !zero_.empty(); }
 
 private:
     struct Curve {
@@ -59,6 +67,8 @@ private:
         void eval(double v, double* out) const;
     };
     Curve color_, opacity_;
+    /// Maximal closed intervals on which the extinction is identically 0 (ends may be +-inf).
+    std::vector<std::array<double, 2>> zero_;
 };
 
 /// Checks the invariants (at least one point each, finite, sorted, in range,

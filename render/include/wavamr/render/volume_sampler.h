@@ -18,7 +18,7 @@ public:
     Box bounds() const override { return bounds_; }
     double finestStep() const override { return step_; }
     Span span(const RayContext& ray, double t) const override;
-    void sample(const RayContext& ray, double t0, double dt, int n, double* values,
+    void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
                 SampleCounters& counters) const override;
 
     /// Trilinear value at world point @p p (clamped to the box).

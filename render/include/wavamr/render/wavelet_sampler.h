@@ -85,7 +85,7 @@ public:
     Box bounds() const override { return bounds_; }
     double finestStep() const override { return finestStep_; }
     Span span(const RayContext& ray, double t) const override;
-    void sample(const RayContext& ray, double t0, double dt, int n, double* values,
+    void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
                 SampleCounters& counters) const override;
 
     /// Field value at fine-grid coordinates (index units, 0..size-1 per axis),
