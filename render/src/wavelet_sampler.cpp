@@ -263,7 +263,161 @@ WaveletSampler::WaveletSampler(const WaveletField& field, const WaveletSamplerOp
                 macroMin_[m] = std::min(macroMin_[m], lev);
                 macroMax_[m] = std::max(macroMax_[m], lev);
             }
+    buildBlockBounds();
     progress(100);
+}
+
+void WaveletSampler::buildBlockBounds() {
+    if (opt_.scalingCutoff > 0 || opt_.waveletCutoff > 0) return;  // the partition of unity needs exact supports
+    const GridHierarchy& g = field_.grid;
+    std::vector<double> scratch(static_cast<std::size_t>(maxCandidates_));
+    std::vector<int> iscratch(static_cast<std::size_t>(maxCandidates_));
+    // Per axis: Lambda_a = max over fine points of sum_k |phi_k| (linear in
+    // between: the largest is at a fine point), and the functions' sum (1).
+    double lambda = 1.0;
+    for (int a = 0; a < 3; ++a) {
+        double la = 0.0;
+        for (int u = 0; u < g.axis(a).size; ++u) {
+            Candidates c;
+            c.kw = iscratch.data();
+            c.v = scratch.data();
+            candidates(a, L_, double(u), 0.0, c);
+            double sum = 0.0, abs = 0.0;
+            for (int i = 0; i < c.n; ++i) {
+                sum += c.v[i];
+                abs += std::abs(c.v[i]);
+            }
+            if (!(std::abs(sum - 1.0) < 1e-9)) return;  // not a partition of unity here: no bounds
+            la = std::max(la, abs);
+        }
+        lambda *= la;
+    }
+    // Per axis and block: the level-L indices whose functions reach the block.
+    std::array<std::vector<std::vector<int>>, 3> window;
+    for (int a = 0; a < 3; ++a) {
+        const LevelTable& T = tables_[a][std::size_t(g.axisLevel(a, L_))];
+        const int sL = T.stride, B = blockSize_[a];
+        window[a].resize(std::size_t(nb_[a]));
+        for (int b = 0; b < nb_[a]; ++b) {
+            std::vector<int>& w = window[a][std::size_t(b)];
+            if (periodic_[a] && 2 * T.radius >= fineSize_[a] - sL) {
+                for (int k = 0; k < T.count; ++k) w.push_back(k);
+                continue;
+            }
+            const int k0 = fastCeil((double(b) * B - T.radius) / sL), k1 = fastFloor((double(b + 1) * B + T.radius) / sL);
+            for (int k = k0; k <= k1; ++k) {
+                if (periodic_[a]) w.push_back(mod(k, T.count));
+                else if (k >= 0 && k < T.count) w.push_back(k);
+            }
+            std::sort(w.begin(), w.end());
+            w.erase(std::unique(w.begin(), w.end()), w.end());
+        }
+    }
+    // Separable min/max of the level-L values over the windows: x, then y, then z.
+    const int c0 = coarseCount_[0], c1 = coarseCount_[1], c2 = coarseCount_[2];
+    std::vector<double> mnX(std::size_t(nb_[0]) * c1 * c2), mxX(mnX.size());
+    parallelFor(0, std::int64_t(c1) * c2, [&](std::int64_t row) {
+        const double* r = coarse_.data() + row * c0;
+        for (int b = 0; b < nb_[0]; ++b) {
+            double mn = INFINITY, mx = -INFINITY;
+            for (int k : window[0][std::size_t(b)]) {
+                mn = std::min(mn, r[k]);
+                mx = std::max(mx, r[k]);
+            }
+            mnX[std::size_t(row * nb_[0] + b)] = mn;
+            mxX[std::size_t(row * nb_[0] + b)] = mx;
+        }
+    }, 64);
+    std::vector<double> mnY(std::size_t(nb_[0]) * nb_[1] * c2), mxY(mnY.size());
+    parallelFor(0, c2, [&](std::int64_t z) {
+        for (int by = 0; by < nb_[1]; ++by)
+            for (int bx = 0; bx < nb_[0]; ++bx) {
+                double mn = INFINITY, mx = -INFINITY;
+                for (int k : window[1][std::size_t(by)]) {
+                    const std::size_t i = std::size_t((z * c1 + k) * nb_[0] + bx);
+                    mn = std::min(mn, mnX[i]);
+                    mx = std::max(mx, mxX[i]);
+                }
+                mnY[std::size_t((z * nb_[1] + by) * nb_[0] + bx)] = mn;
+                mxY[std::size_t((z * nb_[1] + by) * nb_[0] + bx)] = mx;
+            }
+    }, 1);
+    // Largest |psi| per level: the product of the axes' largest table values.
+    std::vector<double> psiMax(std::size_t(J_ + 1), 0.0);
+    for (int j = L_ + 1; j <= J_; ++j) {
+        double m = 1.0;
+        for (int a = 0; a < 3; ++a) {
+            double ma = 0.0;
+            for (double v : tables_[a][std::size_t(g.axisLevel(a, j))].values) ma = std::max(ma, std::abs(v));
+            m *= ma;
+        }
+        psiMax[std::size_t(j)] = m;
+    }
+    const int nfl = J_ - L_;
+    blockBounds_.resize(blocks_.size());
+    parallelFor(0, std::int64_t(blocks_.size()), [&](std::int64_t b) {
+        const int bx = int(b % nb_[0]), by = int((b / nb_[0]) % nb_[1]), bz = int(b / (std::int64_t(nb_[0]) * nb_[1]));
+        double mn = INFINITY, mx = -INFINITY;
+        for (int k : window[2][std::size_t(bz)]) {
+            const std::size_t i = std::size_t((std::int64_t(k) * nb_[1] + by) * nb_[0] + bx);
+            mn = std::min(mn, mnY[i]);
+            mx = std::max(mx, mxY[i]);
+        }
+        const double mid = 0.5 * (mn + mx), half = 0.5 * (mx - mn);
+        double w = 0.0;
+        const std::int64_t* starts = levelStart_.data() + b * (nfl + 1);
+        for (int j = L_ + 1; j <= J_; ++j)
+            for (std::int64_t t = starts[j - L_ - 1]; t < starts[j - L_]; ++t)
+                w += std::abs(nodes_[std::size_t(t)].coefficient) * psiMax[std::size_t(j)];
+        const double r = half * lambda + w;
+        blockBounds_[std::size_t(b)] = {mid - r, mid + r};
+    }, 256);
+}
+
+void WaveletSampler::blockBounds(std::int64_t b, double& lo, double& hi) const {
+    if (blockBounds_.empty()) {
+        lo = -INFINITY;
+        hi = INFINITY;
+        return;
+    }
+    lo = blockBounds_[std::size_t(b)][0];
+    hi = blockBounds_[std::size_t(b)][1];
+}
+
+bool WaveletSampler::valueRegion(const RayContext& ctx, double t, ValueRegion& reg) const {
+    if (blockBounds_.empty()) return false;
+    const Vec3 p = ctx.ray.at(t);
+    const GridHierarchy& g = field_.grid;
+    double u[3];
+    for (int a = 0; a < 3; ++a) {
+        u[a] = (p[a] - field_.origin[std::size_t(a)]) / field_.spacing[std::size_t(a)];
+        if (!(u[a] > 0 && u[a] < double(g.axis(a).size - 1))) return false;
+    }
+    const std::int64_t b = blockOf(u);
+    const int bi[3] = {int(b % nb_[0]), int((b / nb_[0]) % nb_[1]), int(b / (std::int64_t(nb_[0]) * nb_[1]))};
+    double enter = -INFINITY, exit = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        const double lo = field_.origin[std::size_t(a)] + field_.spacing[std::size_t(a)] * double(bi[a]) * blockSize_[a];
+        const double hi = field_.origin[std::size_t(a)] +
+                          field_.spacing[std::size_t(a)] * std::min(double(bi[a] + 1) * blockSize_[a], double(g.axis(a).size - 1));
+        const double d = ctx.ray.direction[a];
+        if (d == 0) {
+            if (!(p[a] > lo && p[a] < hi)) return false;
+            continue;
+        }
+        const double ta = (lo - ctx.ray.origin[a]) / d, tb = (hi - ctx.ray.origin[a]) / d;
+        enter = std::max(enter, std::min(ta, tb));
+        exit = std::min(exit, std::max(ta, tb));
+    }
+    const double margin = 1e-7 * finestStep_;
+    enter += margin;
+    exit -= margin;
+    if (!(enter < t && t < exit)) return false;
+    reg.enter = enter;
+    reg.exit = exit;
+    reg.lo = blockBounds_[std::size_t(b)][0];
+    reg.hi = blockBounds_[std::size_t(b)][1];
+    return true;
 }
 
 void WaveletSampler::levelRange(std::int64_t b, int j, std::int64_t& first, std::int64_t& last) const {
@@ -278,7 +432,8 @@ void WaveletSampler::levelRange(std::int64_t b, int j, std::int64_t& first, std:
 
 std::int64_t WaveletSampler::bytes() const {
     std::int64_t t = std::int64_t(blocks_.size() * sizeof(CoarseMeshNode) + nodes_.size() * sizeof(WaveletNode) +
-                                  levelStart_.size() * sizeof(std::int64_t) + coarse_.size() * sizeof(double));
+                                  levelStart_.size() * sizeof(std::int64_t) + coarse_.size() * sizeof(double) +
+                                  blockBounds_.size() * sizeof(std::array<double, 2>));
     for (const auto& axis : tables_)
         for (const auto& T : axis) t += std::int64_t(T.values.size() * sizeof(double));
     return t;

@@ -334,3 +334,38 @@ TEST_F(AmrRenderCli, ImageErrorFallsAsEpsFalls) {
 }
 
 }  // namespace
+
+// A turntable: N frames in one process; frame i is the single render at
+// azimuth + orbit * i / N, bytes for bytes; seconds per frame in the JSON;
+// empty-space skipping off gives the same frame; bad counts exit 2.
+TEST_F(AmrRenderCli, FramesAreTheSingleRendersOfATurntable) {
+    ASSERT_EQ(run("sample hydrogen --n 33 -o " + path("t.npy")).code, 0);
+    ASSERT_EQ(run("encode " + path("t.npy") + " -o " + path("t.wlt.h5") + " --eps 1e-3").code, 0);
+    const std::string common = " --size 48x40 --elevation 20 --tf viridis:step --threads 2";
+    for (const std::string method : {"amr", "wavelet"}) {
+        const Result r = run("render " + path("t.wlt.h5") + " -o " + path("turn.png") + " --method " + method + common +
+                             " --azimuth 10 --frames 4 --orbit 90 --json");
+        ASSERT_EQ(r.code, 0) << method;
+        const auto j = nlohmann::json::parse(r.out);
+        ASSERT_EQ(j["frames"], 4);
+        ASSERT_EQ(j["seconds_per_frame"].size(), 4u);
+        EXPECT_TRUE(j.contains("seconds_frame_rest_mean"));
+        EXPECT_FALSE(fs::exists(path("turn.png")));  // the sequence only
+        for (int f = 0; f < 4; ++f) {
+            char name[32];
+            std::snprintf(name, sizeof name, "turn_%04d.png", f);
+            ASSERT_TRUE(fs::exists(path(name))) << name;
+            const std::string az = std::to_string(10 + 90 * f / 4.0);
+            ASSERT_EQ(run("render " + path("t.wlt.h5") + " -o " + path("one.png") + " --method " + method + common + " --azimuth " + az)
+                          .code, 0);
+            EXPECT_EQ(readBytes(path(name)), readBytes(path("one.png"))) << method << " frame " << f;
+            if (f == 1) {
+                ASSERT_EQ(run("render " + path("t.wlt.h5") + " -o " + path("noskip.png") + " --method " + method + common +
+                              " --azimuth " + az + " --no-empty-skip").code, 0);
+                EXPECT_EQ(readBytes(path("noskip.png")), readBytes(path("one.png"))) << method;
+            }
+        }
+    }
+    EXPECT_EQ(run("render " + path("t.wlt.h5") + " -o " + path("x.png") + " --frames 0").code, 2);
+    EXPECT_EQ(run("render " + path("t.wlt.h5") + " -o " + path("x.png") + " --frames 2 --orbit nan").code, 2);
+}

@@ -62,6 +62,18 @@ TransferFunction hollow(double lo, double hi, double density) {
     return tf;
 }
 
+/// The block that holds fine coordinates @p u: written from the definition
+/// (cells of the level-L grid, the last ones closed).
+std::int64_t blockIndex(const WaveletSampler& s, const WaveletField& f, const double u[3]) {
+    const auto nb = s.blockDims();
+    std::int64_t b[3];
+    for (int a = 0; a < 3; ++a) {
+        const int B = f.grid.stride(a, s.coarseLevel());
+        b[a] = std::min<std::int64_t>(std::int64_t(std::floor(u[a] / B)), nb[std::size_t(a)] - 1);
+    }
+    return b[0] + nb[0] * (b[1] + std::int64_t(nb[1]) * b[2]);
+}
+
 bool sameBytes(const RadianceImage& a, const RadianceImage& b) {
     return a.width == b.width && a.height == b.height && a.rgba == b.rgba;
 }
@@ -173,4 +185,60 @@ TEST(FastRender, EmptySpaceSkippingKeepsTheImageBytes) {
             }
         }
     }
+}
+
+// The wavelet sampler's block bounds hold every value (orders 2/4/6, padded,
+// periodic), and skipping keeps the image bytes (with and without the
+// screen-space rule, 1 and 2 threads); with cutoffs there are no bounds.
+TEST(FastWavelet, BlockBoundsHoldAndSkippingKeepsTheBytes) {
+    std::int64_t skippedAll = 0;  // the bounds are loose on these small blocks: some skip, some do not
+    for (const Case& c : cases()) {
+        const WaveletField f = encodeCase(c, 1e-3);
+        WaveletSamplerOptions wo;
+        wo.coarseSize = 8;
+        const WaveletSampler s(f, wo);
+        std::mt19937 rng(9);
+        std::uniform_real_distribution<double> U(0, 1);
+        int outside = 0;
+        double widest = 0;
+        for (int k = 0; k < 20000; ++k) {
+            const double u[3] = {U(rng) * (c.n[0] - 1), U(rng) * (c.n[1] - 1), U(rng) * (c.n[2] - 1)};
+            double lo, hi;
+            const std::int64_t blk = blockIndex(s, f, u);
+            s.blockBounds(blk, lo, hi);
+            ASSERT_TRUE(std::isfinite(lo) && std::isfinite(hi));
+            widest = std::max(widest, hi - lo);
+            const double v = s.value(u[0], u[1], u[2]);
+            outside += v < lo - 1e-12 || v > hi + 1e-12;
+        }
+        EXPECT_EQ(outside, 0) << "order " << c.order;
+        for (double pixels : {0.0, 2.0}) {
+            WaveletSamplerOptions o2 = wo;
+            o2.screenSpacePixels = pixels;
+            const WaveletSampler ss(f, o2);
+            ViewOptions view;
+            view.width = 64;
+            view.height = 56;
+            view.azimuth = 30;
+            view.elevation = 20;
+            const Camera cam = cameraForBounds(ss.bounds(), view);
+            const TransferFunction tf = hollow(f.inputMin, f.inputMax, 8.0 / ss.bounds().largestSide());
+            RenderOptions on, off;
+            off.skipEmpty = false;
+            RenderStats son, soff;
+            const RadianceImage img = renderImage(ss, cam, tf, off, &soff);
+            const RadianceImage fast = renderImage(ss, cam, tf, on, &son);
+            EXPECT_TRUE(sameBytes(img, fast)) << c.order << " screen space " << pixels;
+            skippedAll += son.skipped;
+            tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+            EXPECT_TRUE(sameBytes(renderImage(ss, cam, tf, on), fast));
+        }
+    }
+    EXPECT_GT(skippedAll, 0);
+    WaveletSamplerOptions cut;
+    cut.scalingCutoff = 1;
+    const WaveletSampler sc(encodeCase(cases()[0], 1e-3), cut);
+    double lo, hi;
+    sc.blockBounds(0, lo, hi);
+    EXPECT_TRUE(std::isinf(lo) && std::isinf(hi));
 }

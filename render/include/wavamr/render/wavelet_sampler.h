@@ -103,6 +103,15 @@ public:
     const std::vector<WaveletNode>& nodes() const { return nodes_; }
     /// Bytes held by the coarse mesh, the wavelet nodes and the tables.
     std::int64_t bytes() const;
+    /// Bounds [lo, hi] of the sampled field over block @p b (any screen-space
+    /// subset of its wavelets included): the level-L part within
+    /// m +- r Lambda (m, r the mid-point and half-range of the coefficients whose
+    /// functions reach the block, Lambda the largest sum of |phi_k| anywhere;
+    /// the functions sum to 1), the wavelets within +- sum |d| max|psi|.
+    /// Exact supports only (no cutoffs); otherwise lo = -inf, hi = inf.
+    void blockBounds(std::int64_t b, double& lo, double& hi) const;
+    /// The block around ray.at(t): its open ray interval and blockBounds().
+    bool valueRegion(const RayContext& ray, double t, ValueRegion& region) const override;
 
 private:
     /// Exact 1-D functions of one axis-local level, sampled at fine offsets
@@ -138,6 +147,8 @@ private:
     std::array<std::vector<LevelTable>, 3> tables_;  ///< by axis-local level
     std::vector<double> coarse_;                     ///< level-L grid values (for wide scaling supports)
     std::vector<CoarseMeshNode> blocks_;
+    std::vector<std::array<double, 2>> blockBounds_;  ///< per block: lo, hi (empty: no bounds)
+    void buildBlockBounds();
     std::vector<std::int64_t> levelStart_;  ///< per block, J-L+1 offsets into nodes_
     std::vector<WaveletNode> nodes_;
     std::vector<double> levelStep_;         ///< world step of level j (index j)
