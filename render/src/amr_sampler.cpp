@@ -15,6 +15,12 @@ namespace wavamr {
 
 namespace {
 constexpr double kNudge = 1e-6;  ///< fine cells: how far past a face span() looks for the next leaf
+/// floor(u / stride) for u >= 0 (clamped coordinates), inverse = 1 / stride a
+/// power of two: the product is exact, truncation is the floor, no libm call.
+inline std::int64_t cellOf(double u, double inverse) {
+    const double q = u * inverse;
+    return q > 0 ? std::int64_t(q) : 0;
+}
 }  // namespace
 
 AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::vector<double>& values,
@@ -141,6 +147,13 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
                             top_[std::size_t(x + std::int64_t(nt[0]) * (y + std::int64_t(nt[1]) * z))] = std::int32_t(t);
             }, 256);
         }
+    }
+    // Macro cells: filled after the bounds (below); the level here.
+    {
+        const std::int64_t budget = std::max<std::int64_t>(512, nleaves / 8);
+        macroLevel_ = 0;
+        auto cellsOf = [&](int j) { return std::int64_t(cells_[std::size_t(j)][0]) * cells_[std::size_t(j)][1] * cells_[std::size_t(j)][2]; };
+        while (macroLevel_ < J_ && cellsOf(macroLevel_ + 1) <= budget) ++macroLevel_;
     }
     progress(15);
 
@@ -336,6 +349,33 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
         L.minValue = mn;
         L.maxValue = mx;
     }, 256);
+    {
+        // Leaves in index order (deterministic): a leaf of level <= macroLevel_
+        // fills the macro cells it covers, a finer one its macro cell.
+        const auto& sm = stride_[std::size_t(macroLevel_)];
+        const auto& nm = cells_[std::size_t(macroLevel_)];
+        const std::size_t count = std::size_t(nm[0]) * std::size_t(nm[1]) * std::size_t(nm[2]);
+        macroLeafLevel_.assign(count, std::int8_t(-2));  // -2: no leaf yet
+        macroBounds_.assign(count, {INFINITY, -INFINITY});
+        for (std::int64_t t = 0; t < nleaves; ++t) {
+            const Leaf& L = leaves_[std::size_t(t)];
+            const auto& s = stride_[L.level];
+            int c0[3], c1[3];
+            for (int a = 0; a < 3; ++a) {
+                c0[a] = L.lo[a] / sm[std::size_t(a)];
+                c1[a] = std::max(c0[a] + 1, (L.lo[a] + s[std::size_t(a)]) / sm[std::size_t(a)]);
+            }
+            for (int z = c0[2]; z < c1[2]; ++z)
+                for (int y = c0[1]; y < c1[1]; ++y)
+                    for (int x = c0[0]; x < c1[0]; ++x) {
+                        const std::size_t m = std::size_t(x + std::int64_t(nm[0]) * (y + std::int64_t(nm[1]) * z));
+                        std::int8_t& lev = macroLeafLevel_[m];
+                        lev = lev == -2 ? std::int8_t(L.level) : lev == std::int8_t(L.level) ? lev : std::int8_t(-1);
+                        macroBounds_[m][0] = std::min(macroBounds_[m][0], L.minValue);
+                        macroBounds_[m][1] = std::max(macroBounds_[m][1], L.maxValue);
+                    }
+        }
+    }
     // From here on the registries are only looked up.
     nodeIndex_.dropKeys();
     for (KeyIndex& k : leafCells_) k.dropKeys();
@@ -357,21 +397,19 @@ std::int64_t AmrSampler::locate(const double u[3], SampleCounters* counters) con
     if (counters) ++counters->termsVisited;
     int j0 = 0;
     if (!top_.empty()) {
-        const auto& s = stride_[std::size_t(topLevel_)];
         const auto& n = cells_[std::size_t(topLevel_)];
         std::int64_t c[3];
         for (int a = 0; a < 3; ++a)
-            c[a] = std::clamp<std::int64_t>(std::int64_t(std::floor(u[a] / s[std::size_t(a)])), 0, n[std::size_t(a)] - 1);
+            c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(topLevel_)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
         const std::int32_t t = top_[std::size_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]))];
         if (t >= 0) return t;
         j0 = topLevel_ + 1;  // split there: a finer leaf
     }
     for (int j = j0;; ++j) {
-        const auto& s = stride_[std::size_t(j)];
         const auto& n = cells_[std::size_t(j)];
         std::int64_t c[3];
         for (int a = 0; a < 3; ++a) {
-            std::int64_t ci = std::int64_t(std::floor(u[a] / s[std::size_t(a)]));
+            std::int64_t ci = cellOf(u[a], inverseStride_[std::size_t(j)][std::size_t(a)]);
             c[a] = std::clamp<std::int64_t>(ci, 0, n[std::size_t(a)] - 1);
         }
         const std::uint64_t k = std::uint64_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]));
@@ -555,35 +593,68 @@ void AmrSampler::leafBoundsAtFine(const std::array<double, 3>& uin, double& lo, 
     hi = L.maxValue;
 }
 
-bool AmrSampler::valueRegion(const RayContext& ctx, double t, ValueRegion& reg) const {
+std::int64_t AmrSampler::macroCell(const double u[3]) const {
+    const auto& n = cells_[std::size_t(macroLevel_)];
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a)
+        c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(macroLevel_)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
+    return c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]);
+}
+
+std::int64_t AmrSampler::uniformMacroCells() const {
+    return std::int64_t(std::count_if(macroLeafLevel_.begin(), macroLeafLevel_.end(), [](std::int8_t l) { return l >= 0; }));
+}
+
+bool AmrSampler::boxInterval(const RayContext& ctx, double t, const std::int64_t lo[3], const int size[3], double& enter,
+                             double& exit) const {
+    const Vec3 p = ctx.ray.at(t);
+    enter = -INFINITY;
+    exit = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        const double wlo = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * double(lo[a]);
+        const double whi = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * double(lo[a] + size[a]);
+        const double d = ctx.ray.direction[a];
+        if (d == 0) {
+            if (!(p[a] > wlo && p[a] < whi)) return false;
+            continue;
+        }
+        const double ta = (wlo - ctx.ray.origin[a]) / d, tb = (whi - ctx.ray.origin[a]) / d;
+        enter = std::max(enter, std::min(ta, tb));
+        exit = std::min(exit, std::max(ta, tb));
+    }
+    // Strictly inside, by more than round-off: every sample point there is in this box.
+    const double margin = 1e-7 * levelStep_.back();
+    enter += margin;
+    exit -= margin;
+    return enter < t && t < exit;
+}
+
+bool AmrSampler::valueRegion(const RayContext& ctx, double t, const TransferLookup& tf, ValueRegion& reg) const {
     const Vec3 p = ctx.ray.at(t);
     double u[3];
     for (int a = 0; a < 3; ++a) {
         u[a] = (p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)];
         if (!(u[a] > 0 && u[a] < double(extent_[std::size_t(a)]))) return false;
     }
+    // An empty macro cell at once, else the leaf.
+    const std::int64_t m = macroCell(u);
+    const auto& mb = macroBounds_[std::size_t(m)];
+    if (tf.zeroOver(mb[0], mb[1])) {
+        const auto& sm = stride_[std::size_t(macroLevel_)];
+        const auto& nm = cells_[std::size_t(macroLevel_)];
+        const std::int64_t lo[3] = {(m % nm[0]) * sm[0], ((m / nm[0]) % nm[1]) * sm[1], (m / (std::int64_t(nm[0]) * nm[1])) * sm[2]};
+        const int size[3] = {sm[0], sm[1], sm[2]};
+        if (boxInterval(ctx, t, lo, size, reg.enter, reg.exit)) {
+            reg.lo = mb[0];
+            reg.hi = mb[1];
+            return true;
+        }
+    }
     const Leaf& L = leaves_[std::size_t(locateCached(u, nullptr))];
     const auto& s = stride_[L.level];
-    double enter = -INFINITY, exit = INFINITY;
-    for (int a = 0; a < 3; ++a) {
-        const double lo = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * L.lo[a];
-        const double hi = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * (L.lo[a] + s[std::size_t(a)]);
-        const double d = ctx.ray.direction[a];
-        if (d == 0) {
-            if (!(p[a] > lo && p[a] < hi)) return false;
-            continue;
-        }
-        const double ta = (lo - ctx.ray.origin[a]) / d, tb = (hi - ctx.ray.origin[a]) / d;
-        enter = std::max(enter, std::min(ta, tb));
-        exit = std::min(exit, std::max(ta, tb));
-    }
-    // Strictly inside, by more than round-off: every sample point there is in this leaf.
-    const double margin = 1e-7 * levelStep_.back();
-    enter += margin;
-    exit -= margin;
-    if (!(enter < t && t < exit)) return false;
-    reg.enter = enter;
-    reg.exit = exit;
+    const std::int64_t lo[3] = {L.lo[0], L.lo[1], L.lo[2]};
+    const int size[3] = {s[0], s[1], s[2]};
+    if (!boxInterval(ctx, t, lo, size, reg.enter, reg.exit)) return false;
     reg.lo = L.minValue;
     reg.hi = L.maxValue;
     return true;
@@ -603,6 +674,24 @@ Span AmrSampler::span(const RayContext& ctx, double t) const {
         const double d = ctx.ray.direction[a];
         u[a] = (p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)] + (d > 0 ? kNudge : d < 0 ? -kNudge : 0.0);
         u[a] = std::clamp(u[a], 0.0, double(extent_[std::size_t(a)]));
+    }
+    const std::int64_t m = macroCell(u);
+    if (macroLeafLevel_[std::size_t(m)] >= 0) {
+        // One level throughout: the spans of its leaves would merge; its faces are theirs.
+        const int lev = macroLeafLevel_[std::size_t(m)];
+        const auto& sm = stride_[std::size_t(macroLevel_)];
+        const auto& nm = cells_[std::size_t(macroLevel_)];
+        const std::int64_t c[3] = {m % nm[0], (m / nm[0]) % nm[1], m / (std::int64_t(nm[0]) * nm[1])};
+        double exit = INFINITY;
+        for (int a = 0; a < 3; ++a) {
+            const double d = ctx.ray.direction[a];
+            if (d == 0) continue;
+            const double face = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * double(c[a] * sm[std::size_t(a)] + (d > 0 ? sm[std::size_t(a)] : 0));
+            exit = std::min(exit, (face - ctx.ray.origin[a]) / d);
+        }
+        const double minAdvance = kNudge * levelStep_.back();
+        if (!(exit > t + minAdvance)) exit = t + minAdvance;
+        return {exit, levelStep_[std::size_t(lev)]};
     }
     const Leaf& L = leaves_[std::size_t(locateCached(u, nullptr))];
     const auto& s = stride_[L.level];
@@ -648,6 +737,7 @@ void AmrSampler::sample(const RayContext& ctx, double t0, double dt, std::int64_
 std::int64_t AmrSampler::bytes() const {
     std::int64_t b = std::int64_t(leaves_.size() * sizeof(Leaf)) + std::int64_t(terms_.size() * sizeof(HangingTerm)) +
                      std::int64_t(top_.size() * sizeof(std::int32_t)) +
+                     std::int64_t(macroLeafLevel_.size() * (1 + sizeof(std::array<double, 2>))) +
                      std::int64_t((nodeValue_.size() + surplus_.size()) * 8) +
                      nodeIndex_.bytes();
     for (const auto& v : split_) b += v.bytes();

@@ -58,7 +58,7 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
             if (skip) {
                 ValueRegion reg;
                 ++stats.regionQueries;
-                if (sampler.valueRegion(ctx, base + double(i0) * d, reg)) {
+                if (sampler.valueRegion(ctx, base + double(i0) * d, tf, reg)) {
                     // The samples i0..k-1 lie in the region's open interval.
                     std::int64_t k = std::clamp<std::int64_t>(std::int64_t(std::ceil((reg.exit - base) / d)), i0 + 1, n);
                     while (k > i0 + 1 && !(base + double(k - 1) * d < reg.exit)) --k;

@@ -384,7 +384,7 @@ void WaveletSampler::blockBounds(std::int64_t b, double& lo, double& hi) const {
     hi = blockBounds_[std::size_t(b)][1];
 }
 
-bool WaveletSampler::valueRegion(const RayContext& ctx, double t, ValueRegion& reg) const {
+bool WaveletSampler::valueRegion(const RayContext& ctx, double t, const TransferLookup&, ValueRegion& reg) const {
     if (blockBounds_.empty()) return false;
     const Vec3 p = ctx.ray.at(t);
     const GridHierarchy& g = field_.grid;

@@ -92,7 +92,9 @@ public:
     /// The leaf around ray.at(t): its open ray interval and value bounds (the
     /// corner values and the hanging nodes' values: the interpolant in a leaf
     /// is a convex combination of them).
-    bool valueRegion(const RayContext& ray, double t, ValueRegion& region) const override;
+    bool valueRegion(const RayContext& ray, double t, const TransferLookup& tf, ValueRegion& region) const override;
+    /// Macro cells whose leaves share one level (span() crosses them at once).
+    std::int64_t uniformMacroCells() const;
 
     std::int64_t leafCount() const { return std::int64_t(leaves_.size()); }
     /// Leaves with hanging nodes on their boundary (the ones that add terms).
@@ -158,6 +160,16 @@ private:
     /// cells are at most max(4096, 2 x leaves): memory follows the leaves.
     int topLevel_ = 0;
     std::vector<std::int32_t> top_;
+    /// Macro cells (the cells of level macroLevel_, about leaves / 8 of them):
+    /// the level of their leaves where all have one (else -1), so that span()
+    /// crosses them at once, and the bounds over their leaves, so that an
+    /// empty one is skipped at once.
+    int macroLevel_ = 0;
+    std::vector<std::int8_t> macroLeafLevel_;
+    std::vector<std::array<double, 2>> macroBounds_;
+    std::int64_t macroCell(const double u[3]) const;
+    /// The ray's interval in the world box of fine corners lo .. lo + size (open, shrunk by the margin).
+    bool boxInterval(const RayContext& ray, double t, const std::int64_t lo[3], const int size[3], double& enter, double& exit) const;
     KeyIndex nodeIndex_;                          ///< leaf corners, padded fine index (periodic wrapped)
     std::vector<double> nodeValue_, surplus_;
     std::int64_t hangingLeaves_ = 0, extraNodes_ = 0;

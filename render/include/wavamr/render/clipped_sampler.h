@@ -27,8 +27,8 @@ public:
                 SampleCounters& counters) const override {
         inner_.sample(ray, t0, dt, first, n, values, counters);
     }
-    bool valueRegion(const RayContext& ray, double t, ValueRegion& region) const override {
-        return inner_.valueRegion(ray, t, region);
+    bool valueRegion(const RayContext& ray, double t, const TransferLookup& tf, ValueRegion& region) const override {
+        return inner_.valueRegion(ray, t, tf, region);
     }
 
 private:

@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "wavamr/render/geometry.h"
+#include "wavamr/render/transfer_function.h"
 
 namespace wavamr {
 
@@ -66,12 +67,15 @@ public:
     /// @param[in,out] counters incremented by the work done.
     virtual void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
                         SampleCounters& counters) const = 0;
-    /// The region that holds the point ray.at(@p t) and its value bounds.
+    /// The region that holds the point ray.at(@p t) and its value bounds. A
+    /// sampler may answer with a larger region (a block of leaves) when @p tf
+    /// has no extinction over its bounds, else with the smallest one it has.
     /// @return false where the sampler has none there (then nothing is skipped);
     /// true only if ray.at(t) itself lies in (enter, exit). Default: false.
-    virtual bool valueRegion(const RayContext& ray, double t, ValueRegion& region) const {
+    virtual bool valueRegion(const RayContext& ray, double t, const TransferLookup& tf, ValueRegion& region) const {
         (void)ray;
         (void)t;
+        (void)tf;
         (void)region;
         return false;
     }

@@ -111,7 +111,7 @@ public:
     /// Exact supports only (no cutoffs); otherwise lo = -inf, hi = inf.
     void blockBounds(std::int64_t b, double& lo, double& hi) const;
     /// The block around ray.at(t): its open ray interval and blockBounds().
-    bool valueRegion(const RayContext& ray, double t, ValueRegion& region) const override;
+    bool valueRegion(const RayContext& ray, double t, const TransferLookup& tf, ValueRegion& region) const override;
 
 private:
     /// Exact 1-D functions of one axis-local level, sampled at fine offsets
