@@ -372,6 +372,15 @@ void WaveletSampler::buildBlockBounds() {
         const double r = half * lambda + w;
         blockBounds_[std::size_t(b)] = {mid - r, mid + r};
     }, 256);
+    macroBounds_.assign(macroMin_.size(), {INFINITY, -INFINITY});
+    for (int bz = 0; bz < nb_[2]; ++bz)
+        for (int by = 0; by < nb_[1]; ++by)
+            for (int bx = 0; bx < nb_[0]; ++bx) {
+                const auto& bb = blockBounds_[std::size_t(bx + nb_[0] * (by + std::int64_t(nb_[1]) * bz))];
+                auto& mb = macroBounds_[std::size_t(bx / kMacro + nm_[0] * (by / kMacro + std::int64_t(nm_[1]) * (bz / kMacro)))];
+                mb[0] = std::min(mb[0], bb[0]);
+                mb[1] = std::max(mb[1], bb[1]);
+            }
 }
 
 void WaveletSampler::blockBounds(std::int64_t b, double& lo, double& hi) const {
@@ -384,7 +393,7 @@ void WaveletSampler::blockBounds(std::int64_t b, double& lo, double& hi) const {
     hi = blockBounds_[std::size_t(b)][1];
 }
 
-bool WaveletSampler::valueRegion(const RayContext& ctx, double t, const TransferLookup&, ValueRegion& reg) const {
+bool WaveletSampler::valueRegion(const RayContext& ctx, double t, const TransferLookup& tf, ValueRegion& reg) const {
     if (blockBounds_.empty()) return false;
     const Vec3 p = ctx.ray.at(t);
     const GridHierarchy& g = field_.grid;
@@ -394,12 +403,18 @@ bool WaveletSampler::valueRegion(const RayContext& ctx, double t, const Transfer
         if (!(u[a] > 0 && u[a] < double(g.axis(a).size - 1))) return false;
     }
     const std::int64_t b = blockOf(u);
-    const int bi[3] = {int(b % nb_[0]), int((b / nb_[0]) % nb_[1]), int(b / (std::int64_t(nb_[0]) * nb_[1]))};
+    int bi[3] = {int(b % nb_[0]), int((b / nb_[0]) % nb_[1]), int(b / (std::int64_t(nb_[0]) * nb_[1]))};
+    // An empty macro cell of kMacro^3 blocks at once, else the block.
+    const std::size_t m = std::size_t(bi[0] / kMacro + nm_[0] * (bi[1] / kMacro + std::int64_t(nm_[1]) * (bi[2] / kMacro)));
+    const bool macro = tf.zeroOver(macroBounds_[m][0], macroBounds_[m][1]);
+    const int cells = macro ? kMacro : 1;
+    if (macro)
+        for (int a = 0; a < 3; ++a) bi[a] = bi[a] / kMacro * kMacro;
     double enter = -INFINITY, exit = INFINITY;
     for (int a = 0; a < 3; ++a) {
         const double lo = field_.origin[std::size_t(a)] + field_.spacing[std::size_t(a)] * double(bi[a]) * blockSize_[a];
         const double hi = field_.origin[std::size_t(a)] +
-                          field_.spacing[std::size_t(a)] * std::min(double(bi[a] + 1) * blockSize_[a], double(g.axis(a).size - 1));
+                          field_.spacing[std::size_t(a)] * std::min(double(bi[a] + cells) * blockSize_[a], double(g.axis(a).size - 1));
         const double d = ctx.ray.direction[a];
         if (d == 0) {
             if (!(p[a] > lo && p[a] < hi)) return false;
@@ -415,8 +430,8 @@ bool WaveletSampler::valueRegion(const RayContext& ctx, double t, const Transfer
     if (!(enter < t && t < exit)) return false;
     reg.enter = enter;
     reg.exit = exit;
-    reg.lo = blockBounds_[std::size_t(b)][0];
-    reg.hi = blockBounds_[std::size_t(b)][1];
+    reg.lo = macro ? macroBounds_[m][0] : blockBounds_[std::size_t(b)][0];
+    reg.hi = macro ? macroBounds_[m][1] : blockBounds_[std::size_t(b)][1];
     return true;
 }
 
@@ -433,7 +448,7 @@ void WaveletSampler::levelRange(std::int64_t b, int j, std::int64_t& first, std:
 std::int64_t WaveletSampler::bytes() const {
     std::int64_t t = std::int64_t(blocks_.size() * sizeof(CoarseMeshNode) + nodes_.size() * sizeof(WaveletNode) +
                                   levelStart_.size() * sizeof(std::int64_t) + coarse_.size() * sizeof(double) +
-                                  blockBounds_.size() * sizeof(std::array<double, 2>));
+                                  (blockBounds_.size() + macroBounds_.size()) * sizeof(std::array<double, 2>));
     for (const auto& axis : tables_)
         for (const auto& T : axis) t += std::int64_t(T.values.size() * sizeof(double));
     return t;

@@ -158,6 +158,7 @@ private:
     static constexpr int kMacro = 8;
     std::array<int, 3> nm_{1, 1, 1};
     std::vector<std::int32_t> macroMin_, macroMax_;
+    std::vector<std::array<double, 2>> macroBounds_;  ///< per macro cell: the union of its blocks' bounds
     std::array<double, 3> inverseBlock_{1, 1, 1};  ///< 1 / block size (fine cells)
     std::int64_t details_ = 0;
     int maxCandidates_ = 1;
