@@ -30,6 +30,7 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
     double t = t0;
     bool stopped = false;
     const bool skip = opt.skipEmpty && tf.hasZeroIntervals();
+    int futile = 0;  ///< region queries in a row that skipped nothing
     while (t < t1 && !stopped) {
         double end, step;
         if (opt.adaptive) {
@@ -64,11 +65,20 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
                     while (k > i0 + 1 && !(base + double(k - 1) * d < reg.exit)) --k;
                     while (k < n && base + double(k) * d < reg.exit) ++k;
                     if (tf.zeroOver(reg.lo, reg.hi)) {
+                        futile = 0;
                         stats.skipped += k - i0;
                         i0 = k;
                         continue;
                     }
-                    limit = std::min(limit, k);  // the next run starts in the next region
+                    // Not empty: the run goes to the region's end, and past it by a
+                    // stride that doubles with each query in a row that skipped
+                    // nothing (up to a batch), so that rays through full space
+                    // ask rarely. The image does not depend on where runs end.
+                    const std::int64_t stride = std::int64_t(1) << std::min(futile, 5);
+                    limit = std::min(limit, std::max(k, i0 + stride));
+                    ++futile;
+                } else {
+                    ++futile;
                 }
             }
             const int m = int(limit - i0);

@@ -647,8 +647,13 @@ Span WaveletSampler::span(const RayContext& ctx, double t) const {
 
 void WaveletSampler::sample(const RayContext& ctx, double t0, double dt, std::int64_t first, int n, double* values,
                             SampleCounters& counters) const {
-    std::vector<double> scratch(std::size_t(3 * maxCandidates_));
-    std::vector<int> iscratch(std::size_t(3 * maxCandidates_));
+    // Per-thread scratch: runs are short where empty-space skipping cuts them.
+    thread_local std::vector<double> scratch;
+    thread_local std::vector<int> iscratch;
+    if (scratch.size() < std::size_t(3 * maxCandidates_)) {
+        scratch.resize(std::size_t(3 * maxCandidates_));
+        iscratch.resize(std::size_t(3 * maxCandidates_));
+    }
     const GridHierarchy& g = field_.grid;
     for (int i = 0; i < n; ++i) {
         const double t = t0 + double(first + i) * dt;
