@@ -61,7 +61,8 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
                 ++stats.regionQueries;
                 if (sampler.valueRegion(ctx, base + double(i0) * d, tf, reg)) {
                     // The samples i0..k-1 lie in the region's open interval.
-                    std::int64_t k = std::clamp<std::int64_t>(std::int64_t(std::ceil((reg.exit - base) / d)), i0 + 1, n);
+                    const double last = std::clamp(std::ceil((reg.exit - base) / d), double(i0 + 1), double(n));  // also inf
+                    std::int64_t k = std::int64_t(last);
                     while (k > i0 + 1 && !(base + double(k - 1) * d < reg.exit)) --k;
                     while (k < n && base + double(k) * d < reg.exit) ++k;
                     if (tf.zeroOver(reg.lo, reg.hi)) {
