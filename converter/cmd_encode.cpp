@@ -1,5 +1,5 @@
 // wavamr encode INPUT -o FIELD.wlt.h5 [--order 4] [--eps E] [--norm max|l2] [--periodic AXES]
-//               [--max-memory BYTES] [--in-memory] [--check]
+//               [--max-memory BYTES] [--in-memory] [--check] [--quant THETA] [--format-version 1|2]
 //
 // A volume whose format stores z-planes one after another (.npy in C order,
 // .raw, FILE.h5:/dataset) is encoded out of core (encodeStream: the planes
@@ -29,8 +29,8 @@ namespace {
 struct EncodeArgs {
     Common common;
     std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little", array, maxMemory;
-    int order = 4, levels = -1;
-    double eps = 1e-2;
+    int order = 4, levels = -1, formatVersion = 2;
+    double eps = 1e-2, quant = 1.0;
     bool check = false, inMemory = false;
 };
 
@@ -64,10 +64,26 @@ void warnQuantisation(const EncodeArgs& a, const std::string& dtype, const Wavel
 }
 
 
+/// How the output codes the details: --format-version, --quant; float32
+/// values for a float32 input when they are not quantised.
+WaveletFileOptions fileOptions(const EncodeArgs& a, const WaveletField& f) {
+    WaveletFileOptions o;
+    o.version = a.formatVersion;
+    if (o.version >= 2) {
+        o.quantisation = a.quant;
+        o.float32Values = f.sourceType == "float32";
+    }
+    return o;
+}
+
 /// Writes the field to the output and adds the figures every encode reports.
 void writeField(const EncodeArgs& a, const WaveletField& f, double tRead, double tEncode, const Stopwatch& total, nlohmann::json& j) {
     Stopwatch writeTime;
-    writeWaveletFile(a.output, f);
+    const WaveletFileOptions o = fileOptions(a, f);
+    writeWaveletFile(a.output, f, o);
+    j["format_version"] = o.version;
+    j["quant_step"] = quantisationStep(f, o);
+    j["bits_per_value"] = double(fileBytes(a.output)) * 8.0 / double(std::max<std::int64_t>(f.grid.inputCount(), 1));
     j["input"] = a.input;
     j["output"] = a.output;
     j["bytes"] = fileBytes(a.output);
@@ -115,6 +131,12 @@ void addEncodeCommand(CLI::App& app) {
     cmd->add_flag("--check", a->check, "Also decode and report the max and RMS error against the input");
     cmd->add_option("--array", a->array, ".vti only: point-data array to read (default: the active scalars)");
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) an encode predicted to need more, e.g. 4G (default: available memory)");
+    cmd->add_option("--quant", a->quant, "Quantisation of the kept details (format 2): step 2*THETA*eps*||u||, each value off by at most "
+                                         "THETA*eps*||u||; 0 stores them unquantised (float32 for a float32 input) (default 1)")
+        ->check(CLI::Range(0.0, 1e6));
+    cmd->add_option("--format-version", a->formatVersion, "Layout of the *.wlt.h5: 2 (coded details) or 1 (uint64 index + float64 value "
+                                                          "per detail, the layout before issue 16) (default 2)")
+        ->check(CLI::IsMember({1, 2}));
     cmd->add_flag("--in-memory", a->inMemory, "Read the volume whole and encode it densely, even where it could be streamed by planes");
     addCommon(cmd, a->common);
     cmd->callback([a, orderOption]() {
@@ -177,7 +199,7 @@ void addEncodeCommand(CLI::App& app) {
                 Stopwatch checkTime;
                 const AmrTree tree = wabbitTree(w, f.grid);
                 const AmrNodes nodes = amrNodes(tree);
-                const std::vector<double> got = nodeValues(nodes, f);
+                const std::vector<double> got = nodeValues(nodes, codedField(f, fileOptions(*a, f)));
                 const std::vector<double> want = wabbitNodeValues(w, nodes);
                 addErrorFigures(j, got.data(), want.data(), got.size(), a->eps * f.normValue);
                 j["check_points"] = got.size();
@@ -212,7 +234,7 @@ void addEncodeCommand(CLI::App& app) {
             writeField(*a, f, tRead, tEncode, total, j);
             if (a->check) {
                 Stopwatch checkTime;
-                const StreamErrors e = streamErrors(f, timed);
+                const StreamErrors e = streamErrors(codedField(f, fileOptions(*a, f)), timed);
                 addErrorFigures(j, e.maxError, e.sumSquares, std::size_t(e.count), a->eps * f.normValue);
                 j["seconds_check"] = checkTime.seconds();
                 j["peak_rss_bytes"] = peakRssBytes();
@@ -254,7 +276,7 @@ void addEncodeCommand(CLI::App& app) {
         writeField(*a, f, tRead, tEncode, total, j);
         if (a->check) {
             Stopwatch checkTime;
-            const std::vector<double> back = decode(f);
+            const std::vector<double> back = decode(codedField(f, fileOptions(*a, f)));
             addErrorFigures(j, back.data(), vol.values.data(), back.size(), a->eps * f.normValue);
             j["seconds_check"] = checkTime.seconds();
             j["peak_rss_bytes"] = peakRssBytes();

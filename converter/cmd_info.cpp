@@ -36,6 +36,15 @@ void addInfoCommand(CLI::App& app) {
             const WaveletField f = readWaveletFile(a->input);
             j = fieldFigures(f);
             j["kind"] = "wavelet";
+            const WaveletFileSizes s = waveletFileSizes(a->input);
+            j["format_version"] = s.version;
+            j["value_coding"] = s.valueCoding;
+            j["quant_step"] = s.quantStep;
+            if (s.version >= 2) {
+                j["index_code_bytes"] = s.indexCodeBytes;
+                j["value_code_bytes"] = s.valueCodeBytes;
+            }
+            j["bits_per_value"] = double(fileBytes(a->input)) * 8.0 / double(std::max<std::int64_t>(f.grid.inputCount(), 1));
         } else if (isWabbitFile(a->input)) {
             const WabbitData w = readWabbit({a->input});
             j["kind"] = "wabbit";

@@ -11,6 +11,7 @@ template <> hid_t nativeType<double>() { return H5T_NATIVE_DOUBLE; }
 template <> hid_t nativeType<float>() { return H5T_NATIVE_FLOAT; }
 template <> hid_t nativeType<std::int64_t>() { return H5T_NATIVE_INT64; }
 template <> hid_t nativeType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
+template <> hid_t nativeType<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 }  // namespace
 
 Silence::Silence() {
@@ -92,6 +93,7 @@ void writeAttrRaw(hid_t obj, const char* name, hid_t type, const void* data, hsi
 }  // namespace
 
 void writeAttr(hid_t obj, const char* name, int v) { writeAttrRaw(obj, name, H5T_NATIVE_INT, &v, 1, true); }
+void writeAttr(hid_t obj, const char* name, std::int64_t v) { writeAttrRaw(obj, name, H5T_NATIVE_INT64, &v, 1, true); }
 void writeAttr(hid_t obj, const char* name, double v) { writeAttrRaw(obj, name, H5T_NATIVE_DOUBLE, &v, 1, true); }
 void writeAttr(hid_t obj, const char* name, const std::vector<int>& v) {
     writeAttrRaw(obj, name, H5T_NATIVE_INT, v.data(), v.size(), false);
@@ -180,7 +182,8 @@ void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const
     Handle space(H5Screate_simple(int(shape.size()), shape.data(), nullptr), Handle::DataspaceK);
     Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::PlistK);
     H5Pset_obj_track_times(plist.id(), 0);  // no modification time in the header: same input, same bytes
-    if (shape.size() == 1 && total >= 4096) {
+    // Bytes are coded streams already (zstd frames): no filter on them.
+    if (shape.size() == 1 && total >= 4096 && sizeof(T) > 1) {
         const hsize_t chunk = std::min<hsize_t>(total, 1 << 16);
         H5Pset_chunk(plist.id(), 1, &chunk);
         H5Pset_shuffle(plist.id());
@@ -195,6 +198,7 @@ template void writeDataset<float>(hid_t, const char*, const std::vector<float>&,
 template void writeDataset<int>(hid_t, const char*, const std::vector<int>&, const std::vector<hsize_t>&);
 template void writeDataset<std::int64_t>(hid_t, const char*, const std::vector<std::int64_t>&, const std::vector<hsize_t>&);
 template void writeDataset<std::uint64_t>(hid_t, const char*, const std::vector<std::uint64_t>&, const std::vector<hsize_t>&);
+template void writeDataset<std::uint8_t>(hid_t, const char*, const std::vector<std::uint8_t>&, const std::vector<hsize_t>&);
 
 template <class T>
 std::vector<T> readDataset(const std::string& file, hid_t loc, const std::string& name, std::vector<hsize_t>* shape) {
@@ -222,5 +226,6 @@ template std::vector<float> readDataset<float>(const std::string&, hid_t, const 
 template std::vector<int> readDataset<int>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
 template std::vector<std::int64_t> readDataset<std::int64_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
 template std::vector<std::uint64_t> readDataset<std::uint64_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<std::uint8_t> readDataset<std::uint8_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
 
 }  // namespace wavamr::h5

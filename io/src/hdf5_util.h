@@ -55,6 +55,7 @@ bool hasAttr(hid_t obj, const char* name);
 bool hasLink(hid_t loc, const std::string& path);
 
 void writeAttr(hid_t obj, const char* name, int v);
+void writeAttr(hid_t obj, const char* name, std::int64_t v);
 void writeAttr(hid_t obj, const char* name, double v);
 void writeAttr(hid_t obj, const char* name, const std::string& v);  ///< fixed-length string
 void writeAttr(hid_t obj, const char* name, const std::vector<int>& v);
@@ -65,7 +66,8 @@ std::string readStringAttr(const std::string& file, hid_t obj, const char* name)
 template <class T>
 std::vector<T> readVectorAttr(const std::string& file, hid_t obj, const char* name, std::size_t expected = 0);
 
-/// Writes a contiguous dataset (chunked with shuffle+deflate when large).
+/// Writes a contiguous dataset (chunked with shuffle+deflate when large, except
+/// for bytes, which are coded streams already).
 template <class T>
 void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const std::vector<hsize_t>& shape);
 /// Reads a whole dataset converted to T. @param shape [out] its dims, if given.

@@ -68,7 +68,11 @@ TEST(WaveletFile, RoundTripIsExact) {
 TEST(WaveletFile, RejectsMissingTruncatedForeignAndInconsistentFiles) {
     const fs::path dir = tempDir();
     const std::string good = (dir / "good.wlt.h5").string();
-    writeWaveletFile(good, sampleField({33, 17, 9}, {false, false, false}, 4));
+    // Version 1 (uint64 keys), whose detail_index the broken copy swaps;
+    // version 2's coded payloads: test_wavelet_coding.cpp.
+    WaveletFileOptions v1;
+    v1.version = 1;
+    writeWaveletFile(good, sampleField({33, 17, 9}, {false, false, false}, 4), v1);
     auto expectInputError = [](const std::string& path, const std::string& needle) {
         try {
             readWaveletFile(path);

@@ -1,25 +1,71 @@
 #pragma once
 /// @file wavelet_file.h
 /// The native wavelet file *.wlt.h5 (HDF5), documented in docs/formats.md.
+///
+/// Version 1 stores each kept detail as a uint64 index and a float64 value.
+/// Version 2 (the default) codes them: per level and family, the kept points
+/// as gaps between their positions on the family's lattice (LEB128 varints),
+/// the values as integers of a quantisation step (zigzag varints) or as
+/// float32/float64, each stream one zstd frame. Both versions are read.
 
+#include <cstdint>
 #include <string>
 
 #include "wavamr/wavelet/field.h"
 
 namespace wavamr {
 
-/// Writes @p field atomically. Round trip with readWaveletFile is exact.
-void writeWaveletFile(const std::string& path, const WaveletField& field);
+/// How writeWaveletFile codes the details.
+struct WaveletFileOptions {
+    /// Layout version: 1 (uint64 index + float64 value per detail, the layout of
+    /// wavamr before issue 16) or 2 (coded). Default 2.
+    int version = 2;
+    /// Quantisation, version 2 only: each kept detail d is stored as k*q with
+    /// k = round(d/q) and step q = 2*quantisation*eps*||u||, so the stored value
+    /// is off by at most quantisation*eps*||u|| (the magnitude of a dropped
+    /// detail when quantisation = 1). 0 keeps the values unquantised. The field's
+    /// eps and normValue give eps*||u||; where that is 0 the values are not
+    /// quantised. Default 0 (exact round trip).
+    double quantisation = 0.0;
+    /// Version 2 with no quantisation: store values as float32 (round to
+    /// nearest) instead of float64. Default false.
+    bool float32Values = false;
+    /// zstd compression level of the coded streams (1..19). Default 9.
+    int zstdLevel = 9;
+};
 
-/// Reads and validates a wavelet file.
+/// The step q of @p opt for @p field (0: values not quantised).
+double quantisationStep(const WaveletField& field, const WaveletFileOptions& opt);
+
+/// The field that readWaveletFile returns for a file written from @p field
+/// with @p opt: the same points, values quantised (or rounded to float32) as the
+/// file stores them. Use it to measure the error of what is written.
+WaveletField codedField(const WaveletField& field, const WaveletFileOptions& opt);
+
+/// Writes @p field atomically. Round trip with readWaveletFile is exact for
+/// version 1 and for version 2 without quantisation or float32; otherwise it
+/// gives codedField(field, opt).
+/// @throws InputError for an unsupported version or option.
+void writeWaveletFile(const std::string& path, const WaveletField& field, const WaveletFileOptions& opt = {});
+
+/// Reads and validates a wavelet file (version 1 or 2). Memory follows the
+/// kept details: every allocation is checked against counts the file's own
+/// sizes bound before it is made.
 /// @throws InputError naming the file: missing, not HDF5, not a wavamr wavelet
-///         file, wrong version, inconsistent content.
+///         file, unknown version, inconsistent content, corrupt coded streams.
 WaveletField readWaveletFile(const std::string& path);
 
-/// Array sizes of a wavelet file, read from its header (no data read).
+/// Array sizes of a wavelet file, read from its header (no detail data read).
 struct WaveletFileSizes {
     std::int64_t coarse = 0;   ///< coarse values
     std::int64_t details = 0;  ///< kept details
+    int version = 1;           ///< layout version
+    /// Version 2: how the values are stored ("quantised", "float32", "float64";
+    /// "float64" for version 1) and the quantisation step (0: none).
+    std::string valueCoding = "float64";
+    double quantStep = 0.0;
+    /// Stored bytes of the coded index and value streams (version 2; 0 for 1).
+    std::int64_t indexCodeBytes = 0, valueCodeBytes = 0;
     /// Bytes a WaveletField of this file holds: 8 per coarse value, 16 per detail.
     std::int64_t fieldBytes() const { return 8 * coarse + 16 * details; }
 };

@@ -1,0 +1,243 @@
+// Wavelet file version 2 (coded details): round trips against version 1 and
+// the in-memory field, the point-wise bound with quantisation, sparse fields
+// far larger than memory could hold densely, and corrupt coded payloads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "sparse_field_util.h"
+#include "wavamr/error.h"
+#include "wavamr/io/wavelet_file.h"
+#include "wavamr/wavelet/threshold.h"
+
+using namespace wavamr;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path tempDir() {
+    fs::path d = fs::temp_directory_path() / ("wavamr_coding_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+}
+
+// The field of the wavelet core's bound test (tests/wavelet/test_threshold.cpp):
+// a sharp feature near a corner over a broad background.
+std::vector<double> featureGrid(std::array<int, 3> n) {
+    std::vector<double> v(std::size_t(n[0]) * n[1] * n[2]);
+    std::size_t t = 0;
+    for (int k = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j)
+            for (int i = 0; i < n[0]; ++i) {
+                const double X = double(i) / n[0], Y = double(j) / std::max(1, n[1] - 1), Z = double(k) / std::max(1, n[2] - 1);
+                const double r2 = (X - 0.9) * (X - 0.9) + (Y - 0.85) * (Y - 0.85) + (Z - 0.1) * (Z - 0.1);
+                v[t++] = std::exp(-r2 / 0.004) + 0.3 * std::cos(3 * X + 2 * Y) * (1 + Z);
+            }
+    return v;
+}
+
+WaveletField encodeFeature(std::array<int, 3> n, int order, bool periodic, double eps) {
+    EncodeOptions opt;
+    opt.order = order;
+    opt.eps = eps;
+    opt.periodic = {periodic, periodic, periodic};
+    const std::vector<double> v = featureGrid(n);
+    WaveletField f = encode(v.data(), n, opt);
+    f.sourceType = "float32";
+    return f;
+}
+
+double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
+    EXPECT_EQ(a.size(), b.size());
+    double m = 0;
+    for (std::size_t t = 0; t < a.size() && t < b.size(); ++t) m = std::max(m, std::abs(a[t] - b[t]));
+    return m;
+}
+
+void expectSameField(const WaveletField& g, const WaveletField& f) {
+    EXPECT_EQ(g.coarse, f.coarse);
+    EXPECT_EQ(g.index, f.index);
+    EXPECT_EQ(g.value, f.value);
+    EXPECT_EQ(g.groupOffset, f.groupOffset);
+    EXPECT_EQ(g.grid.paddedDims(), f.grid.paddedDims());
+    EXPECT_EQ(g.eps, f.eps);
+    EXPECT_EQ(g.normValue, f.normValue);
+    EXPECT_EQ(g.origin, f.origin);
+    EXPECT_EQ(g.spacing, f.spacing);
+}
+
+WaveletFileOptions quantised(double theta) {
+    WaveletFileOptions o;
+    o.quantisation = theta;
+    return o;
+}
+
+int runPython(const std::string& script) {
+    const std::string cmd = "/usr/bin/python3 -c \"" + script + "\"";
+    return std::system(cmd.c_str());
+}
+}  // namespace
+
+TEST(WaveletCoding, LosslessVersion2EqualsVersion1AndTheField) {
+    const fs::path dir = tempDir();
+    const std::string v1 = (dir / "v1.wlt.h5").string(), v2 = (dir / "v2.wlt.h5").string();
+    for (int order : {2, 4, 6})
+        for (auto n : {std::array<int, 3>{33, 20, 17}, std::array<int, 3>{37, 29, 31}, std::array<int, 3>{40, 24, 1}})
+            for (bool periodic : {false, true}) {
+                if (periodic && n[0] == 37) continue;  // odd periodic sizes get no levels: covered by 33
+                const WaveletField f = encodeFeature(n, order, periodic, 1e-3);
+                WaveletFileOptions o1;
+                o1.version = 1;
+                writeWaveletFile(v1, f, o1);
+                writeWaveletFile(v2, f);  // default: version 2, values exact
+                EXPECT_EQ(waveletFileSizes(v1).version, 1);
+                EXPECT_EQ(waveletFileSizes(v2).version, 2);
+                EXPECT_EQ(waveletFileSizes(v2).details, f.detailCount());
+                const WaveletField a = readWaveletFile(v1), b = readWaveletFile(v2);
+                expectSameField(a, f);
+                expectSameField(b, f);
+                EXPECT_LT(fs::file_size(v2), fs::file_size(v1)) << f.grid.describe();
+                // float32 values: each rounded to nearest, nothing else changes.
+                WaveletFileOptions o32;
+                o32.float32Values = true;
+                writeWaveletFile(v2, f, o32);
+                const WaveletField c = readWaveletFile(v2);
+                EXPECT_EQ(c.index, f.index);
+                ASSERT_EQ(c.value.size(), f.value.size());
+                for (std::size_t t = 0; t < f.value.size(); ++t) ASSERT_EQ(c.value[t], double(float(f.value[t])));
+                expectSameField(c, codedField(f, o32));
+            }
+    fs::remove_all(dir);
+}
+
+// max |u - u_eps| <= 5 eps ||u|| still holds with the details quantised to the
+// step 2*eps*||u|| (theta = 1, encode's default): the bound test of the wavelet
+// core, run on what the file gives back.
+TEST(WaveletCoding, QuantisedFileKeepsThePointwiseBound) {
+    const fs::path dir = tempDir();
+    const std::string v1 = (dir / "v1.wlt.h5").string(), v2 = (dir / "v2.wlt.h5").string();
+    const std::vector<std::array<int, 3>> sizes = {{33, 33, 33}, {32, 32, 32}, {37, 29, 31}, {40, 24, 1}, {64, 1, 1}};
+    double worst = 0;
+    for (int order : {2, 4, 6})
+        for (const auto& n : sizes)
+            for (bool periodic : {false, true}) {
+                const std::vector<double> u = featureGrid(n);
+                for (double eps : {1e-1, 1e-2, 1e-3, 1e-4}) {
+                    const WaveletField f = encodeFeature(n, order, periodic, eps);
+                    const double tol = eps * f.normValue;
+                    const WaveletFileOptions o = quantised(1.0);
+                    EXPECT_DOUBLE_EQ(quantisationStep(f, o), 2 * tol);
+                    writeWaveletFile(v2, f, o);
+                    const WaveletField g = readWaveletFile(v2);
+                    expectSameField(g, codedField(f, o));
+                    // Each stored value is off by at most q/2 = eps ||u||.
+                    ASSERT_EQ(g.value.size(), f.value.size());
+                    for (std::size_t t = 0; t < f.value.size(); ++t) ASSERT_LE(std::abs(g.value[t] - f.value[t]), tol * (1 + 1e-12));
+                    const std::vector<double> back = decode(g);
+                    const double err = maxAbsDiff(back, u);
+                    worst = std::max(worst, err / tol);
+                    EXPECT_LE(err, 5 * tol) << "order " << order << " " << g.grid.describe() << " eps " << eps << " C=" << err / tol;
+                    // Against version 1 (values exact): both within the bound of u.
+                    if (eps == 1e-2) {
+                        WaveletFileOptions o1;
+                        o1.version = 1;
+                        writeWaveletFile(v1, f, o1);
+                        EXPECT_LE(maxAbsDiff(back, decode(readWaveletFile(v1))), 5 * tol);
+                    }
+                }
+            }
+    RecordProperty("worst_C", std::to_string(worst));
+    std::cout << "worst C with quantisation 1: " << worst << "\n";
+    fs::remove_all(dir);
+}
+
+// 2049^3 (P ~ 8.6e9 points) with a few hundred details: the file and its
+// reading follow the details (the lattice positions are gaps, not bitmaps).
+TEST(WaveletCoding, LargeSparseFieldRoundTripsAndStaysSmall) {
+    const fs::path dir = tempDir();
+    const std::string v2 = (dir / "big.wlt.h5").string();
+    for (bool periodic : {false, true}) {
+        const std::array<int, 3> dims = periodic ? std::array<int, 3>{2048, 2048, 2048} : std::array<int, 3>{2049, 2049, 2049};
+        WaveletField f = sparsetest::spotField(dims, 4, {1500, 700, 33}, 3, {periodic, periodic, periodic});
+        f.eps = 1e-3;
+        f.normValue = 1.5;
+        ASSERT_GT(f.detailCount(), 100);
+        ASSERT_LT(f.detailCount(), 5000);
+        writeWaveletFile(v2, f);
+        expectSameField(readWaveletFile(v2), f);
+        const WaveletFileOptions o = quantised(0.5);
+        writeWaveletFile(v2, f, o);
+        expectSameField(readWaveletFile(v2), codedField(f, o));
+        EXPECT_LT(fs::file_size(v2), 64 * 1024u);
+    }
+    fs::remove_all(dir);
+}
+
+TEST(WaveletCoding, RejectsBadOptions) {
+    const fs::path dir = tempDir();
+    const WaveletField f = encodeFeature({17, 17, 1}, 4, false, 1e-2);
+    const std::string out = (dir / "x.wlt.h5").string();
+    WaveletFileOptions o;
+    o.version = 3;
+    EXPECT_THROW(writeWaveletFile(out, f, o), InputError);
+    o.version = 1;
+    o.quantisation = 1;
+    EXPECT_THROW(writeWaveletFile(out, f, o), InputError);
+    o.version = 2;
+    o.quantisation = -1;
+    EXPECT_THROW(writeWaveletFile(out, f, o), InputError);
+    EXPECT_FALSE(fs::exists(out));
+    fs::remove_all(dir);
+}
+
+// Corrupt coded payloads: each an InputError naming the file and the problem
+// (the command line turns it into exit status 2).
+TEST(WaveletCoding, RejectsCorruptCodedPayloads) {
+    const fs::path dir = tempDir();
+    const std::string good = (dir / "good.wlt.h5").string();
+    const WaveletField f = encodeFeature({33, 17, 9}, 4, false, 1e-3);
+    writeWaveletFile(good, f, quantised(1.0));
+    ASSERT_GT(f.detailCount(), 50);
+    auto expectInputError = [](const std::string& path, const std::string& needle) {
+        try {
+            readWaveletFile(path);
+            ADD_FAILURE() << "no error for " << path;
+        } catch (const InputError& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find(path), std::string::npos) << msg;
+            EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+        }
+    };
+    struct Case {
+        const char* name;
+        const char* edit;  // python on h5py file g
+        const char* needle;
+    };
+    const Case cases[] = {
+        {"trunc_index", "d=g['index_code'][...];del g['index_code'];g['index_code']=d[:len(d)*2//3]", "truncated zstd frame"},
+        {"trunc_value", "d=g['value_code'][...];del g['value_code'];g['value_code']=d[:len(d)-3]", "detail value stream"},
+        {"garbage_index", "d=g['index_code'][...];d[:4]=[1,2,3,4];g['index_code'][...]=d", "not a zstd frame"},
+        {"count_up", "c=g['group_count'][...];i=int((c>0).nonzero()[0][-1]);c[i]+=1;g['group_count'][...]=c", ""},
+        {"count_moved", "c=g['group_count'][...];i=int((c>0).nonzero()[0][-1]);c[i]-=1;c[i-1]+=1;g['group_count'][...]=c",
+         "the stream says"},
+        {"flipped_value", "d=g['value_code'][...];d[len(d)//2]^=0x55;g['value_code'][...]=d", "detail value stream"},
+        {"count_huge", "c=g['group_count'][...];c[9]=10**15;g['group_count'][...]=c", "outside 0.."},
+        {"count_short", "c=g['group_count'][...];del g['group_count'];g['group_count']=c[:-1]", "group_count has"},
+        {"index_bytes", "g.attrs['index_bytes']=g.attrs['index_bytes']+1", "the file's counts say"},
+        {"value_bytes_huge", "g.attrs['value_bytes']=10**12", "value_bytes"},
+        {"coding", "g.attrs['value_coding']=b'bogus'", "unknown value coding"},
+        {"step", "g.attrs['quant_step']=0.0", "quant_step"},
+        {"version", "g.attrs['version']=7", "version 7 is not supported"},
+    };
+    for (const Case& c : cases) {
+        const std::string path = (dir / (std::string(c.name) + ".wlt.h5")).string();
+        fs::copy_file(good, path, fs::copy_options::overwrite_existing);
+        const std::string py = "import h5py;g=h5py.File('" + path + "','r+');" + c.edit + ";g.close()";
+        ASSERT_EQ(runPython(py), 0) << "needs /usr/bin/python3 with h5py: " << c.name;
+        SCOPED_TRACE(c.name);
+        expectInputError(path, c.needle);
+    }
+    fs::remove_all(dir);
+}
