@@ -46,13 +46,6 @@ Lattice lattice(const GridHierarchy& g, int j, int f) {
     return l;
 }
 
-std::vector<std::int64_t> groupCounts(const WaveletField& f) {
-    const std::size_t groups = std::size_t(f.grid.maxLevel() + 1) * 8;
-    std::vector<std::int64_t> c(groups);
-    for (std::size_t t = 0; t < groups; ++t) c[t] = f.groupOffset[t + 1] - f.groupOffset[t];
-    return c;
-}
-
 namespace {
 void putVarint(std::vector<std::uint8_t>& out, std::uint64_t v) {
     while (v >= 0x80) {
@@ -88,7 +81,7 @@ std::vector<std::uint8_t> encodeIndices(const WaveletField& f) {
     for (int j = 1; j <= J; ++j)
         for (int fam = 1; fam < 8; ++fam) {
             const std::int64_t b = f.groupOffset[std::size_t(j * 8 + fam)], e = f.groupOffset[std::size_t(j * 8 + fam + 1)];
-            putVarint(out, std::uint64_t(e - b));  // the group's count again: group_count is checked against it
+            putVarint(out, std::uint64_t(e - b));  // the group's count (the reader checks it against its lattice)
             if (b == e) continue;
             const Lattice l = lattice(g, j, fam);
             std::int64_t prev = -1;
@@ -108,13 +101,10 @@ std::vector<std::uint8_t> encodeIndices(const WaveletField& f) {
     return out;
 }
 
-void decodeIndices(const std::string& file, const std::vector<std::int64_t>& counts, const std::vector<std::uint8_t>& bytes,
-                   WaveletField& f) {
+void decodeIndices(const std::string& file, std::int64_t total, const std::vector<std::uint8_t>& bytes, WaveletField& f) {
     auto fail = [&](const std::string& what) { throw InputError(fileMessage(file, "corrupt detail index stream: " + what)); };
     const GridHierarchy& g = f.grid;
     const int J = g.maxLevel();
-    std::int64_t total = 0;
-    for (std::int64_t c : counts) total += c;  // counts checked by the caller (each <= its lattice)
     if (std::uint64_t(total) > bytes.size()) fail("fewer bytes than kept points (each takes at least one)");
     f.index.clear();
     f.index.reserve(std::size_t(total));
@@ -123,24 +113,21 @@ void decodeIndices(const std::string& file, const std::vector<std::int64_t>& cou
     for (int j = 0; j <= J; ++j)
         for (int fam = 0; fam < 8; ++fam) {
             const std::size_t gi = std::size_t(j * 8 + fam);
-            const std::int64_t n = counts[gi];
             if (j > 0 && fam > 0) {
-                std::uint64_t inStream;
-                if (!getVarint(bytes, pos, inStream)) fail("the stream ends before level " + std::to_string(j) + " family " + std::to_string(fam));
-                if (inStream != std::uint64_t(n))
-                    fail("group_count of level " + std::to_string(j) + " family " + std::to_string(fam) + " is " + std::to_string(n) +
-                         ", the stream says " + std::to_string(inStream));
-            }
-            if (n > 0) {
                 const Lattice l = lattice(g, j, fam);
                 const std::uint64_t size = std::uint64_t(l.size());
+                const std::string group = "level " + std::to_string(j) + " family " + std::to_string(fam);
+                std::uint64_t n;
+                if (!getVarint(bytes, pos, n)) fail("the stream ends before the count of " + group);
+                if (n > size) fail("the count of " + group + " is " + std::to_string(n) + ", its lattice holds " + std::to_string(size));
+                if (n > std::uint64_t(total) - f.index.size())
+                    fail("the group counts add up to more than detail_count " + std::to_string(total));
                 std::uint64_t prev = ~std::uint64_t(0);  // -1
-                for (std::int64_t t = 0; t < n; ++t) {
+                for (std::uint64_t t = 0; t < n; ++t) {
                     std::uint64_t gap;
                     if (!getVarint(bytes, pos, gap)) fail("a gap runs past the end of the stream");
                     const std::uint64_t p = prev + 1 + gap;
-                    if (gap >= size || p >= size)
-                        fail("position past the lattice of level " + std::to_string(j) + " family " + std::to_string(fam));
+                    if (gap >= size || p >= size) fail("a position past the lattice of " + group);
                     prev = p;
                     std::int64_t c[3];
                     c[0] = std::int64_t(p % std::uint64_t(l.n[0]));
@@ -157,6 +144,8 @@ void decodeIndices(const std::string& file, const std::vector<std::int64_t>& cou
             }
             f.groupOffset[gi + 1] = std::int64_t(f.index.size());
         }
+    if (std::int64_t(f.index.size()) != total)
+        fail("the group counts add up to " + std::to_string(f.index.size()) + ", detail_count says " + std::to_string(total));
     if (pos != bytes.size()) fail(std::to_string(bytes.size() - pos) + " bytes left after the last kept point");
 }
 
@@ -166,12 +155,13 @@ std::vector<std::int64_t> quantise(const std::vector<double>& values, double q) 
     return k;
 }
 
-std::vector<std::uint8_t> encodeValues(const std::vector<double>& values, ValueCoding c, double q) {
+std::vector<std::uint8_t> encodeValues(const std::vector<double>& values, std::size_t head, ValueCoding c, double q) {
     std::vector<std::uint8_t> out;
     const std::size_t n = values.size();
     if (c == ValueCoding::Quantised) {
         out.reserve(n + 16);
-        for (std::int64_t k : quantise(values, q)) putVarint(out, zigzag(k));
+        const double qc = coarseStep(q);
+        for (std::size_t t = 0; t < n; ++t) putVarint(out, zigzag(std::llround(values[t] / (t < head ? qc : q))));
         return out;
     }
     // Floats, byte planes apart (byte b of every value, then b+1: the exponent
@@ -191,8 +181,8 @@ std::vector<std::uint8_t> encodeValues(const std::vector<double>& values, ValueC
     return out;
 }
 
-std::vector<double> decodeValues(const std::string& file, const std::vector<std::uint8_t>& bytes, std::int64_t count, ValueCoding c,
-                                 double q) {
+std::vector<double> decodeValues(const std::string& file, const std::vector<std::uint8_t>& bytes, std::int64_t count, std::size_t head,
+                                 ValueCoding c, double q) {
     auto fail = [&](const std::string& what) { throw InputError(fileMessage(file, "corrupt detail value stream: " + what)); };
     const std::size_t n = std::size_t(count);
     std::vector<double> v;
@@ -200,10 +190,11 @@ std::vector<double> decodeValues(const std::string& file, const std::vector<std:
         if (n > bytes.size()) fail("fewer bytes than values (each takes at least one)");
         v.reserve(n);
         std::size_t pos = 0;
+        const double qc = coarseStep(q);
         for (std::size_t t = 0; t < n; ++t) {
             std::uint64_t z;
             if (!getVarint(bytes, pos, z)) fail("a value runs past the end of the stream");
-            v.push_back(double(unzigzag(z)) * q);
+            v.push_back(double(unzigzag(z)) * (t < head ? qc : q));
         }
         if (pos != bytes.size()) fail(std::to_string(bytes.size() - pos) + " bytes left after the last value");
         return v;

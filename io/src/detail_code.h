@@ -27,23 +27,26 @@ struct Lattice {
 };
 Lattice lattice(const GridHierarchy& g, int j, int f);
 
-/// Kept points per group (level j, family f at j*8+f), (J+1)*8 entries.
-std::vector<std::int64_t> groupCounts(const WaveletField& f);
 
-/// The index stream before compression: LEB128 gaps, group after group.
+/// The index stream before compression: for each group (levels 1..J, families
+/// 1..7) its count, then the gaps between its lattice positions; LEB128 varints.
 std::vector<std::uint8_t> encodeIndices(const WaveletField& f);
-/// Rebuilds index and groupOffset of @p f (grid set) from @p counts and the
-/// decompressed @p bytes. @throws InputError naming @p file on any inconsistency.
-void decodeIndices(const std::string& file, const std::vector<std::int64_t>& counts, const std::vector<std::uint8_t>& bytes,
-                   WaveletField& f);
+/// Rebuilds index and groupOffset of @p f (grid set) from the decompressed
+/// @p bytes, which must hold @p total kept points.
+/// @throws InputError naming @p file on any inconsistency.
+void decodeIndices(const std::string& file, std::int64_t total, const std::vector<std::uint8_t>& bytes, WaveletField& f);
 
 /// Quantised integer of each value: round(d / q).
 std::vector<std::int64_t> quantise(const std::vector<double>& values, double q);
-/// The value stream before compression.
-std::vector<std::uint8_t> encodeValues(const std::vector<double>& values, ValueCoding c, double q);
+/// Step of the coarse values where the details' step is @p q: q/1024 (the
+/// coarse values are few, and an error in them reaches every point).
+inline double coarseStep(double q) { return q / 1024; }
+/// The value stream before compression: the first @p head values (the coarse
+/// ones) quantised with coarseStep(q), the others with q (Quantised).
+std::vector<std::uint8_t> encodeValues(const std::vector<double>& values, std::size_t head, ValueCoding c, double q);
 /// Values from the decompressed stream. @throws InputError naming @p file.
-std::vector<double> decodeValues(const std::string& file, const std::vector<std::uint8_t>& bytes, std::int64_t count, ValueCoding c,
-                                 double q);
+std::vector<double> decodeValues(const std::string& file, const std::vector<std::uint8_t>& bytes, std::int64_t count, std::size_t head,
+                                 ValueCoding c, double q);
 
 /// One zstd frame of @p bytes at @p level.
 std::vector<std::uint8_t> compress(const std::vector<std::uint8_t>& bytes, int level);

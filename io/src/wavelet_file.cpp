@@ -28,7 +28,9 @@ code::ValueCoding valueCoding(const WaveletField& f, const WaveletFileOptions& o
     if (q > 0) {
         double maxAbs = 0;
         for (double v : f.value) maxAbs = std::max(maxAbs, std::abs(v));
-        if (maxAbs / q < kMaxQuantised) return code::ValueCoding::Quantised;
+        double maxCoarse = 0;
+        for (double v : f.coarse) maxCoarse = std::max(maxCoarse, std::abs(v));
+        if (maxAbs / q < kMaxQuantised && maxCoarse / code::coarseStep(q) < kMaxQuantised) return code::ValueCoding::Quantised;
         q = 0;  // a step too fine for the values: keep them as floats
     }
     return opt.float32Values ? code::ValueCoding::Float32 : code::ValueCoding::Float64;
@@ -68,11 +70,14 @@ WaveletField codedField(const WaveletField& field, const WaveletFileOptions& opt
     if (opt.version < 2) return f;
     double q = 0;
     const code::ValueCoding c = valueCoding(field, opt, q);
-    if (c == code::ValueCoding::Quantised) {
-        const std::vector<std::int64_t> k = code::quantise(field.value, q);
-        for (std::size_t t = 0; t < k.size(); ++t) f.value[t] = double(k[t]) * q;
-    } else if (c == code::ValueCoding::Float32) {
-        for (double& v : f.value) v = double(float(v));
+    for (std::vector<double>* v : {&f.coarse, &f.value}) {
+        if (c == code::ValueCoding::Quantised) {
+            const double step = v == &f.coarse ? code::coarseStep(q) : q;
+            const std::vector<std::int64_t> k = code::quantise(*v, step);
+            for (std::size_t t = 0; t < k.size(); ++t) (*v)[t] = double(k[t]) * step;
+        } else if (c == code::ValueCoding::Float32) {
+            for (double& x : *v) x = double(float(x));
+        }
     }
     return f;
 }
@@ -109,26 +114,34 @@ void writeWaveletFile(const std::string& path, const WaveletField& f, const Wave
         h5::writeAttr(root, "norm_value", f.normValue);
         h5::writeAttr(root, "input_min", f.inputMin);
         h5::writeAttr(root, "input_max", f.inputMax);
-        h5::writeDataset(root, "coarse", f.coarse, {hsize_t(g.count(2, 0)), hsize_t(g.count(1, 0)), hsize_t(g.count(0, 0))});
         if (opt.version == 1) {
+            h5::writeDataset(root, "coarse", f.coarse, {hsize_t(g.count(2, 0)), hsize_t(g.count(1, 0)), hsize_t(g.count(0, 0))});
             h5::writeDataset(root, "group_offset", f.groupOffset, {hsize_t(f.groupOffset.size())});
             h5::writeDataset(root, "detail_index", f.index, {hsize_t(f.index.size())});
             h5::writeDataset(root, "detail_value", f.value, {hsize_t(f.value.size())});
         } else {
+            // One dataset, two zstd frames: the index stream, then the values
+            // (coarse values first, then the details in the field's order).
             double q = 0;
             const code::ValueCoding c = valueCoding(f, opt, q);
-            const std::vector<std::int64_t> counts = code::groupCounts(f);
             const std::vector<std::uint8_t> indexBytes = code::encodeIndices(f);
-            const std::vector<std::uint8_t> valueBytes = code::encodeValues(f.value, c, q);
-            const std::vector<std::uint8_t> indexFrame = code::compress(indexBytes, opt.zstdLevel);
+            std::vector<double> values;
+            values.reserve(f.coarse.size() + f.value.size());
+            values.insert(values.end(), f.coarse.begin(), f.coarse.end());
+            values.insert(values.end(), f.value.begin(), f.value.end());
+            const std::vector<std::uint8_t> valueBytes = code::encodeValues(values, f.coarse.size(), c, q);
+            std::vector<std::uint8_t> frames = code::compress(indexBytes, opt.zstdLevel);
+            const std::int64_t indexFrameBytes = std::int64_t(frames.size());
             const std::vector<std::uint8_t> valueFrame = code::compress(valueBytes, opt.zstdLevel);
+            frames.insert(frames.end(), valueFrame.begin(), valueFrame.end());
             h5::writeAttr(root, "value_coding", std::string(code::valueCodingName(c)));
             h5::writeAttr(root, "quant_step", q);
+            h5::writeAttr(root, "coarse_count", std::int64_t(f.coarse.size()));
+            h5::writeAttr(root, "detail_count", std::int64_t(f.index.size()));
             h5::writeAttr(root, "index_bytes", std::int64_t(indexBytes.size()));
             h5::writeAttr(root, "value_bytes", std::int64_t(valueBytes.size()));
-            h5::writeDataset(root, "group_count", counts, {hsize_t(counts.size())});
-            h5::writeDataset(root, "index_code", indexFrame, {hsize_t(indexFrame.size())});
-            h5::writeDataset(root, "value_code", valueFrame, {hsize_t(valueFrame.size())});
+            h5::writeAttr(root, "index_code_bytes", indexFrameBytes);
+            h5::writeDataset(root, "code", frames, {hsize_t(frames.size())});
         }
         file.close();
     }
@@ -147,57 +160,50 @@ bool isWaveletFile(const std::string& path) {
 }
 
 namespace {
-/// Group counts of a version-2 file, each checked against its lattice; sets @p total.
-std::vector<std::int64_t> readGroupCounts(const std::string& path, hid_t root, const GridHierarchy& g, std::int64_t& total) {
-    const std::size_t groups = std::size_t(g.maxLevel() + 1) * 8;
-    if (datasetLength(path, root, "group_count") != std::int64_t(groups))
-        throw InputError(fileMessage(path, "group_count has " + std::to_string(datasetLength(path, root, "group_count")) +
-                                               " entries, the grid's " + std::to_string(g.maxLevel() + 1) + " levels need " +
-                                               std::to_string(groups)));
-    std::vector<std::int64_t> counts = h5::readDataset<std::int64_t>(path, root, "group_count");
-    if (counts.size() != groups) throw InputError(fileMessage(path, "group_count changed size while read"));
-    total = 0;
-    for (std::size_t t = 0; t < groups; ++t) {
-        const int j = int(t / 8), fam = int(t % 8);
-        const std::int64_t n = counts[t];
-        const std::int64_t size = (j == 0 || fam == 0) ? 0 : code::lattice(g, j, fam).size();
-        if (n < 0 || n > size)
-            throw InputError(fileMessage(path, "group_count of level " + std::to_string(j) + " family " + std::to_string(fam) + " is " +
-                                                   std::to_string(n) + ", outside 0.." + std::to_string(size)));
-        total += n;
-    }
-    return counts;
-}
-
-/// The kept details of a version-2 file: counts, then the two zstd streams,
-/// every size checked before anything of that size is allocated.
-void readCodedDetails(const std::string& path, hid_t root, WaveletField& f) {
-    std::int64_t total = 0;
-    const std::vector<std::int64_t> counts = readGroupCounts(path, root, f.grid, total);
+/// The coarse values and kept details of a version-2 file, every size checked
+/// before anything of that size is allocated.
+void readCoded(const std::string& path, hid_t root, WaveletField& f) {
+    auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, what)); };
+    const GridHierarchy& g = f.grid;
+    const std::int64_t coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
+    if (coarse != g.levelCount(0))
+        fail("coarse_count " + std::to_string(coarse) + " is not the level-0 grid's " + std::to_string(g.levelCount(0)) + " points");
+    const std::int64_t details = h5::readAttr<std::int64_t>(path, root, "detail_count");
+    if (details < 0 || details > g.paddedCount() - coarse)
+        fail("detail_count " + std::to_string(details) + " is outside 0.." + std::to_string(g.paddedCount() - coarse));
     const code::ValueCoding c = code::parseValueCoding(path, h5::readStringAttr(path, root, "value_coding"));
     const double q = h5::readAttr<double>(path, root, "quant_step");
-    if (c == code::ValueCoding::Quantised && !(q > 0 && std::isfinite(q)))
-        throw InputError(fileMessage(path, "quantised values need a positive quant_step"));
+    if (c == code::ValueCoding::Quantised && !(q > 0 && std::isfinite(q))) fail("quantised values need a positive quant_step");
     const std::int64_t indexBytes = h5::readAttr<std::int64_t>(path, root, "index_bytes");
     const std::int64_t valueBytes = h5::readAttr<std::int64_t>(path, root, "value_bytes");
-    // A varint takes 1..10 bytes (one per kept point and one count per
-    // group in the index stream); a float 4 or 8.
-    const std::int64_t groups = std::int64_t(counts.size());
-    if (indexBytes < total + (groups / 8 - 1) * 7 || indexBytes > 10 * (total + groups))
-        throw InputError(fileMessage(path, "index_bytes " + std::to_string(indexBytes) + " does not fit " + std::to_string(total) +
-                                               " kept points (1 to 10 bytes each, and each group's count)"));
+    const std::int64_t indexFrameBytes = h5::readAttr<std::int64_t>(path, root, "index_code_bytes");
+    // A varint takes 1..10 bytes: one per kept point and one count per group
+    // (levels 1..J, families 1..7) in the index stream; a float 4 or 8.
+    const std::int64_t counts = 7 * std::int64_t(g.maxLevel());
+    if (indexBytes < details + counts || indexBytes > 10 * (details + counts))
+        fail("index_bytes " + std::to_string(indexBytes) + " does not fit " + std::to_string(details) +
+             " kept points and their group counts (1 to 10 bytes each)");
+    const std::int64_t values = coarse + details;
     const std::int64_t w = c == code::ValueCoding::Float32 ? 4 : c == code::ValueCoding::Float64 ? 8 : 0;
-    if (w > 0 ? valueBytes != w * total : (valueBytes < total || valueBytes > 10 * total))
-        throw InputError(fileMessage(path, "value_bytes " + std::to_string(valueBytes) + " does not fit " + std::to_string(total) + " " +
-                                               code::valueCodingName(c) + " values"));
+    if (w > 0 ? valueBytes != w * values : (valueBytes < values || valueBytes > 10 * values))
+        fail("value_bytes " + std::to_string(valueBytes) + " does not fit " + std::to_string(values) + " " + code::valueCodingName(c) +
+             " values");
+    const std::int64_t stored = datasetLength(path, root, "code");
+    if (indexFrameBytes <= 0 || indexFrameBytes >= stored)
+        fail("index_code_bytes " + std::to_string(indexFrameBytes) + " does not split the " + std::to_string(stored) +
+             " bytes of 'code' into two frames");
+    const std::vector<std::uint8_t> frames = h5::readDataset<std::uint8_t>(path, root, "code");
     {
-        const std::vector<std::uint8_t> frame = h5::readDataset<std::uint8_t>(path, root, "index_code");
-        const std::vector<std::uint8_t> bytes = code::decompress(path, "detail index stream (index_code)", frame, indexBytes);
-        code::decodeIndices(path, counts, bytes, f);
+        const std::vector<std::uint8_t> frame(frames.begin(), frames.begin() + indexFrameBytes);
+        const std::vector<std::uint8_t> bytes = code::decompress(path, "detail index stream", frame, indexBytes);
+        code::decodeIndices(path, details, bytes, f);
     }
-    const std::vector<std::uint8_t> frame = h5::readDataset<std::uint8_t>(path, root, "value_code");
-    const std::vector<std::uint8_t> bytes = code::decompress(path, "detail value stream (value_code)", frame, valueBytes);
-    f.value = code::decodeValues(path, bytes, total, c, q);
+    const std::vector<std::uint8_t> frame(frames.begin() + indexFrameBytes, frames.end());
+    const std::vector<std::uint8_t> bytes = code::decompress(path, "value stream", frame, valueBytes);
+    std::vector<double> v = code::decodeValues(path, bytes, values, std::size_t(coarse), c, q);
+    f.coarse.assign(v.begin(), v.begin() + coarse);
+    v.erase(v.begin(), v.begin() + coarse);
+    f.value = std::move(v);
 }
 }  // namespace
 
@@ -246,13 +252,13 @@ WaveletField readWaveletFile(const std::string& path) {
     f.normValue = h5::readAttr<double>(path, root, "norm_value");
     f.inputMin = h5::readAttr<double>(path, root, "input_min");
     f.inputMax = h5::readAttr<double>(path, root, "input_max");
-    f.coarse = h5::readDataset<double>(path, root, "coarse");
     if (version == 1) {
+        f.coarse = h5::readDataset<double>(path, root, "coarse");
         f.groupOffset = h5::readDataset<std::int64_t>(path, root, "group_offset");
         f.index = h5::readDataset<std::uint64_t>(path, root, "detail_index");
         f.value = h5::readDataset<double>(path, root, "detail_value");
     } else {
-        readCodedDetails(path, root, f);
+        readCoded(path, root, f);
     }
     f.validate(path);
     return f;
@@ -267,20 +273,17 @@ WaveletFileSizes waveletFileSizes(const std::string& path) {
         throw InputError(fileMessage(path, "an HDF5 file, but not a wavamr wavelet file (no format = \"wavamr-wavelet\")"));
     WaveletFileSizes s;
     s.version = h5::readAttr<int>(path, root, "version");
-    s.coarse = datasetLength(path, root, "coarse");
     if (s.version == 1) {
+        s.coarse = datasetLength(path, root, "coarse");
         s.details = datasetLength(path, root, "detail_index");
     } else if (s.version == 2) {
-        if (datasetLength(path, root, "group_count") > 8 * 64)
-            throw InputError(fileMessage(path, "group_count is longer than any grid's levels need"));
-        for (std::int64_t n : h5::readDataset<std::int64_t>(path, root, "group_count")) {
-            if (n < 0) throw InputError(fileMessage(path, "negative group_count"));
-            s.details += n;
-        }
+        s.coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
+        s.details = h5::readAttr<std::int64_t>(path, root, "detail_count");
+        if (s.coarse < 0 || s.details < 0) throw InputError(fileMessage(path, "negative coarse_count or detail_count"));
         s.valueCoding = h5::readStringAttr(path, root, "value_coding");
         s.quantStep = h5::readAttr<double>(path, root, "quant_step");
-        s.indexCodeBytes = datasetLength(path, root, "index_code");
-        s.valueCodeBytes = datasetLength(path, root, "value_code");
+        s.indexCodeBytes = h5::readAttr<std::int64_t>(path, root, "index_code_bytes");
+        s.valueCodeBytes = datasetLength(path, root, "code") - s.indexCodeBytes;
     } else {
         throw InputError(fileMessage(path, "wavelet file version " + std::to_string(s.version) + " is not supported (expected 1 or 2)"));
     }

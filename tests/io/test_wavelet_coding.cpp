@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../../io/src/detail_code.h"
 #include "sparse_field_util.h"
 #include "wavamr/error.h"
 #include "wavamr/io/wavelet_file.h"
@@ -74,10 +75,6 @@ WaveletFileOptions quantised(double theta) {
     return o;
 }
 
-int runPython(const std::string& script) {
-    const std::string cmd = "/usr/bin/python3 -c \"" + script + "\"";
-    return std::system(cmd.c_str());
-}
 }  // namespace
 
 TEST(WaveletCoding, LosslessVersion2EqualsVersion1AndTheField) {
@@ -216,28 +213,66 @@ TEST(WaveletCoding, RejectsCorruptCodedPayloads) {
         const char* needle;
     };
     const Case cases[] = {
-        {"trunc_index", "d=g['index_code'][...];del g['index_code'];g['index_code']=d[:len(d)*2//3]", "truncated zstd frame"},
-        {"trunc_value", "d=g['value_code'][...];del g['value_code'];g['value_code']=d[:len(d)-3]", "detail value stream"},
-        {"garbage_index", "d=g['index_code'][...];d[:4]=[1,2,3,4];g['index_code'][...]=d", "not a zstd frame"},
-        {"count_up", "c=g['group_count'][...];i=int((c>0).nonzero()[0][-1]);c[i]+=1;g['group_count'][...]=c", ""},
-        {"count_moved", "c=g['group_count'][...];i=int((c>0).nonzero()[0][-1]);c[i]-=1;c[i-1]+=1;g['group_count'][...]=c",
-         "the stream says"},
-        {"flipped_value", "d=g['value_code'][...];d[len(d)//2]^=0x55;g['value_code'][...]=d", "detail value stream"},
-        {"count_huge", "c=g['group_count'][...];c[9]=10**15;g['group_count'][...]=c", "outside 0.."},
-        {"count_short", "c=g['group_count'][...];del g['group_count'];g['group_count']=c[:-1]", "group_count has"},
+        {"trunc_index", "a=int(g.attrs['index_code_bytes']);d=g['code'][...];del g['code'];g['code']=np.concatenate([d[:a*2//3],d[a:]])\n"
+                        "g.attrs['index_code_bytes']=a*2//3", "truncated zstd frame"},
+        {"trunc_value", "d=g['code'][...];del g['code'];g['code']=d[:len(d)-3]", "value stream"},
+        {"garbage_index", "d=g['code'][...];d[:4]=[1,2,3,4];g['code'][...]=d", "not a zstd frame"},
+        {"flipped_value", "d=g['code'][...];d[len(d)-8]^=0x55;g['code'][...]=d", "value stream"},
+        {"count_up", "g.attrs['detail_count']=g.attrs['detail_count']+1", ""},
+        {"count_down", "g.attrs['detail_count']=g.attrs['detail_count']-1", ""},
+        {"count_huge", "g.attrs['detail_count']=10**15", "detail_count 1000000000000000 is outside"},
+        {"coarse_count", "g.attrs['coarse_count']=7", "coarse_count 7"},
         {"index_bytes", "g.attrs['index_bytes']=g.attrs['index_bytes']+1", "the file's counts say"},
         {"value_bytes_huge", "g.attrs['value_bytes']=10**12", "value_bytes"},
+        {"split", "g.attrs['index_code_bytes']=len(g['code'])", "does not split"},
         {"coding", "g.attrs['value_coding']=b'bogus'", "unknown value coding"},
         {"step", "g.attrs['quant_step']=0.0", "quant_step"},
         {"version", "g.attrs['version']=7", "version 7 is not supported"},
     };
+    // One interpreter for every edit (each copy of the good file edited apart).
+    std::string py = "import h5py,numpy as np,shutil\n";
     for (const Case& c : cases) {
         const std::string path = (dir / (std::string(c.name) + ".wlt.h5")).string();
-        fs::copy_file(good, path, fs::copy_options::overwrite_existing);
-        const std::string py = "import h5py;g=h5py.File('" + path + "','r+');" + c.edit + ";g.close()";
-        ASSERT_EQ(runPython(py), 0) << "needs /usr/bin/python3 with h5py: " << c.name;
+        py += "shutil.copyfile('" + good + "','" + path + "')\ng=h5py.File('" + path + "','r+')\n" + c.edit + "\ng.close()\n";
+    }
+    const std::string script = (dir / "edit.py").string();
+    std::ofstream(script) << py;
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + script).c_str()), 0) << "needs /usr/bin/python3 with h5py";
+    for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
-        expectInputError(path, c.needle);
+        expectInputError((dir / (std::string(c.name) + ".wlt.h5")).string(), c.needle);
     }
     fs::remove_all(dir);
+}
+
+// Wrong counts inside the index stream (the file's own sizes agreeing): each
+// group's count against its lattice and against detail_count.
+TEST(WaveletCoding, RejectsWrongCountsInTheIndexStream) {
+    const WaveletField f = encodeFeature({33, 17, 9}, 4, false, 1e-3);
+    const std::vector<std::uint8_t> good = code::encodeIndices(f);
+    WaveletField g;
+    g.grid = f.grid;
+    code::decodeIndices("x.wlt.h5", f.detailCount(), good, g);
+    EXPECT_EQ(g.index, f.index);
+    EXPECT_EQ(g.groupOffset, f.groupOffset);
+    auto expectError = [&](const std::vector<std::uint8_t>& bytes, std::int64_t total, const std::string& needle) {
+        WaveletField h;
+        h.grid = f.grid;
+        try {
+            code::decodeIndices("x.wlt.h5", total, bytes, h);
+            ADD_FAILURE() << "no error for " << needle;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("x.wlt.h5"), std::string::npos) << e.what();
+        }
+    };
+    // The first group (level 1, family 1): a count past its lattice.
+    std::vector<std::uint8_t> bad = good;
+    bad[0] = 0x7f;
+    expectError(bad, f.detailCount(), "its lattice holds");
+    // More points in the stream than detail_count, and fewer.
+    expectError(good, f.detailCount() - 1, "add up to more than detail_count");
+    expectError(good, f.detailCount() + 1, "detail_count says");
+    // Truncated stream: a gap or count cut off.
+    expectError(std::vector<std::uint8_t>(good.begin(), good.end() - 1), f.detailCount(), "");
 }
