@@ -21,6 +21,7 @@ def make_all(report, out):
     rows = [r for r in report["rows"] if "failed" not in r]
     if not rows:
         return
+    rate(report, out)
     eps = [r["eps"] for r in rows]
 
     # Pareto: render time against image error, every method and eps.
@@ -114,3 +115,73 @@ def make_all(report, out):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     save(fig, out, "convert_time")
+
+
+def rate(report, out):
+    """Bits per value against max error and against PSNR: the wavelet file and
+    ZFP at the same max error and at the same PSNR."""
+    rows = [r for r in report["rows"] if "failed" not in r and r.get("bits_per_value")]
+    if not rows:
+        return
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    ours = [(r["max_error"], r.get("psnr"), r["bits_per_value"], r["eps"]) for r in rows if r.get("max_error")]
+    zm = [(r["zfp"]["max_error"], r["zfp"]["bits_per_value"]) for r in rows if ok(r.get("zfp")) and r["zfp"].get("max_error")]
+    zp = [(r["zfp_psnr"]["psnr"], r["zfp_psnr"]["bits_per_value"]) for r in rows if ok(r.get("zfp_psnr")) and r["zfp_psnr"].get("psnr")]
+    if ours:
+        a1.plot([o[0] for o in ours], [o[2] for o in ours], "o-", label="wavamr .wlt.h5")
+        for o in ours:
+            a1.annotate("%g" % o[3], (o[0], o[2]), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        pts = [o for o in ours if o[1] not in (None, float("inf"))]
+        a2.plot([o[1] for o in pts], [o[2] for o in pts], "o-", label="wavamr .wlt.h5")
+    if zm:
+        a1.plot([z[0] for z in zm], [z[1] for z in zm], "s--", label="ZFP -a (same max error)")
+    if zp:
+        a2.plot([z[0] for z in zp], [z[1] for z in zp], "s--", label="ZFP -a (same PSNR)")
+    a1.set_xscale("log")
+    a1.set_yscale("log")
+    a2.set_yscale("log")
+    a1.set_xlabel("max error")
+    a2.set_xlabel("PSNR of the field (dB)")
+    for a in (a1, a2):
+        a.set_ylabel("bits per value")
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8)
+    a1.set_title("Rate against max error (labels: eps)")
+    a2.set_title("Rate against PSNR")
+    save(fig, out, "rate")
+
+
+def difference_images(report, out):
+    """|rendering - reference| per pixel (largest of R, G, B) for every renderer
+    and eps, all on one colour scale (the largest difference of any of them)
+    with a colour bar, replacing compare's images (each scaled to its own max)."""
+    import matplotlib.image as mpimg
+    import numpy as np
+    ref_path = os.path.join(out, "img", "uniform.png")
+    if not os.path.exists(ref_path):
+        return
+    ref = mpimg.imread(ref_path)[..., :3].astype(np.float64)
+    diffs = []
+    for row in report["rows"]:
+        tag = ("%g" % row["eps"]).replace(".", "p")
+        for r in report["renderers"]:
+            p = os.path.join(out, "img", "%s_%s.png" % (r, tag))
+            if not os.path.exists(p):
+                continue
+            im = mpimg.imread(p)[..., :3].astype(np.float64)
+            if im.shape != ref.shape:
+                continue
+            diffs.append((os.path.join(out, "img", "%s_%s_diff.png" % (r, tag)), np.abs(im - ref).max(axis=2), r, row["eps"]))
+    if not diffs:
+        return
+    vmax = max(float(d[1].max()) for d in diffs) or 1.0
+    report["difference_scale"] = vmax
+    for path, d, r, eps in diffs:
+        h, w = d.shape
+        fig, ax = plt.subplots(figsize=(w / 100 + 1.2, h / 100 + 0.4))
+        m = ax.imshow(d, cmap="magma", vmin=0, vmax=vmax, interpolation="nearest")
+        ax.set_axis_off()
+        ax.set_title("%s, eps %g" % (r, eps), fontsize=8)
+        fig.colorbar(m, ax=ax, fraction=0.046, pad=0.03).ax.tick_params(labelsize=7)
+        fig.savefig(path, dpi=100, bbox_inches="tight")
+        plt.close(fig)

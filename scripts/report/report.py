@@ -204,12 +204,16 @@ def main(argv):
             report["rows"].append(row)
             continue
         row.update({"sigma": e["sigma"], "F": e["bytes"], "encode_seconds": e["seconds"], "encode_peak_rss": e["peak_rss_bytes"],
-                    "max_error": e.get("max_error"), "rms_error": e.get("rms_error"),
+                    "max_error": e.get("max_error"), "rms_error": e.get("rms_error"), "bits_per_value": e.get("bits_per_value"),
+                    "psnr": field_psnr(e.get("range"), e.get("rms_error")),
                     "error_over_eps_norm": e.get("error_over_eps_norm"), "points_kept": e["points_kept"]})
         measure(R, W, row, wlt, tag, out, formats, renderers, size, view, restrict, ref_png, a.input)
-        # Peer: ZFP in fixed-accuracy mode at the same max error.
+        # Peer: ZFP in fixed-accuracy mode at the same max error, and at the
+        # same PSNR (of the field, not of an image).
         if e.get("max_error"):
             row["zfp"] = zfp_peer(R, W, a.input, raw, out, tag, e["max_error"], info)
+            if row.get("psnr") is not None and "failed" not in row["zfp"]:
+                row["zfp_psnr"] = zfp_equal_psnr(R, W, a.input, raw, out, tag, e["max_error"], info, row["psnr"], e["range"])
         report["rows"].append(row)
 
     if a.target_psnr > 0:
@@ -365,6 +369,33 @@ def machine():
     return {"cpu": cpu[0] if cpu else "?", "cores": os.cpu_count(), "memory_bytes": available_memory()}
 
 
+def field_psnr(rng, rms):
+    """PSNR of a field, 20 log10((max - min) / RMS error); None where unknown, inf where exact."""
+    if not rng or rms is None:
+        return None
+    span = float(rng[1]) - float(rng[0])
+    if rms == 0:
+        return float("inf")
+    return 20 * math.log10(span / rms) if span > 0 else None
+
+
+def zfp_equal_psnr(R, W, input_path, raw, out, tag, tolerance, info, target, rng):
+    """ZFP at the largest tolerance whose PSNR is still >= target (bisection on log tolerance)."""
+    lo, hi = math.log(tolerance) - 8, math.log(tolerance) + 6
+    best = None
+    for _ in range(12):
+        mid = 0.5 * (lo + hi)
+        z = zfp_peer(R, W, input_path, raw, out, tag + "_psnr", math.exp(mid), info)
+        if "failed" in z:
+            return z
+        z["psnr"] = field_psnr(rng, z.get("rms_error"))
+        if z["psnr"] is not None and z["psnr"] >= target:
+            best, lo = z, mid
+        else:
+            hi = mid
+    return best or {"failed": "no tolerance reached PSNR %.1f dB" % target}
+
+
 def zfp_peer(R, W, input_path, raw, out, tag, tolerance, info):
     """ZFP fixed-accuracy on the input as float32, tolerance = our max error."""
     if not shutil.which("zfp"):
@@ -384,9 +415,12 @@ def zfp_peer(R, W, input_path, raw, out, tag, tolerance, info):
         return {"failed": why}
     zbytes = os.path.getsize(z)
     okm, m, whym, _ = R.run(["/usr/bin/python3", os.path.join(HERE, "to_raw.py"), "--maxdiff", npy, back], json_out=True)
-    res = {"bytes": zbytes, "seconds": dt, "ratio": os.path.getsize(npy) / max(zbytes, 1), "tolerance": tolerance}
+    values = os.path.getsize(npy) // 4
+    res = {"bytes": zbytes, "seconds": dt, "ratio": os.path.getsize(npy) / max(zbytes, 1), "tolerance": tolerance,
+           "bits_per_value": zbytes * 8.0 / max(values, 1)}
     if okm:
         res["max_error"] = m["max_error"]
+        res["rms_error"] = m.get("rms_error")
     os.remove(back)
     return res
 
@@ -436,6 +470,7 @@ def write_outputs(report, out):
         for row in report["rows"]:
             w.writerow([c[1](row) for c in cols])
     charts.make_all(report, out)
+    charts.difference_images(report, out)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(markdown(report, cols))
     with open(os.path.join(out, "index.html"), "w") as f:
@@ -460,7 +495,8 @@ def failures(report):
     return out
 
 
-def table_columns(report):
+def table_groups(report):
+    """The table in groups of columns that fit a page: (title, [(name, row -> text)])."""
     def walk(row, keys, scale=None):
         v = row
         for k in keys:
@@ -484,17 +520,42 @@ def table_columns(report):
     def pct(key):
         return lambda row: "-" if row.get(key) is None else "%.3g" % (100 * row[key])
 
-    cols = [("eps", lambda r: "%g" % r["eps"]), ("sigma %", pct("sigma")), ("sigma_amr %", pct("sigma_amr")),
-            ("F MB", mb("F")), ("max err", g("max_error")), ("rms err", g("rms_error"))]
+    def ratio(a, b):
+        def f(row):
+            x, y = row.get(a, {}), row.get(b)
+            if not isinstance(x, dict) or not x.get("bytes") or not y:
+                return "-"
+            return "%.2f" % (x["bytes"] / y)
+        return f
+
+    eps = ("eps", lambda r: "%g" % r["eps"])
+    groups = [("Size and error of the wavelet file",
+               [eps, ("sigma %", pct("sigma")), ("sigma_amr %", pct("sigma_amr")), ("F MB", mb("F")), ("bits/value", g("bits_per_value")),
+                ("max err", g("max_error")), ("rms err", g("rms_error")), ("PSNR dB", g("psnr"))])]
+    fcols = [eps]
     for f in report["formats"]:
-        cols.append(("F_%s MB" % f, mb("formats", f, "bytes")))
-        cols.append(("T_%s s" % f, g("formats", f, "seconds")))
+        fcols.append(("F_%s MB" % f, mb("formats", f, "bytes")))
+        fcols.append(("T_%s s" % f, g("formats", f, "seconds")))
+    groups.append(("Exports: size and conversion time", fcols))
+    rcols = [eps]
     for r in report["renderers"]:
-        cols.append(("T_%s s" % r, g("render", r, "seconds")))
-        cols.append(("PSNR_%s dB" % r, g("render", r, "psnr")))
-        cols.append(("SSIM_%s" % r, g("render", r, "ssim")))
-    cols.append(("F_zfp MB", mb("zfp", "bytes")))
-    cols.append(("zfp max err", g("zfp", "max_error")))
+        rcols.append(("T_%s s" % r, g("render", r, "seconds")))
+        rcols.append(("PSNR_%s dB" % r, g("render", r, "psnr")))
+        rcols.append(("SSIM_%s" % r, g("render", r, "ssim")))
+    groups.append(("Rendering", rcols))
+    groups.append(("ZFP (fixed accuracy) beside the wavelet file",
+                   [eps, ("ours bits/value", g("bits_per_value")), ("zfp bits/value, same max err", g("zfp", "bits_per_value")),
+                    ("zfp max err", g("zfp", "max_error")), ("zfp/ours, same max err", ratio("zfp", "F")),
+                    ("zfp bits/value, same PSNR", g("zfp_psnr", "bits_per_value")), ("zfp PSNR dB", g("zfp_psnr", "psnr")),
+                    ("zfp/ours, same PSNR", ratio("zfp_psnr", "F"))]))
+    return groups
+
+
+def table_columns(report):
+    """Every column once (eps first), for the CSV."""
+    cols = []
+    for _, group in table_groups(report):
+        cols += [c for c in group if not cols or c[0] != "eps"]
     return cols
 
 
@@ -505,12 +566,13 @@ def markdown(report, cols):
         lines.append("- " + report["reference_text"])
     for n in report["notes"]:
         lines.append("- " + n)
-    lines += ["", "| " + " | ".join(c[0] for c in cols) + " |", "|" + "---|" * len(cols)]
-    for row in report["rows"]:
-        if "failed" in row:
-            lines.append("| %g | failed: %s |" % (row["eps"], row["failed"]))
-            continue
-        lines.append("| " + " | ".join(str(c[1](row)) for c in cols) + " |")
+    for title, group in table_groups(report):
+        lines += ["", "### " + title, "", "| " + " | ".join(c[0] for c in group) + " |", "|" + "---|" * len(group)]
+        for row in report["rows"]:
+            if "failed" in row:
+                lines.append("| %g | failed: %s |" % (row["eps"], row["failed"]))
+                continue
+            lines.append("| " + " | ".join(str(c[1](row)) for c in group) + " |")
     fails = failures(report)
     if fails:
         lines += ["", "Failed runs (recorded, the report went on):", ""]
@@ -555,18 +617,21 @@ def page(report, cols, out):
         parts.append("<p class='reference'>%s</p>" % html.escape(report["reference_text"]))
     for n in report["notes"]:
         parts.append("<p>%s</p>" % html.escape(n))
-    parts.append("<h2>Table</h2><div class='scroll'><table><tr>" + "".join("<th>%s</th>" % html.escape(c[0]) for c in cols) + "</tr>")
-    for row in report["rows"]:
-        if "failed" in row:
-            parts.append("<tr><td>%g</td><td class='failed' colspan='%d'>failed: %s</td></tr>" % (row["eps"], len(cols) - 1, html.escape(row["failed"])))
-            continue
-        cells = []
-        for c in cols:
-            v = str(c[1](row))
-            cls = " class='failed'" if v.startswith("failed") else ""
-            cells.append("<td%s>%s</td>" % (cls, html.escape(v)))
-        parts.append("<tr>" + "".join(cells) + "</tr>")
-    parts.append("</table></div>")
+    parts.append("<h2>Tables</h2>")
+    for title, group in table_groups(report):
+        parts.append("<h3>%s</h3><div class='scroll'><table><tr>" % html.escape(title) +
+                     "".join("<th>%s</th>" % html.escape(c[0]) for c in group) + "</tr>")
+        for row in report["rows"]:
+            if "failed" in row:
+                parts.append("<tr><td>%g</td><td class='failed' colspan='%d'>failed: %s</td></tr>" % (row["eps"], len(group) - 1, html.escape(row["failed"])))
+                continue
+            cells = []
+            for c in group:
+                v = str(c[1](row))
+                cls = " class='failed'" if v.startswith("failed") else ""
+                cells.append("<td%s>%s</td>" % (cls, html.escape(v)))
+            parts.append("<tr>" + "".join(cells) + "</tr>")
+        parts.append("</table></div>")
     fails = failures(report)
     if fails:
         parts.append("<p>Failed runs (recorded, the report went on):</p><ul>")
@@ -576,7 +641,8 @@ def page(report, cols, out):
     parts.append("<h2>Charts</h2>")
     for name, caption in [("pareto", "render time against image error (Pareto front)"), ("sizes", "file size against eps per format"),
                           ("sigma", "sigma and sigma_amr against eps"), ("render_time", "render time against sigma (paper's Figure 5)"),
-                          ("convert_time", "conversion time and memory per format")]:
+                          ("convert_time", "conversion time and memory per format"),
+                          ("rate", "bits per value against max error and PSNR, ours and ZFP's")]:
         p = os.path.join(out, "charts", name + ".png")
         if os.path.exists(p):
             parts.append(img(p, caption))
@@ -595,7 +661,7 @@ def page(report, cols, out):
             if os.path.exists(p):
                 figs.append(img(p, "%s, eps %g, PSNR %s dB" % (r, row["eps"], fmt(e.get("psnr")))))
             if os.path.exists(d):
-                figs.append(img(d, "difference, %s, eps %g" % (r, row["eps"])))
+                figs.append(img(d, "difference, %s, eps %g (one scale for every eps)" % (r, row["eps"])))
         if figs:
             parts.append("<div>" + "".join(figs) + "</div>")
     if report.get("stability"):

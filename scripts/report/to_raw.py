@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Helpers for the ZFP peer: volume -> float32 raw (x fastest), or the max
-difference of two float32 raw files. Prints one JSON object."""
+and RMS difference of two float32 raw files. Prints one JSON object."""
 import json
 import sys
 
@@ -9,7 +9,8 @@ import numpy as np
 if sys.argv[1] == "--maxdiff":
     a = np.fromfile(sys.argv[2], dtype=np.float32)
     b = np.fromfile(sys.argv[3], dtype=np.float32)
-    print(json.dumps({"max_error": float(np.max(np.abs(a.astype(np.float64) - b)))}))
+    d = np.abs(a.astype(np.float64) - b)
+    print(json.dumps({"max_error": float(np.max(d)), "rms_error": float(np.sqrt(np.mean(d * d)))}))
     sys.exit(0)
 src, dst = sys.argv[1], sys.argv[2]
 if src.endswith(".npy"):
