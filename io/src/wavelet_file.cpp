@@ -12,6 +12,7 @@
 #include "hdf5_util.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
+#include "wavamr/wavelet/sparse.h"
 
 namespace wavamr {
 
@@ -59,6 +60,47 @@ std::int64_t datasetLength(const std::string& path, hid_t root, const char* name
 }
 }  // namespace
 
+namespace {
+/// The details a quantised file stores: those whose value is not 0 (their
+/// order kept). The others are points kept only for the closure whose
+/// detail rounds to 0; the reader gets them back by closing the set again.
+WaveletField nonzeroDetails(const WaveletField& f) {
+    WaveletField s;
+    s.grid = f.grid;
+    const int groups = (f.grid.maxLevel() + 1) * 8;
+    s.groupOffset.assign(std::size_t(groups + 1), 0);
+    for (int gi = 0; gi < groups; ++gi) {
+        for (std::int64_t t = f.groupOffset[std::size_t(gi)]; t < f.groupOffset[std::size_t(gi + 1)]; ++t)
+            if (f.value[std::size_t(t)] != 0) {
+                s.index.push_back(f.index[std::size_t(t)]);
+                s.value.push_back(f.value[std::size_t(t)]);
+            }
+        s.groupOffset[std::size_t(gi + 1)] = std::int64_t(s.index.size());
+    }
+    return s;
+}
+
+/// Closes the kept set of @p f under the prediction stencils again; points it
+/// adds get detail 0 (closeUnderStencils: memory follows the details).
+void closeWithZeros(WaveletField& f) {
+    std::vector<std::int64_t> offsets;
+    std::vector<std::uint64_t> all = sortToFieldOrder(f.grid, closeUnderStencils(f.grid, f.index), offsets);
+    if (all.size() == f.index.size()) return;
+    std::vector<double> values(all.size(), 0.0);
+    // Both lists in field order, the stored ones a subset: one merge per group.
+    const int groups = (f.grid.maxLevel() + 1) * 8;
+    for (int gi = 0; gi < groups; ++gi) {
+        std::int64_t t = f.groupOffset[std::size_t(gi)];
+        const std::int64_t e = f.groupOffset[std::size_t(gi + 1)];
+        for (std::int64_t u = offsets[std::size_t(gi)]; u < offsets[std::size_t(gi + 1)] && t < e; ++u)
+            if (all[std::size_t(u)] == f.index[std::size_t(t)]) values[std::size_t(u)] = f.value[std::size_t(t++)];
+    }
+    f.index = std::move(all);
+    f.value = std::move(values);
+    f.groupOffset = std::move(offsets);
+}
+}  // namespace
+
 double quantisationStep(const WaveletField& f, const WaveletFileOptions& opt) {
     if (opt.version < 2 || !(opt.quantisation > 0)) return 0.0;
     const double q = 2 * opt.quantisation * f.eps * f.normValue;
@@ -78,6 +120,14 @@ WaveletField codedField(const WaveletField& field, const WaveletFileOptions& opt
         } else if (c == code::ValueCoding::Float32) {
             for (double& x : *v) x = double(float(x));
         }
+    }
+    if (c == code::ValueCoding::Quantised) {
+        // What the reader rebuilds: the non-zero details, closed again.
+        WaveletField s = nonzeroDetails(f);
+        closeWithZeros(s);
+        f.index = std::move(s.index);
+        f.value = std::move(s.value);
+        f.groupOffset = std::move(s.groupOffset);
     }
     return f;
 }
@@ -124,11 +174,20 @@ void writeWaveletFile(const std::string& path, const WaveletField& f, const Wave
             // (coarse values first, then the details in the field's order).
             double q = 0;
             const code::ValueCoding c = valueCoding(f, opt, q);
-            const std::vector<std::uint8_t> indexBytes = code::encodeIndices(f);
+            // Quantised: only the details that do not round to 0.
+            WaveletField nonzero;
+            if (c == code::ValueCoding::Quantised) {
+                WaveletField k = f;
+                for (double& v : k.value) v = double(std::llround(v / q));
+                nonzero = nonzeroDetails(k);
+                for (double& v : nonzero.value) v *= q;  // back to values: encodeValues rounds them to the same k
+            }
+            const WaveletField& stored = c == code::ValueCoding::Quantised ? nonzero : f;
+            const std::vector<std::uint8_t> indexBytes = code::encodeIndices(stored);
             std::vector<double> values;
-            values.reserve(f.coarse.size() + f.value.size());
+            values.reserve(f.coarse.size() + stored.value.size());
             values.insert(values.end(), f.coarse.begin(), f.coarse.end());
-            values.insert(values.end(), f.value.begin(), f.value.end());
+            values.insert(values.end(), stored.value.begin(), stored.value.end());
             const std::vector<std::uint8_t> valueBytes = code::encodeValues(values, f.coarse.size(), c, q);
             std::vector<std::uint8_t> frames = code::compress(indexBytes, opt.zstdLevel);
             const std::int64_t indexFrameBytes = std::int64_t(frames.size());
@@ -137,7 +196,11 @@ void writeWaveletFile(const std::string& path, const WaveletField& f, const Wave
             h5::writeAttr(root, "value_coding", std::string(code::valueCodingName(c)));
             h5::writeAttr(root, "quant_step", q);
             h5::writeAttr(root, "coarse_count", std::int64_t(f.coarse.size()));
-            h5::writeAttr(root, "detail_count", std::int64_t(f.index.size()));
+            h5::writeAttr(root, "detail_count", std::int64_t(stored.index.size()));
+            // The kept set the reader closes the stored one to is a subset of
+            // the field's (equal for quantisation <= 1): an upper bound, for
+            // the preflights that read the sizes only.
+            h5::writeAttr(root, "kept_count", std::int64_t(f.index.size()));
             h5::writeAttr(root, "index_bytes", std::int64_t(indexBytes.size()));
             h5::writeAttr(root, "value_bytes", std::int64_t(valueBytes.size()));
             h5::writeAttr(root, "index_code_bytes", indexFrameBytes);
@@ -169,8 +232,10 @@ void readCoded(const std::string& path, hid_t root, WaveletField& f) {
     if (coarse != g.levelCount(0))
         fail("coarse_count " + std::to_string(coarse) + " is not the level-0 grid's " + std::to_string(g.levelCount(0)) + " points");
     const std::int64_t details = h5::readAttr<std::int64_t>(path, root, "detail_count");
-    if (details < 0 || details > g.paddedCount() - coarse)
-        fail("detail_count " + std::to_string(details) + " is outside 0.." + std::to_string(g.paddedCount() - coarse));
+    const std::int64_t kept = h5::readAttr<std::int64_t>(path, root, "kept_count");
+    if (kept < 0 || kept > g.paddedCount() - coarse)
+        fail("kept_count " + std::to_string(kept) + " is outside 0.." + std::to_string(g.paddedCount() - coarse));
+    if (details < 0 || details > kept) fail("detail_count " + std::to_string(details) + " is outside 0.." + std::to_string(kept));
     const code::ValueCoding c = code::parseValueCoding(path, h5::readStringAttr(path, root, "value_coding"));
     const double q = h5::readAttr<double>(path, root, "quant_step");
     if (c == code::ValueCoding::Quantised && !(q > 0 && std::isfinite(q))) fail("quantised values need a positive quant_step");
@@ -204,6 +269,11 @@ void readCoded(const std::string& path, hid_t root, WaveletField& f) {
     f.coarse.assign(v.begin(), v.begin() + coarse);
     v.erase(v.begin(), v.begin() + coarse);
     f.value = std::move(v);
+    // Quantised files leave out the details that round to 0: close the set again.
+    if (c == code::ValueCoding::Quantised) closeWithZeros(f);
+    if (std::int64_t(f.index.size()) > kept)
+        fail("the closure of the stored details holds " + std::to_string(f.index.size()) + " points, kept_count says at most " +
+             std::to_string(kept));
 }
 }  // namespace
 
@@ -278,7 +348,7 @@ WaveletFileSizes waveletFileSizes(const std::string& path) {
         s.details = datasetLength(path, root, "detail_index");
     } else if (s.version == 2) {
         s.coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
-        s.details = h5::readAttr<std::int64_t>(path, root, "detail_count");
+        s.details = h5::readAttr<std::int64_t>(path, root, "kept_count");
         if (s.coarse < 0 || s.details < 0) throw InputError(fileMessage(path, "negative coarse_count or detail_count"));
         s.valueCoding = h5::readStringAttr(path, root, "value_coding");
         s.quantStep = h5::readAttr<double>(path, root, "quant_step");

@@ -141,7 +141,10 @@ TEST_F(ConvertFixture, VtkReadersFindTheCellsCountsAndValues) {
 // at that eps; a smaller one is refused with a warning and ignored.
 TEST_F(ConvertFixture, LargerEpsRethresholdsSmallerIsIgnored) {
     const std::string vol = volume("v.npy", {33, 33, 17});
-    ASSERT_EQ(runWavamr("encode " + vol + " -o " + p("fine.wlt.h5") + " --eps 1e-4").status, 0);
+    // Exact values (version 1): a quantised fine file moves details at the
+    // threshold by up to half a step, so its re-threshold may keep one point
+    // more or less than encode at 1e-2 does.
+    ASSERT_EQ(runWavamr("encode " + vol + " -o " + p("fine.wlt.h5") + " --eps 1e-4 --format-version 1").status, 0);
     RunResult coarse = runWavamr("encode " + vol + " -o " + p("coarse.wlt.h5") + " --eps 1e-2 --json");
     ASSERT_EQ(coarse.status, 0);
     const json c = json::parse(coarse.out);

@@ -145,6 +145,24 @@ TEST(WaveletCoding, QuantisedFileKeepsThePointwiseBound) {
                     }
                 }
             }
+    // A coarser quantisation (theta = 2) rounds some kept details to 0: the file
+    // leaves them out and the reader closes the set again; the decoded field is
+    // that of every kept detail quantised in place, bit for bit.
+    {
+        const std::array<int, 3> n{37, 29, 31};
+        const WaveletField f = encodeFeature(n, 4, false, 1e-3);
+        const WaveletFileOptions o = quantised(2.0);
+        writeWaveletFile(v2, f, o);
+        const WaveletField g = readWaveletFile(v2);
+        expectSameField(g, codedField(f, o));
+        EXPECT_LT(g.detailCount(), f.detailCount());
+        g.validate("theta 2");
+        WaveletField inPlace = f;
+        const double q = quantisationStep(f, o);
+        for (double& v : inPlace.value) v = double(std::llround(v / q)) * q;
+        inPlace.coarse = g.coarse;
+        EXPECT_EQ(decode(g), decode(inPlace));
+    }
     RecordProperty("worst_C", std::to_string(worst));
     std::cout << "worst C with quantisation 1: " << worst << "\n";
     fs::remove_all(dir);
@@ -221,6 +239,8 @@ TEST(WaveletCoding, RejectsCorruptCodedPayloads) {
         {"count_up", "g.attrs['detail_count']=g.attrs['detail_count']+1", ""},
         {"count_down", "g.attrs['detail_count']=g.attrs['detail_count']-1", ""},
         {"count_huge", "g.attrs['detail_count']=10**15", "detail_count 1000000000000000 is outside"},
+        {"kept_huge", "g.attrs['kept_count']=10**15", "kept_count 1000000000000000 is outside"},
+        {"kept_small", "g.attrs['kept_count']=g.attrs['detail_count']", "kept_count says at most"},
         {"coarse_count", "g.attrs['coarse_count']=7", "coarse_count 7"},
         {"index_bytes", "g.attrs['index_bytes']=g.attrs['index_bytes']+1", "the file's counts say"},
         {"value_bytes_huge", "g.attrs['value_bytes']=10**12", "value_bytes"},
