@@ -268,7 +268,9 @@ TEST_F(Wabbit, EncodeAndConvertAgreeOnTheField) {
     const std::string path = make(3, "new", 0, "full");
     const std::string wlt = (dir / "e.wlt.h5").string(), a = (dir / "a.vtu").string(), b = (dir / "b.vtu").string();
     const std::string bin = wavamr::test::binary();
-    ASSERT_EQ(std::system((bin + " encode " + path + " --eps 1e-3 --check --json -o " + wlt + " > " + (dir / "e.json").string()).c_str()), 0);
+    // --quant 0: the file keeps the values as they are (encode quantises them
+    // by default, which would make the two meshes differ by up to eps*||u||).
+    ASSERT_EQ(std::system((bin + " encode " + path + " --eps 1e-3 --quant 0 --check --json -o " + wlt + " > " + (dir / "e.json").string()).c_str()), 0);
     ASSERT_EQ(std::system((bin + " convert " + wlt + " -o " + a + " > /dev/null").c_str()), 0);
     ASSERT_EQ(std::system((bin + " convert " + path + " --eps 1e-3 -o " + b + " > /dev/null").c_str()), 0);
     EXPECT_FALSE(slurp(a).empty());
