@@ -2,6 +2,7 @@
 // the in-memory field, the point-wise bound with quantisation, sparse fields
 // far larger than memory could hold densely, and corrupt coded payloads.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 
 #include "../../io/src/detail_code.h"
 #include "sparse_field_util.h"
+#include "test_env.h"
 #include "wavamr/error.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/wavelet/threshold.h"
@@ -261,6 +263,18 @@ TEST(WaveletCoding, RejectsCorruptCodedPayloads) {
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
         expectInputError((dir / (std::string(c.name) + ".wlt.h5")).string(), c.needle);
+    }
+    // The command line: exit status 2, the file and the stream named, no output.
+    for (const char* name : {"trunc_index", "flipped_value", "garbage_index"}) {
+        const std::string bad = (dir / (std::string(name) + ".wlt.h5")).string(), out = (dir / "out.npy").string();
+        const std::string err = (dir / "err.txt").string();
+        const int status = std::system((wavamr::test::binary() + " decode " + bad + " -o " + out + " 2> " + err).c_str());
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << name << " " << status;
+        std::ifstream in(err);
+        const std::string msg((std::istreambuf_iterator<char>(in)), {});
+        EXPECT_NE(msg.find(bad), std::string::npos) << msg;
+        EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
+        EXPECT_FALSE(fs::exists(out)) << name;
     }
     fs::remove_all(dir);
 }
