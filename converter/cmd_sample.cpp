@@ -22,6 +22,15 @@ namespace wavamr::cli {
 
 namespace {
 
+/// A sample written as *.wlt.h5 is coded as encode codes it by default
+/// (version 2, details quantised with --quant 1), so that sample -> .wlt.h5
+/// equals sample -> .npy -> encode.
+WaveletFileOptions sampleFileOptions() {
+    WaveletFileOptions o;
+    o.quantisation = 1.0;
+    return o;
+}
+
 struct SampleArgs {
     Common common;
     std::string name, output, dims, dtype = "float32", qn = "4,2,0", norm = "max";
@@ -223,7 +232,7 @@ void addSampleCommand(CLI::App& app) {
             const WaveletField f = samples::sampleTopDown(s, to, &st);
             const double tGenerate = genTime.seconds();
             Stopwatch writeTime;
-            writeWaveletFile(a->output, f);
+            writeWaveletFile(a->output, f, sampleFileOptions());
             nlohmann::json j = fieldFigures(f);
             j["name"] = a->name;
             j["output"] = a->output;
@@ -276,7 +285,7 @@ void addSampleCommand(CLI::App& app) {
             Progress bar(a->common, "encode");
             eo.progress = bar.callback();
             const WaveletField f = encode(v, eo);
-            writeWaveletFile(a->output, f);
+            writeWaveletFile(a->output, f, sampleFileOptions());
             j = fieldFigures(f);
             j["sampler"] = "dense";
             j["details_kept"] = f.detailCount();
