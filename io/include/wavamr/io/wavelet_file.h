@@ -6,7 +6,8 @@
 /// Version 2 (the default) codes them: per level and family, the kept points
 /// as gaps between their positions on the family's lattice (LEB128 varints),
 /// the values as integers of a quantisation step (zigzag varints) or as
-/// float32/float64, each stream one zstd frame. Both versions are read.
+/// float32/float64, each stream one zstd frame (quantised details that round
+/// to 0 are not stored; the reader closes the set again). Both versions are read.
 
 #include <cstdint>
 #include <string>
@@ -38,8 +39,11 @@ struct WaveletFileOptions {
 double quantisationStep(const WaveletField& field, const WaveletFileOptions& opt);
 
 /// The field that readWaveletFile returns for a file written from @p field
-/// with @p opt: the same points, values quantised (or rounded to float32) as the
-/// file stores them. Use it to measure the error of what is written.
+/// with @p opt: values quantised (or rounded to float32) as the file stores
+/// them; with quantisation, the details that round to 0 are left out and the
+/// set closed under the stencils again (the same points for quantisation <= 1,
+/// possibly fewer, all of value 0, above). Its decode equals that of every kept
+/// detail quantised in place. Use it to measure the error of what is written.
 WaveletField codedField(const WaveletField& field, const WaveletFileOptions& opt);
 
 /// Writes @p field atomically. Round trip with readWaveletFile is exact for
