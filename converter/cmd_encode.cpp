@@ -30,7 +30,7 @@ struct EncodeArgs {
     Common common;
     std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little", array, maxMemory;
     int order = 4, levels = -1, formatVersion = 2;
-    double eps = 1e-2, quant = 1.0;
+    double eps = 1e-2, quant = 0.5;
     bool check = false, inMemory = false;
 };
 
@@ -132,7 +132,7 @@ void addEncodeCommand(CLI::App& app) {
     cmd->add_option("--array", a->array, ".vti only: point-data array to read (default: the active scalars)");
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) an encode predicted to need more, e.g. 4G (default: available memory)");
     cmd->add_option("--quant", a->quant, "Quantisation of the kept details (format 2): step 2*THETA*eps*||u||, each value off by at most "
-                                         "THETA*eps*||u||; 0 stores them unquantised (float32 for a float32 input) (default 1)")
+                                         "THETA*eps*||u||; 0 stores them unquantised (float32 for a float32 input) (default 0.5)")
         ->check(CLI::Range(0.0, 1e6));
     cmd->add_option("--format-version", a->formatVersion, "Layout of the *.wlt.h5: 2 (coded details) or 1 (uint64 index + float64 value "
                                                           "per detail, the layout before issue 16) (default 2)")

@@ -23,11 +23,11 @@ namespace wavamr::cli {
 namespace {
 
 /// A sample written as *.wlt.h5 is coded as encode codes it by default
-/// (version 2, details quantised with --quant 1), so that sample -> .wlt.h5
+/// (version 2, details quantised with --quant 0.5), so that sample -> .wlt.h5
 /// equals sample -> .npy -> encode.
 WaveletFileOptions sampleFileOptions() {
     WaveletFileOptions o;
-    o.quantisation = 1.0;
+    o.quantisation = 0.5;
     return o;
 }
 

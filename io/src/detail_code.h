@@ -3,6 +3,7 @@
 // in docs/formats.md): per level j and family f, the kept points as gaps
 // between their positions on the family's lattice, and the values as
 // quantised integers or floats; each stream one zstd frame.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,9 +39,11 @@ void decodeIndices(const std::string& file, std::int64_t total, const std::vecto
 
 /// Quantised integer of each value: round(d / q).
 std::vector<std::int64_t> quantise(const std::vector<double>& values, double q);
-/// Step of the coarse values where the details' step is @p q: q/1024 (the
-/// coarse values are few, and an error in them reaches every point).
-inline double coarseStep(double q) { return q / 1024; }
+/// Step of the coarse values where the details' step is @p q: the power of two
+/// at or below q/1024 (the coarse values are few, and an error in them reaches
+/// every point; a power of two keeps integers and other short binary fractions,
+/// a constant field's samples for one, exact).
+inline double coarseStep(double q) { return std::ldexp(1.0, std::ilogb(q / 1024)); }
 /// The value stream before compression: the first @p head values (the coarse
 /// ones) quantised with coarseStep(q), the others with q (Quantised).
 std::vector<std::uint8_t> encodeValues(const std::vector<double>& values, std::size_t head, ValueCoding c, double q);

@@ -218,10 +218,10 @@ TEST(DecodeRegion, EncodeRethresholdsAWaveletFile) {
     writeWaveletFile(wlt, f);
     for (double eps : {0.0, 1e-3, 2e-2}) {
         const nlohmann::json j = runJson("encode " + wlt + " -o " + out + " --eps " + std::to_string(eps));
-        // What encode writes: version 2, details quantised with --quant 1 (the
+        // What encode writes: version 2, details quantised with --quant 0.5 (the
         // default) where eps > 0, float32 values for a float32 source otherwise.
         WaveletFileOptions o;
-        o.quantisation = 1.0;
+        o.quantisation = 0.5;
         o.float32Values = f.sourceType == "float32";
         const WaveletField g = readWaveletFile(out), want = codedField(eps > 0 ? rethreshold(f, eps) : f, o);
         EXPECT_EQ(j["points_kept"].get<std::int64_t>(), want.keptCount());

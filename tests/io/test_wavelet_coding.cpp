@@ -112,8 +112,9 @@ TEST(WaveletCoding, LosslessVersion2EqualsVersion1AndTheField) {
 }
 
 // max |u - u_eps| <= 5 eps ||u|| still holds with the details quantised to the
-// step 2*eps*||u|| (theta = 1, encode's default): the bound test of the wavelet
-// core, run on what the file gives back.
+// step 2*theta*eps*||u|| (theta = 0.5, encode's default): the bound test of the
+// wavelet core, run on what the file gives back, and on the field of report's
+// stability section (where theta = 1 reached C = 6.5, order 6, 33^3).
 TEST(WaveletCoding, QuantisedFileKeepsThePointwiseBound) {
     const fs::path dir = tempDir();
     const std::string v1 = (dir / "v1.wlt.h5").string(), v2 = (dir / "v2.wlt.h5").string();
@@ -126,14 +127,14 @@ TEST(WaveletCoding, QuantisedFileKeepsThePointwiseBound) {
                 for (double eps : {1e-1, 1e-2, 1e-3, 1e-4}) {
                     const WaveletField f = encodeFeature(n, order, periodic, eps);
                     const double tol = eps * f.normValue;
-                    const WaveletFileOptions o = quantised(1.0);
-                    EXPECT_DOUBLE_EQ(quantisationStep(f, o), 2 * tol);
+                    const WaveletFileOptions o = quantised(0.5);
+                    EXPECT_DOUBLE_EQ(quantisationStep(f, o), tol);
                     writeWaveletFile(v2, f, o);
                     const WaveletField g = readWaveletFile(v2);
                     expectSameField(g, codedField(f, o));
-                    // Each stored value is off by at most q/2 = eps ||u||.
+                    // Each stored value is off by at most q/2 = eps ||u|| / 2.
                     ASSERT_EQ(g.value.size(), f.value.size());
-                    for (std::size_t t = 0; t < f.value.size(); ++t) ASSERT_LE(std::abs(g.value[t] - f.value[t]), tol * (1 + 1e-12));
+                    for (std::size_t t = 0; t < f.value.size(); ++t) ASSERT_LE(std::abs(g.value[t] - f.value[t]), 0.5 * tol * (1 + 1e-12));
                     const std::vector<double> back = decode(g);
                     const double err = maxAbsDiff(back, u);
                     worst = std::max(worst, err / tol);
@@ -165,8 +166,41 @@ TEST(WaveletCoding, QuantisedFileKeepsThePointwiseBound) {
         inPlace.coarse = g.coarse;
         EXPECT_EQ(decode(g), decode(inPlace));
     }
+    // The stability section's field: x / (n - 1) on every axis.
+    for (int order : {2, 4, 6})
+        for (int n : {17, 33, 37, 64}) {
+            const std::array<int, 3> dims{n, n, n};
+            std::vector<double> u(std::size_t(n) * n * n);
+            std::size_t t = 0;
+            for (int k = 0; k < n; ++k)
+                for (int j = 0; j < n; ++j)
+                    for (int i = 0; i < n; ++i) {
+                        const double x = double(i) / (n - 1), y = double(j) / (n - 1), z = double(k) / (n - 1);
+                        const double r2 = (x - 0.9) * (x - 0.9) + (y - 0.85) * (y - 0.85) + (z - 0.1) * (z - 0.1);
+                        u[t++] = std::exp(-r2 / 0.004) + 0.3 * std::cos(3 * x + 2 * y) * (1 + z);
+                    }
+            EncodeOptions eo;
+            eo.order = order;
+            eo.eps = 1e-2;
+            const WaveletField f = encode(u.data(), dims, eo);
+            writeWaveletFile(v2, f, quantised(0.5));
+            const double err = maxAbsDiff(decode(readWaveletFile(v2)), u);
+            worst = std::max(worst, err / (1e-2 * f.normValue));
+            EXPECT_LE(err, 5 * 1e-2 * f.normValue) << "stability field, order " << order << " n " << n;
+        }
+    // A constant field: exact (its coarse samples are multiples of the coarse
+    // step, a power of two), with quantisation.
+    {
+        const std::array<int, 3> dims{33, 33, 33};
+        const std::vector<double> u(std::size_t(33) * 33 * 33, 3.5);
+        EncodeOptions eo;
+        eo.eps = 1e-2;
+        const WaveletField f = encode(u.data(), dims, eo);
+        writeWaveletFile(v2, f, quantised(0.5));
+        EXPECT_EQ(maxAbsDiff(decode(readWaveletFile(v2)), u), 0.0);
+    }
     RecordProperty("worst_C", std::to_string(worst));
-    std::cout << "worst C with quantisation 1: " << worst << "\n";
+    std::cout << "worst C with quantisation 0.5: " << worst << "\n";
     fs::remove_all(dir);
 }
 
