@@ -17,7 +17,7 @@ For each input and eps:
 PSNR = 20 log10(range / RMS error), range = max - min of the input.
 Results go to bench/results/compress.json with the machine and the command.
 
-usage: bench/compress/run_compress.py [--build DIR] [--eps 1e-4,1e-3,1e-2,1e-1] [--quant 1] [--tmp /tmp] [--quick]
+usage: bench/compress/run_compress.py [--build DIR] [--eps 1e-4,1e-3,1e-2,1e-1] [--quant 0.5] [--tmp /tmp] [--quick]
 """
 import argparse
 import json
@@ -99,7 +99,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--eps", default="1e-4,1e-3,1e-2,1e-1")
-    ap.add_argument("--quant", type=float, default=1.0)
+    ap.add_argument("--quant", type=float, default=0.5)
     ap.add_argument("--tmp", default="/tmp")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "compress.json"))
