@@ -12,8 +12,19 @@ endif()
 option(WAVAMR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WAVAMR_BUILD_BENCHMARKS "Build the benchmarks in bench/" OFF)
 option(WAVAMR_USE_CGAL "Build the CGAL Delaunay tetrahedralisation backend" ON)
+option(WAVAMR_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; ASan+UBSan on every module; tests off)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(WAVAMR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WAVAMR_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  # Coverage instrumentation for libFuzzer in our own code; sanitizer reports abort.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  set(WAVAMR_BUILD_TESTS OFF)
+  set(WAVAMR_BUILD_BENCHMARKS OFF)
+endif()
 
 # TBB through its own config first: OpenVDB's folder holds a FindTBB module
 # that would define the same targets again when VTK asks for TBB's config.
@@ -41,6 +52,9 @@ foreach(module wavelet samples amr tetra io render pipeline converter)
   endif()
 endforeach()
 
+if(WAVAMR_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(WAVAMR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

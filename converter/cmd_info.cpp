@@ -1,5 +1,6 @@
 // wavamr info FILE [--json]
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 
@@ -74,8 +75,10 @@ void addInfoCommand(CLI::App& app) {
             const auto mm = std::minmax_element(v.values.begin(), v.values.end());
             j["range"] = {*mm.first, *mm.second};
         } else {
-            if (fileBytes(a->input) == 0 && !std::ifstream(a->input))
-                throw InputError(fileMessage(a->input, "cannot open the file"));
+            // stat, not open: a FIFO would block an ifstream.
+            std::error_code ec;
+            if (!std::filesystem::exists(a->input, ec)) throw InputError(fileMessage(a->input, "cannot open the file (missing)"));
+            if (!std::filesystem::is_regular_file(a->input, ec)) throw InputError(fileMessage(a->input, "not a regular file"));
             throw InputError(fileMessage(a->input, "not a wavamr wavelet file nor a known volume format"));
         }
         j["file"] = a->input;

@@ -27,3 +27,13 @@ foreach(module wavelet samples amr tetra io render converter)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The fuzz targets (fuzz/, scripts/fuzz) as one ctest, label "fuzz": builds
+# them with clang-14 in build-fuzz/ (ASan+UBSan), replays the corpus and runs
+# each target 20 s. Registered when clang++-14 is there; `ctest -LE fuzz` skips it.
+find_program(WAVAMR_CLANGXX14 clang++-14)
+if(WAVAMR_CLANGXX14)
+  add_test(NAME fuzz_readers COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz)
+  set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1800
+    ENVIRONMENT "WAVAMR_FUZZ_SECONDS=20;WAVAMR_FUZZ_BUILD=${PROJECT_BINARY_DIR}/fuzz-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
+endif()

@@ -1,5 +1,6 @@
 #include "hdf5_util.h"
 
+#include "input_checks.h"
 #include "wavamr/error.h"
 
 namespace wavamr::h5 {
@@ -59,9 +60,7 @@ File File::open(const std::string& path) {
 
 File File::openChecked(const std::string& path) {
     Silence quiet;
-    FILE* probe = std::fopen(path.c_str(), "rb");
-    if (!probe) throw InputError(fileMessage(path, "cannot open the file (missing or unreadable)"));
-    std::fclose(probe);
+    detail::requireRegularFile(path);  // stat, not open: a FIFO would block
     if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(fileMessage(path, "not an HDF5 file (or truncated)"));
     File f;
     f.h_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), Handle::FileK);
@@ -136,6 +135,12 @@ template std::int64_t readAttr<std::int64_t>(const std::string&, hid_t, const ch
 
 std::string readStringAttr(const std::string& file, hid_t obj, const char* name) {
     Handle a = openAttr(file, obj, name);
+    {
+        // H5Aread writes every element: a string array would overrun one string's room.
+        Handle space(H5Aget_space(a.id()), Handle::DataspaceK);
+        if (H5Sget_simple_extent_npoints(space.id()) != 1)
+            throw InputError(fileMessage(file, std::string("attribute '") + name + "' is not a single string"));
+    }
     Handle type(H5Aget_type(a.id()), Handle::DatatypeK);
     if (H5Tget_class(type.id()) != H5T_STRING)
         throw InputError(fileMessage(file, std::string("attribute '") + name + "' is not a string"));
@@ -161,7 +166,7 @@ std::vector<T> readVectorAttr(const std::string& file, hid_t obj, const char* na
     Handle a = openAttr(file, obj, name);
     Handle space(H5Aget_space(a.id()), Handle::DataspaceK);
     const hssize_t n = H5Sget_simple_extent_npoints(space.id());
-    if (n < 0 || (expected && std::size_t(n) != expected))
+    if (n < 0 || n > (1 << 20) || (expected && std::size_t(n) != expected))
         throw InputError(fileMessage(file, std::string("attribute '") + name + "' has " + std::to_string(n) +
                                                " values, expected " + std::to_string(expected)));
     std::vector<T> v(static_cast<std::size_t>(n));
@@ -196,31 +201,80 @@ template void writeDataset<int>(hid_t, const char*, const std::vector<int>&, con
 template void writeDataset<std::int64_t>(hid_t, const char*, const std::vector<std::int64_t>&, const std::vector<hsize_t>&);
 template void writeDataset<std::uint64_t>(hid_t, const char*, const std::vector<std::uint64_t>&, const std::vector<hsize_t>&);
 
-template <class T>
-std::vector<T> readDataset(const std::string& file, hid_t loc, const std::string& name, std::vector<hsize_t>* shape) {
+void checkDatasetStorage(const std::string& file, hid_t ds, const std::string& name, std::uint64_t count) {
+    if (count > (std::uint64_t(1) << 40))
+        throw InputError(fileMessage(file, "dataset '" + name + "' declares " + std::to_string(count) + " values (at most 2^40)"));
+    if (count == 0) return;
+    Handle type(H5Dget_type(ds), Handle::DatatypeK);
+    const std::size_t width = type.valid() ? H5Tget_size(type.id()) : 0;
+    if (width == 0 || width > 64) throw InputError(fileMessage(file, "dataset '" + name + "' has an unreadable type"));
+    Handle dcpl(H5Dget_create_plist(ds), Handle::PlistK);
+    if (!dcpl.valid()) throw InputError(fileMessage(file, "dataset '" + name + "' has no readable layout"));
+    const H5D_layout_t layout = H5Pget_layout(dcpl.id());
+    if (layout == H5D_COMPACT) return;  // held in the object header, already read
+    const int filters = layout == H5D_CHUNKED ? H5Pget_nfilters(dcpl.id()) : 0;
+    const long double need = (long double)count * (long double)width;
+    const long double stored = (long double)H5Dget_storage_size(ds);
+    const long double ratio = filters > 0 ? 1100.0L : 1.0L;
+    if (stored * ratio < need)
+        throw InputError(fileMessage(file, "dataset '" + name + "' declares " + std::to_string(count) + " values (" +
+                                               std::to_string(std::uint64_t(need)) + " bytes) but the file stores " +
+                                               std::to_string(std::uint64_t(stored)) + " bytes for it (truncated or corrupt)"));
+}
+
+std::vector<hsize_t> datasetShape(const std::string& file, hid_t loc, const std::string& name) {
     if (!hasLink(loc, name)) throw InputError(fileMessage(file, "missing dataset '" + name + "'"));
     Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), Handle::DatasetK);
     if (!ds.valid()) throw InputError(fileMessage(file, "'" + name + "' is not a readable dataset"));
     Handle space(H5Dget_space(ds.id()), Handle::DataspaceK);
-    const int rank = H5Sget_simple_extent_ndims(space.id());
-    std::vector<hsize_t> dims(std::size_t(std::max(rank, 0)));
-    if (rank > 0) H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
-    hsize_t total = 1;
-    for (hsize_t d : dims) total *= d;
+    const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.id()) : -1;
+    if (rank < 0 || rank > 32) throw InputError(fileMessage(file, "dataset '" + name + "' has no readable shape"));
+    std::vector<hsize_t> dims(std::size_t(rank), 0);
+    if (rank > 0 && H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr) < 0)
+        throw InputError(fileMessage(file, "dataset '" + name + "' has no readable shape"));
+    return dims;
+}
+
+namespace {
+std::string shapeText(const std::vector<hsize_t>& s) {
+    std::string t = "(";
+    for (std::size_t i = 0; i < s.size(); ++i) t += (i ? ", " : "") + std::to_string(s[i]);
+    return t + ")";
+}
+}  // namespace
+
+template <class T>
+std::vector<T> readDataset(const std::string& file, hid_t loc, const std::string& name, std::vector<hsize_t>* shape,
+                           const std::vector<hsize_t>* expected) {
+    const std::vector<hsize_t> dims = datasetShape(file, loc, name);
+    if (expected && dims != *expected)
+        throw InputError(fileMessage(file, "dataset '" + name + "' has shape " + shapeText(dims) + ", expected " + shapeText(*expected)));
+    Handle ds(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), Handle::DatasetK);
+    if (!ds.valid()) throw InputError(fileMessage(file, "'" + name + "' is not a readable dataset"));
+    std::uint64_t total = 1;
+    for (hsize_t d : dims)
+        if (__builtin_mul_overflow(total, std::uint64_t(d), &total))
+            throw InputError(fileMessage(file, "dataset '" + name + "' has a shape whose size overflows 64 bits"));
     Handle type(H5Dget_type(ds.id()), Handle::DatatypeK);
     const H5T_class_t cls = H5Tget_class(type.id());
     if (cls != H5T_INTEGER && cls != H5T_FLOAT)
         throw InputError(fileMessage(file, "dataset '" + name + "' is not numeric"));
-    std::vector<T> v(total);
+    checkDatasetStorage(file, ds.id(), name, total);
+    std::vector<T> v(static_cast<std::size_t>(total));
     if (total > 0 && H5Dread(ds.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
         throw InputError(fileMessage(file, "cannot read dataset '" + name + "' (corrupt or truncated)"));
     if (shape) *shape = dims;
     return v;
 }
-template std::vector<double> readDataset<double>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
-template std::vector<float> readDataset<float>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
-template std::vector<int> readDataset<int>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
-template std::vector<std::int64_t> readDataset<std::int64_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
-template std::vector<std::uint64_t> readDataset<std::uint64_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*);
+template std::vector<double> readDataset<double>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*,
+                                                    const std::vector<hsize_t>*);
+template std::vector<float> readDataset<float>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*,
+                                                    const std::vector<hsize_t>*);
+template std::vector<int> readDataset<int>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*,
+                                                    const std::vector<hsize_t>*);
+template std::vector<std::int64_t> readDataset<std::int64_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*,
+                                                    const std::vector<hsize_t>*);
+template std::vector<std::uint64_t> readDataset<std::uint64_t>(const std::string&, hid_t, const std::string&, std::vector<hsize_t>*,
+                                                    const std::vector<hsize_t>*);
 
 }  // namespace wavamr::h5

@@ -65,11 +65,23 @@ std::string readStringAttr(const std::string& file, hid_t obj, const char* name)
 template <class T>
 std::vector<T> readVectorAttr(const std::string& file, hid_t obj, const char* name, std::size_t expected = 0);
 
+/// Checks, before anything is allocated for it, that dataset @p ds (named
+/// @p name in messages) of @p count values is backed by the file: its stored
+/// bytes must cover count * (stored type size), allowing a compression filter
+/// at most 1:1100 (deflate's bound), and count must be at most 2^40.
+/// @throws InputError naming @p file and the dataset.
+void checkDatasetStorage(const std::string& file, hid_t ds, const std::string& name, std::uint64_t count);
+/// Dims of dataset @p name (missing: InputError), without reading it.
+std::vector<hsize_t> datasetShape(const std::string& file, hid_t loc, const std::string& name);
+
 /// Writes a contiguous dataset (chunked with shuffle+deflate when large).
 template <class T>
 void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const std::vector<hsize_t>& shape);
-/// Reads a whole dataset converted to T. @param shape [out] its dims, if given.
+/// Reads a whole dataset converted to T, after checkDatasetStorage.
+/// @param shape [out] its dims, if given.
+/// @param expected when given, the dims it must have (checked before reading).
 template <class T>
-std::vector<T> readDataset(const std::string& file, hid_t loc, const std::string& name, std::vector<hsize_t>* shape = nullptr);
+std::vector<T> readDataset(const std::string& file, hid_t loc, const std::string& name, std::vector<hsize_t>* shape = nullptr,
+                           const std::vector<hsize_t>* expected = nullptr);
 
 }  // namespace wavamr::h5

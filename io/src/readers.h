@@ -26,7 +26,7 @@ Volume readRaw(const std::string& path, const ReadOptions& options);
 Volume rawHeader(const std::string& path, const ReadOptions& options);
 /// VTK XML image data: point data, options.array or the first scalar array.
 Volume readVti(const std::string& path, const ReadOptions& options);
-/// NRRD, attached (.nrrd) or detached (.nhdr) header, through vtkNrrdReader.
+/// NRRD, attached (.nrrd) or detached (.nhdr) header, by our own strict reader (volume_nrrd.cpp).
 Volume readNrrd(const std::string& path);
 /// One numeric dataset of rank 1 to 3, C order (nz, ny, nx) (see volume_hdf5.cpp
 /// for the origin/spacing attributes it honours).

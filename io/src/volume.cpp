@@ -1,8 +1,11 @@
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include "input_checks.h"
 #include "readers.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
@@ -57,7 +60,103 @@ void checkFinite(const std::string& file, const Volume& v) {
                                                    " value at sample " + std::to_string(i)));
 }
 
+namespace {
+
+/// The header dict of a .npy, parsed strictly: a Python literal
+/// {'descr': '<f4', 'fortran_order': False, 'shape': (nz, ny, nx), } with
+/// exactly these three keys, padded with spaces and ended by a newline.
+struct NpyDict {
+    std::string descr, fortran;
+    std::vector<std::int64_t> shape;
+};
+
+class NpyDictParser {
+public:
+    NpyDictParser(const std::string& path, const std::string& text) : path_(path), t_(text) {}
+    NpyDict parse() {
+        NpyDict d;
+        bool haveDescr = false, haveFortran = false, haveShape = false;
+        expect('{');
+        while (true) {
+            skip();
+            if (peek() == '}') break;
+            const std::string key = quoted();
+            expect(':');
+            skip();
+            if (key == "descr" && !haveDescr) d.descr = quoted(), haveDescr = true;
+            else if (key == "fortran_order" && !haveFortran) d.fortran = word(), haveFortran = true;
+            else if (key == "shape" && !haveShape) d.shape = tuple(), haveShape = true;
+            else fail("unexpected or repeated key '" + key + "'");
+            skip();
+            if (peek() == ',') ++at_;
+            else if (peek() != '}') fail("expected ',' or '}' after the value of '" + key + "'");
+        }
+        ++at_;
+        while (at_ < t_.size() && (t_[at_] == ' ' || t_[at_] == '\n')) ++at_;
+        if (at_ != t_.size()) fail("bytes after the closing '}'");
+        if (!haveDescr || !haveFortran || !haveShape) fail("it needs 'descr', 'fortran_order' and 'shape'");
+        if (d.fortran != "True" && d.fortran != "False") fail("'fortran_order' is neither True nor False");
+        return d;
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InputError(fileMessage(path_, "bad .npy header: " + what));
+    }
+    char peek() const { return at_ < t_.size() ? t_[at_] : '\0'; }
+    void skip() {
+        while (at_ < t_.size() && t_[at_] == ' ') ++at_;
+    }
+    void expect(char c) {
+        skip();
+        if (peek() != c) fail(std::string("expected '") + c + "'");
+        ++at_;
+    }
+    std::string quoted() {
+        skip();
+        const char q = peek();
+        if (q != '\'' && q != '"') fail("expected a quoted string");
+        const auto close = t_.find(q, at_ + 1);
+        if (close == std::string::npos) fail("unterminated string");
+        std::string s = t_.substr(at_ + 1, close - at_ - 1);
+        at_ = close + 1;
+        return s;
+    }
+    std::string word() {
+        const std::size_t s = at_;
+        while (at_ < t_.size() && std::isalpha(static_cast<unsigned char>(t_[at_]))) ++at_;
+        return t_.substr(s, at_ - s);
+    }
+    std::vector<std::int64_t> tuple() {
+        expect('(');
+        std::vector<std::int64_t> out;
+        while (true) {
+            skip();
+            if (peek() == ')') break;
+            const std::size_t s = at_;
+            while (at_ < t_.size() && std::isdigit(static_cast<unsigned char>(t_[at_]))) ++at_;
+            // numpy writes plain decimal integers; 'L' was Python 2's long suffix.
+            std::int64_t n = 0;
+            if (!parseInt64(t_.substr(s, at_ - s), n)) fail("a shape entry is not a non-negative integer below 2^63");
+            if (peek() == 'L') ++at_;
+            out.push_back(n);
+            skip();
+            if (peek() == ',') ++at_;
+            else if (peek() != ')') fail("expected ',' or ')' in the shape");
+            if (out.size() > 32) fail("more than 32 axes");
+        }
+        ++at_;
+        return out;
+    }
+    const std::string& path_;
+    const std::string& t_;
+    std::size_t at_ = 0;
+};
+
+}  // namespace
+
 NpyLayout readNpyHeader(const std::string& path) {
+    const std::uint64_t fileSize = requireRegularFile(path);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fileMessage(path, "cannot open the file"));
     char magic[8];
@@ -65,6 +164,7 @@ NpyLayout readNpyHeader(const std::string& path) {
         throw InputError(fileMessage(path, "not a .npy file (bad magic)"));
     const int major = (unsigned char)magic[6];
     std::uint32_t hlen = 0;
+    std::uint64_t prefix = 10;
     if (major == 1) {
         unsigned char b[2];
         if (!in.read(reinterpret_cast<char*>(b), 2)) throw InputError(fileMessage(path, "truncated .npy header"));
@@ -73,55 +173,54 @@ NpyLayout readNpyHeader(const std::string& path) {
         unsigned char b[4];
         if (!in.read(reinterpret_cast<char*>(b), 4)) throw InputError(fileMessage(path, "truncated .npy header"));
         hlen = b[0] | (b[1] << 8) | (b[2] << 16) | (std::uint32_t(b[3]) << 24);
+        prefix = 12;
     } else {
         throw InputError(fileMessage(path, "unsupported .npy version " + std::to_string(major)));
     }
+    if (hlen > (1u << 20)) throw InputError(fileMessage(path, "bad .npy header: " + std::to_string(hlen) + " bytes long (at most 1 MiB)"));
+    if (prefix + hlen > fileSize)
+        throw InputError(fileMessage(path, "truncated .npy header: it declares " + std::to_string(hlen) + " bytes, the file has " +
+                                               std::to_string(fileSize - std::min(fileSize, prefix)) + " after the magic"));
     std::string header(hlen, '\0');
-    if (hlen > (1u << 20) || !in.read(header.data(), hlen)) throw InputError(fileMessage(path, "truncated .npy header"));
-    auto field = [&](const std::string& key) -> std::string {
-        const auto at = header.find("'" + key + "'");
-        if (at == std::string::npos) throw InputError(fileMessage(path, "the .npy header has no '" + key + "'"));
-        auto colon = header.find(':', at);
-        std::size_t s = colon + 1;
-        while (s < header.size() && header[s] == ' ') ++s;
-        std::size_t e = s;
-        if (header[s] == '(') e = header.find(')', s) + 1;
-        else if (header[s] == '\'') e = header.find('\'', s + 1) + 1;
-        else e = header.find_first_of(",}", s);
-        return header.substr(s, e - s);
-    };
-    const std::string descr = field("descr"), fortran = field("fortran_order"), shapeText = field("shape");
-    // descr like '<f4', '|u1', '>i2'
-    if (descr.size() < 5) throw InputError(fileMessage(path, "bad dtype " + descr));
-    const char endian = descr[1], kind = descr[2];
-    const int width = std::atoi(descr.substr(3, descr.size() - 4).c_str());
+    if (!in.read(header.data(), hlen)) throw InputError(fileMessage(path, "truncated .npy header"));
+    if (header.find('\0') != std::string::npos) throw InputError(fileMessage(path, "bad .npy header: it holds a NUL byte"));
+    const NpyDict dict = NpyDictParser(path, header).parse();
+    const std::string& descr = dict.descr;
+    // descr like '<f4', '|u1', '>i2', '=f8' (native: little-endian here)
+    if (descr.size() != 3) throw InputError(fileMessage(path, "unsupported .npy dtype '" + descr + "'"));
+    const char endian = descr[0], kind = descr[1], widthChar = descr[2];
+    const int width = widthChar - '0';
     std::string dtype;
     if (kind == 'f' && (width == 4 || width == 8)) dtype = width == 4 ? "float32" : "float64";
     else if (kind == 'u' && (width == 1 || width == 2 || width == 4 || width == 8)) dtype = "uint" + std::to_string(8 * width);
     else if (kind == 'i' && (width == 1 || width == 2 || width == 4 || width == 8)) dtype = "int" + std::to_string(8 * width);
-    else throw InputError(fileMessage(path, "unsupported .npy dtype " + descr + " (integers and float32/float64 only)"));
-    std::vector<long long> shape;
-    {
-        std::string s = shapeText.substr(1, shapeText.size() - 2);
-        std::stringstream ss(s);
-        std::string tok;
-        while (std::getline(ss, tok, ',')) {
-            if (tok.find_first_not_of(' ') == std::string::npos) continue;
-            shape.push_back(std::atoll(tok.c_str()));
-        }
-    }
+    else throw InputError(fileMessage(path, "unsupported .npy dtype '" + descr + "' (integers and float32/float64 only)"));
+    if (!(endian == '<' || endian == '>' || endian == '=' || (endian == '|' && width == 1)))
+        throw InputError(fileMessage(path, "unsupported .npy dtype '" + descr + "' (byte order '" + std::string(1, endian) +
+                                               "' for a " + std::to_string(width) + "-byte type)"));
+    const std::vector<std::int64_t>& shape = dict.shape;
     if (shape.empty() || shape.size() > 3)
         throw InputError(fileMessage(path, "a volume needs 1 to 3 axes, the .npy has " + std::to_string(shape.size())));
-    for (long long s : shape)
-        if (s <= 0) throw InputError(fileMessage(path, "zero-size axis in .npy shape " + shapeText));
+    std::array<std::int64_t, 3> dims{1, 1, 1};
+    // C order (nz, ny, nx): the last axis is x.
+    for (std::size_t a = 0; a < shape.size(); ++a) {
+        dims[a] = shape[shape.size() - 1 - a];
+        if (dims[a] <= 0) throw InputError(fileMessage(path, "zero-size axis in .npy shape"));
+    }
     NpyLayout l;
-    l.fortran = fortran.find("True") != std::string::npos;
+    l.fortran = dict.fortran == "True";
     l.rank = int(shape.size());
     l.bigEndian = endian == '>';
     l.width = width;
-    l.dataOffset = std::uint64_t(in.tellg());
-    // C order (nz, ny, nx): the last axis is x.
-    for (std::size_t a = 0; a < shape.size(); ++a) l.header.dims[a] = int(shape[shape.size() - 1 - a]);
+    l.dataOffset = prefix + hlen;
+    checkGeometry(path, dims, l.header.origin, l.header.spacing);
+    const std::uint64_t count = std::uint64_t(dims[0]) * std::uint64_t(dims[1]) * std::uint64_t(dims[2]);
+    const std::uint64_t need = checkedMul(path, count, std::uint64_t(width), "the data size");
+    const std::uint64_t have = fileSize - l.dataOffset;
+    if (have != need)
+        throw InputError(fileMessage(path, (have < need ? "truncated: the shape and dtype need " : "size mismatch: the shape and dtype need ") +
+                                               std::to_string(need) + " bytes of samples, the file has " + std::to_string(have)));
+    for (int a = 0; a < 3; ++a) l.header.dims[std::size_t(a)] = int(dims[std::size_t(a)]);
     l.header.dtype = dtype;
     return l;
 }
@@ -174,7 +273,9 @@ Volume readVolume(const std::string& path, const ReadOptions& opt) {
         const auto at = path.find(sep);
         if (at != std::string::npos) {
             const std::size_t cut = at + std::strlen(sep) - 1;
-            return detail::readHdf5Dataset(path.substr(0, cut), path.substr(cut + 1));
+            Volume v = detail::readHdf5Dataset(path.substr(0, cut), path.substr(cut + 1));
+            detail::checkGeometry(path, v.dims, v.origin, v.spacing);
+            return v;
         }
     }
     const std::string e = extensionOf(path);
@@ -184,6 +285,8 @@ Volume readVolume(const std::string& path, const ReadOptions& opt) {
     else if (e == ".vti") v = detail::readVti(path, opt);
     else if (e == ".nrrd" || e == ".nhdr") v = detail::readNrrd(path);
     else throw InputError(fileMessage(path, "unknown volume format '" + e + "' (expected .npy, .raw, .vti, .nrrd, .nhdr or FILE.h5:/dataset)"));
+    // Every reader's geometry, whatever it came from: finite and representable.
+    detail::checkGeometry(path, v.dims, v.origin, v.spacing);
     return v;
 }
 

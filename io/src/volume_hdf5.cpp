@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "hdf5_util.h"
+#include "input_checks.h"
 #include "readers.h"
 #include "wavamr/error.h"
 #include "wavamr/io/volume.h"
@@ -95,10 +96,12 @@ Hdf5Volume openHdf5Volume(const std::string& file, const std::string& datasetPat
     Volume& v = out.header;
     out.where = where;
     out.rank = rank;
+    std::array<std::int64_t, 3> dims{1, 1, 1};
     for (int a = 0; a < rank; ++a) {
         const hsize_t n = shape[std::size_t(rank - 1 - a)];  // the last axis is x
         if (n == 0) throw InputError(fileMessage(where, std::string("zero-size axis ") + char('x' + a)));
         if (n > hsize_t(1) << 30) throw InputError(fileMessage(where, std::string("axis ") + char('x' + a) + " is too large"));
+        dims[std::size_t(a)] = std::int64_t(n);
         v.dims[std::size_t(a)] = int(n);
     }
     v.dtype = typeName(type.id());
@@ -108,6 +111,8 @@ Hdf5Volume openHdf5Volume(const std::string& file, const std::string& datasetPat
     if (readGeometry(where, ds.id(), "spacing", rank, v.spacing))
         for (int a = 0; a < rank; ++a)
             if (!(v.spacing[std::size_t(a)] > 0)) throw InputError(fileMessage(where, "attribute 'spacing' must be positive"));
+    checkGeometry(where, dims, v.origin, v.spacing);
+    h5::checkDatasetStorage(where, ds.id(), name, std::uint64_t(v.count()));
 
     return out;
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 
+#include "input_checks.h"
 #include "readers.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
@@ -45,19 +46,15 @@ Volume rawHeader(const std::string& path, const ReadOptions& opt) {
     if (opt.endian != "little" && opt.endian != "big")
         throw InputError(fileMessage(path, "--endian must be little or big, not '" + opt.endian + "'"));
 
-    std::error_code ec;
-    const std::filesystem::file_status st = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(st)) throw InputError(fileMessage(path, "cannot open the file (missing)"));
-    if (!std::filesystem::is_regular_file(st)) throw InputError(fileMessage(path, "not a regular file"));
-    const std::uintmax_t actual = std::filesystem::file_size(path, ec);
-    if (ec) throw InputError(fileMessage(path, "cannot read the file size"));
+    const std::uint64_t actual = requireRegularFile(path);
 
     Volume v;
     v.dims = opt.dims;
     v.dtype = opt.dtype;
+    checkGeometry(path, v.dims, v.origin, v.spacing);  // the sample count within 2^40
     const std::size_t width = std::size_t(dtypeSize(opt.dtype));
-    const std::uintmax_t count = std::uintmax_t(v.count());
-    const std::uintmax_t expected = count * width;
+    const std::uint64_t count = std::uint64_t(v.count());
+    const std::uint64_t expected = count * width;
     if (actual != expected)
         throw InputError(fileMessage(path, "size mismatch: --dims " + dimsText(opt.dims) + " of " + opt.dtype + " needs " +
                                                std::to_string(expected) + " bytes, the file has " +

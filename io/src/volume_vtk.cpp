@@ -1,5 +1,6 @@
-// .vti and .nrrd/.nhdr volumes through VTK's own readers (vtkXMLImageDataReader,
-// vtkNrrdReader). VTK reports problems through error events rather than
+// .vti volumes through VTK's own reader (vtkXMLImageDataReader), after a
+// strict check of the XML header (checkVtiHeader); NRRD has its own reader
+// (volume_nrrd.cpp). VTK reports problems through error events rather than
 // exceptions, and leaves garbage in the output when it does: every error event
 // of the reader and its executive is caught here and turned into an InputError.
 #include <vtkCommand.h>
@@ -8,7 +9,6 @@
 #include <vtkImageData.h>
 #include <vtkLogger.h>
 #include <vtkMatrix3x3.h>
-#include <vtkNrrdReader.h>
 #include <vtkOutputWindow.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
@@ -19,8 +19,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
+#include "input_checks.h"
 #include "readers.h"
 #include "wavamr/error.h"
 #include "wavamr/io/volume.h"
@@ -104,16 +106,6 @@ private:
     vtkLogger::Verbosity verbosity_;
 };
 
-void checkReadable(const std::string& path) {
-    std::error_code ec;
-    const auto st = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(st)) throw InputError(fileMessage(path, "cannot open the file (missing)"));
-    if (!std::filesystem::is_regular_file(st)) throw InputError(fileMessage(path, "not a regular file"));
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw InputError(fileMessage(path, "cannot open the file (unreadable)"));
-    std::fclose(f);
-}
-
 std::string dtypeOf(const std::string& path, int vtkType) {
     switch (vtkType) {
         case VTK_UNSIGNED_CHAR: return "uint8";
@@ -186,6 +178,164 @@ Volume toVolume(const std::string& path, vtkImageData* img, vtkDataArray* array)
     return v;
 }
 
+std::vector<double> numbersOf(const std::string& path, const std::string& what, const std::string& value, std::size_t n) {
+    std::vector<double> out;
+    std::stringstream ss(value);
+    std::string w;
+    while (ss >> w) {
+        double x = 0;
+        if (!parseDouble(w, x) || !std::isfinite(x))
+            throw InputError(fileMessage(path, what + " holds '" + w.substr(0, 30) + "', not a finite number"));
+        out.push_back(x);
+    }
+    if (out.size() != n) throw InputError(fileMessage(path, what + " has " + std::to_string(out.size()) + " values, expected " + std::to_string(n)));
+    return out;
+}
+
+int vtkTypeWidth(const std::string& t) {
+    if (t == "Int8" || t == "UInt8" || t == "Char" || t == "UChar") return 1;
+    if (t == "Int16" || t == "UInt16") return 2;
+    if (t == "Int32" || t == "UInt32" || t == "Float32") return 4;
+    if (t == "Int64" || t == "UInt64" || t == "Float64") return 8;
+    return 0;
+}
+
+/// The checks of docs/inputs.md (.vti) on the XML text, before VTK sees the
+/// file: extents within +-2^30 and sane, geometry finite, one piece that
+/// covers the whole extent, point arrays of known types, and each raw
+/// appended array's declared length (and, compressed, its blocks) within the
+/// file and equal to what the extent needs.
+void checkVtiHeader(const std::string& path, std::uint64_t fileSize) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(fileMessage(path, "cannot open the file (unreadable)"));
+    std::string text(static_cast<std::size_t>(std::min<std::uint64_t>(fileSize, std::uint64_t(1) << 20)), '\0');
+    in.read(text.data(), std::streamsize(text.size()));
+    const std::size_t appended = text.find("<AppendedData");
+    const std::string head = text.substr(0, appended);
+    std::size_t at = 0;
+    const auto file = xmlTagAttributes(path, head, "VTKFile", 0, at);
+    if (at == std::string::npos) throw InputError(fileMessage(path, "not a VTK XML image data file (.vti): no <VTKFile> tag in its first MiB"));
+    auto get = [](const std::map<std::string, std::string>& m, const char* k, const std::string& dflt = "") {
+        const auto it = m.find(k);
+        return it == m.end() ? dflt : it->second;
+    };
+    const std::string headerType = get(file, "header_type", "UInt32");
+    if (headerType != "UInt32" && headerType != "UInt64") throw InputError(fileMessage(path, "header_type '" + headerType + "' (UInt32 or UInt64)"));
+    const bool bigEndian = get(file, "byte_order", "LittleEndian") == "BigEndian";
+    const bool compressed = !get(file, "compressor").empty();
+    const auto image = xmlTagAttributes(path, head, "ImageData", 0, at);
+    if (at == std::string::npos) throw InputError(fileMessage(path, "no <ImageData> tag in its first MiB"));
+    const std::vector<double> ext = numbersOf(path, "WholeExtent", get(image, "WholeExtent"), 6);
+    std::array<std::int64_t, 3> dims{};
+    for (int a = 0; a < 3; ++a) {
+        for (int s = 0; s < 2; ++s) {
+            const double e = ext[std::size_t(2 * a + s)];
+            if (e != std::floor(e) || std::abs(e) > double(1 << 30))
+                throw InputError(fileMessage(path, "WholeExtent holds " + std::to_string(e) + " (integers within +-2^30 needed)"));
+        }
+        dims[std::size_t(a)] = std::int64_t(ext[std::size_t(2 * a + 1)]) - std::int64_t(ext[std::size_t(2 * a)]) + 1;
+        if (dims[std::size_t(a)] < 1)
+            throw InputError(fileMessage(path, "zero-size axis " + std::string(1, char('x' + a)) + " (extent " +
+                                                   std::to_string(std::int64_t(ext[std::size_t(2 * a)])) + ".." +
+                                                   std::to_string(std::int64_t(ext[std::size_t(2 * a + 1)])) + ")"));
+    }
+    std::array<double, 3> origin{0, 0, 0}, spacing{1, 1, 1};
+    if (image.count("Origin")) {
+        const auto o = numbersOf(path, "Origin", get(image, "Origin"), 3);
+        std::copy(o.begin(), o.end(), origin.begin());
+    }
+    if (image.count("Spacing")) {
+        const auto sp = numbersOf(path, "Spacing", get(image, "Spacing"), 3);
+        std::copy(sp.begin(), sp.end(), spacing.begin());
+    }
+    if (image.count("Direction")) numbersOf(path, "Direction", get(image, "Direction"), 9);
+    for (int a = 0; a < 3; ++a) origin[std::size_t(a)] += ext[std::size_t(2 * a)] * spacing[std::size_t(a)];
+    checkGeometry(path, dims, origin, spacing);
+    std::size_t pieceAt = 0;
+    const auto piece = xmlTagAttributes(path, head, "Piece", 0, pieceAt);
+    if (pieceAt == std::string::npos) throw InputError(fileMessage(path, "no <Piece> in the image data"));
+    if (numbersOf(path, "Piece Extent", get(piece, "Extent"), 6) != ext)
+        throw InputError(fileMessage(path, "the piece's Extent differs from the WholeExtent (one whole piece is read)"));
+    std::size_t second = 0;
+    xmlTagAttributes(path, head, "Piece", pieceAt + 1, second);
+    if (second != std::string::npos) throw InputError(fileMessage(path, "more than one <Piece> (one whole piece is read)"));
+    const std::uint64_t count = std::uint64_t(dims[0]) * std::uint64_t(dims[1]) * std::uint64_t(dims[2]);
+
+    // The appended section: '_' then the arrays' bytes.
+    std::uint64_t dataStart = 0;
+    bool rawAppended = false;
+    if (appended != std::string::npos) {
+        std::size_t aa = 0;
+        const auto ad = xmlTagAttributes(path, text, "AppendedData", appended, aa);
+        rawAppended = get(ad, "encoding") == "raw";
+        const auto underscore = text.find('_', text.find('>', aa));
+        if (underscore == std::string::npos) throw InputError(fileMessage(path, "truncated: no '_' starts the appended data"));
+        dataStart = underscore + 1;
+    }
+    const int hw = headerType == "UInt64" ? 8 : 4;
+    auto readWord = [&](std::uint64_t pos) -> std::uint64_t {
+        unsigned char b[8] = {};
+        if (pos + std::uint64_t(hw) > fileSize)
+            throw InputError(fileMessage(path, "truncated: the appended data ends inside an array's header"));
+        in.clear();
+        in.seekg(std::streamoff(pos));
+        in.read(reinterpret_cast<char*>(b), hw);
+        std::uint64_t v = 0;
+        for (int k = 0; k < hw; ++k) v |= std::uint64_t(b[bigEndian ? hw - 1 - k : k]) << (8 * k);
+        return v;
+    };
+    for (std::size_t from = 0;;) {
+        std::size_t da = 0;
+        const auto arr = xmlTagAttributes(path, head, "DataArray", from, da);
+        if (da == std::string::npos) break;
+        from = da + 1;
+        const std::string name = get(arr, "Name");
+        const int width = vtkTypeWidth(get(arr, "type"));
+        if (width == 0) throw InputError(fileMessage(path, "array '" + name + "' has an unknown type '" + get(arr, "type") + "'"));
+        std::int64_t comps = 1;
+        if (arr.count("NumberOfComponents") && (!parseInt64(get(arr, "NumberOfComponents"), comps) || comps < 1 || comps > 64))
+            throw InputError(fileMessage(path, "array '" + name + "' has NumberOfComponents '" + get(arr, "NumberOfComponents") + "'"));
+        const std::string format = get(arr, "format");
+        if (format != "ascii" && format != "binary" && format != "appended")
+            throw InputError(fileMessage(path, "array '" + name + "' has format '" + format + "' (ascii, binary or appended)"));
+        if (format != "appended") continue;
+        if (appended == std::string::npos) throw InputError(fileMessage(path, "array '" + name + "' is appended but there is no <AppendedData>"));
+        std::int64_t offset = -1;
+        if (!parseInt64(get(arr, "offset"), offset) || offset < 0)
+            throw InputError(fileMessage(path, "array '" + name + "' has offset '" + get(arr, "offset") + "'"));
+        if (!rawAppended) continue;  // base64: VTK's decoder counts what it gets (checked after the read)
+        // Only point arrays need to match the extent; cell arrays have one value less per axis.
+        const std::uint64_t need = checkedMul(path, checkedMul(path, count, std::uint64_t(comps), "an array's size"),
+                                              std::uint64_t(width), "an array's size");
+        const std::uint64_t pos = dataStart + std::uint64_t(offset);
+        std::uint64_t stored = 0, expanded = 0, headerBytes = std::uint64_t(hw);
+        if (!compressed) {
+            expanded = stored = readWord(pos);
+        } else {
+            const std::uint64_t blocks = readWord(pos), blockSize = readWord(pos + hw), last = readWord(pos + 2 * std::uint64_t(hw));
+            if (blocks > (fileSize / std::uint64_t(hw)))
+                throw InputError(fileMessage(path, "truncated: array '" + name + "' declares " + std::to_string(blocks) + " compressed blocks"));
+            headerBytes = std::uint64_t(hw) * (3 + blocks);
+            for (std::uint64_t b = 0; b < blocks; ++b) {
+                const std::uint64_t c = readWord(pos + std::uint64_t(hw) * (3 + b));
+                if (c > fileSize) throw InputError(fileMessage(path, "truncated: array '" + name + "' has a block longer than the file"));
+                stored += c;
+            }
+            expanded = blocks == 0 ? 0 : (blocks - 1) * blockSize + (last ? last : blockSize);
+            if (blockSize > (std::uint64_t(1) << 40) || last > blockSize)
+                throw InputError(fileMessage(path, "array '" + name + "' has a bad compression header"));
+        }
+        const bool pointArray = head.rfind("<PointData", da) != std::string::npos &&
+                                head.rfind("<PointData", da) > (head.rfind("</PointData", da) == std::string::npos ? 0 : head.rfind("</PointData", da));
+        if (pointArray && expanded != need)
+            throw InputError(fileMessage(path, "array '" + name + "' declares " + std::to_string(expanded) + " bytes, the extent needs " +
+                                                   std::to_string(need)));
+        if (pos + headerBytes + stored > fileSize)
+            throw InputError(fileMessage(path, "truncated: array '" + name + "' needs " + std::to_string(stored) + " bytes at byte " +
+                                                   std::to_string(pos + headerBytes) + ", the file has " + std::to_string(fileSize)));
+    }
+}
+
 std::string arrayNames(vtkPointData* pd) {
     std::string names;
     for (int i = 0; i < pd->GetNumberOfArrays(); ++i) {
@@ -198,7 +348,7 @@ std::string arrayNames(vtkPointData* pd) {
 }  // namespace
 
 Volume readVti(const std::string& path, const ReadOptions& opt) {
-    checkReadable(path);
+    checkVtiHeader(path, requireRegularFile(path));
     QuietScope quiet;
     auto reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
     auto errors = vtkSmartPointer<ErrorCatcher>::New();
@@ -227,151 +377,6 @@ Volume readVti(const std::string& path, const ReadOptions& opt) {
                                                    "; cell data is not read)"));
     }
     return toVolume(path, img, array);
-}
-
-namespace {
-
-/// The few header fields VTK's NRRD reader reinterprets (see readNrrd).
-struct NrrdHeader {
-    int dimension = 0;
-    std::vector<long long> sizes;
-    std::vector<double> spacing;  // per axis; 0 where the header gives none
-    std::string space;
-};
-
-std::vector<std::string> splitWords(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string w;
-    while (ss >> w) out.push_back(w);
-    return out;
-}
-
-NrrdHeader parseNrrdHeader(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    NrrdHeader h;
-    std::string line;
-    std::size_t bytes = 0;
-    while (std::getline(in, line) && bytes < (1u << 20)) {
-        bytes += line.size() + 1;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.empty()) break;  // end of an attached header
-        const auto colon = line.find(": ");
-        if (line[0] == '#' || colon == std::string::npos) continue;
-        const std::string field = line.substr(0, colon), value = line.substr(colon + 2);
-        if (field == "dimension") h.dimension = std::atoi(value.c_str());
-        else if (field == "sizes")
-            for (const auto& w : splitWords(value)) h.sizes.push_back(std::atoll(w.c_str()));
-        else if (field == "spacings")
-            for (const auto& w : splitWords(value)) h.spacing.push_back(w == "nan" || w == "NaN" ? 0.0 : std::atof(w.c_str()));
-        else if (field == "space directions") {
-            h.spacing.clear();
-            for (const auto& w : splitWords(value)) {
-                if (w == "none") {
-                    h.spacing.push_back(0.0);
-                    continue;
-                }
-                std::string t = w;
-                for (char& c : t)
-                    if (c == '(' || c == ')' || c == ',') c = ' ';
-                double sum = 0;
-                for (const auto& x : splitWords(t)) sum += std::atof(x.c_str()) * std::atof(x.c_str());
-                h.spacing.push_back(std::sqrt(sum));
-            }
-        } else if (field == "space") h.space = value;
-    }
-    return h;
-}
-
-}  // namespace
-
-// vtkNrrdReader reinterprets two things, both undone here so that the volume
-// holds the samples in the file's order, x fastest, as the NRRD format defines:
-//  - it takes a fastest axis of 9 samples or fewer as vector components: for a
-//    header of dimension <= 3 those are the x axis of a scalar volume;
-//  - for the spaces left-anterior-superior / LAS / 3D-left-handed it reads the
-//    rows bottom-up (FileLowerLeft off), mirroring y: the rows are put back.
-Volume readNrrd(const std::string& path) {
-    checkReadable(path);
-    QuietScope quiet;
-    auto reader = vtkSmartPointer<vtkNrrdReader>::New();
-    auto errors = vtkSmartPointer<ErrorCatcher>::New();
-    errors->watch(reader);
-    if (!reader->CanReadFile(path.c_str())) throw InputError(fileMessage(path, "not a NRRD file (no NRRD000x magic line)"));
-    const NrrdHeader header = parseNrrdHeader(path);
-    // Checked here because vtkNrrdReader crashes on some of these.
-    if (header.dimension < 1 || header.dimension > 4 || header.sizes.size() != std::size_t(header.dimension))
-        throw InputError(fileMessage(path, "the header needs 'dimension' 1 to 3 and as many 'sizes'"));
-    for (long long n : header.sizes)
-        if (n < 1) throw InputError(fileMessage(path, "zero-size axis in 'sizes'"));
-    if (header.dimension == 4) throw InputError(fileMessage(path, "4-D or vector samples; a volume needs 1 to 3 scalar axes"));
-    if (header.dimension == 1 || (header.dimension == 2 && header.sizes[0] <= 9))
-        throw InputError(fileMessage(path, "VTK's NRRD reader cannot read 1-D data (nor 2-D data with 9 samples or fewer "
-                                           "along x); write it as .npy or .raw instead"));
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    // vtkImageReader's words, as an error or only a warning, for a data file
-    // shorter than the header says.
-    const std::array<const std::string*, 4> messages{&errors->firstError, &errors->firstWarning, &quiet.firstError(), &quiet.firstWarning()};
-    for (const std::string* m : messages)
-        if (m->find("File operation failed") != std::string::npos)
-            throw InputError(fileMessage(path, "truncated: the data is shorter than the header's sizes and type need"));
-    if (!errors->firstError.empty()) throw InputError(fileMessage(path, errors->firstError));
-    if (reader->GetErrorCode() != 0 || !quiet.firstError().empty())
-        throw InputError(fileMessage(path, "VTK could not read the file (corrupt or truncated)"));
-    vtkImageData* img = reader->GetOutput();
-    vtkDataArray* array = img && img->GetPointData() ? img->GetPointData()->GetScalars() : nullptr;
-    if (!array) throw InputError(fileMessage(path, "no samples in the file"));
-
-    const int comps = array->GetNumberOfComponents();
-    if (comps > 1 && !(header.dimension >= 1 && header.dimension <= 3 && header.sizes.size() == std::size_t(header.dimension) &&
-                       header.sizes[0] == comps))
-        throw InputError(fileMessage(path, "vector samples (" + std::to_string(comps) + " components); a volume needs one"));
-    // Geometry and values as VTK sees them, then back to the file's frame.
-    Volume v;
-    int ext[6];
-    img->GetExtent(ext);
-    std::array<int, 3> vtkDims{};
-    for (int a = 0; a < 3; ++a) vtkDims[a] = ext[2 * a + 1] - ext[2 * a] + 1;
-    v.dtype = dtypeOf(path, array->GetDataType());
-    const std::size_t n = std::size_t(array->GetNumberOfTuples()) * std::size_t(comps);
-    if (n != std::size_t(vtkDims[0]) * vtkDims[1] * vtkDims[2] * comps || n == 0)
-        throw InputError(fileMessage(path, "zero-size axis or sample count that does not match the sizes"));
-    v.values.resize(n);
-    switch (array->GetDataType()) {
-        vtkTemplateMacro(copyValues(static_cast<const VTK_TT*>(array->GetVoidPointer(0)), n, v.values.data()));
-    }
-    std::string space = header.space;
-    for (char& c : space) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (space == "left-anterior-superior" || space == "las" || space == "3d-left-handed") {
-        const std::size_t row = std::size_t(vtkDims[0]) * comps;
-        for (int k = 0; k < vtkDims[2]; ++k)
-            for (int j = 0; j < vtkDims[1] / 2; ++j) {
-                double* a = v.values.data() + (std::size_t(k) * vtkDims[1] + j) * row;
-                double* b = v.values.data() + (std::size_t(k) * vtkDims[1] + (vtkDims[1] - 1 - j)) * row;
-                std::swap_ranges(a, a + row, b);
-            }
-    }
-    const double* o = img->GetOrigin();
-    const double* s = img->GetSpacing();
-    if (comps == 1) {
-        v.dims = vtkDims;
-        for (int a = 0; a < 3; ++a) v.spacing[a] = s[a], v.origin[a] = o[a];
-    } else {
-        // x came out as components: sizes and spacings from the header itself.
-        v.dims = {1, 1, 1};
-        for (int a = 0; a < header.dimension; ++a) {
-            v.dims[a] = int(header.sizes[std::size_t(a)]);
-            const double sp = std::size_t(a) < header.spacing.size() ? header.spacing[std::size_t(a)] : 0.0;
-            v.spacing[a] = sp > 0 ? sp : 1.0;
-        }
-        for (int a = 0; a < 3; ++a) v.origin[a] = o[a];
-    }
-    for (int a = 0; a < 3; ++a)
-        if (!(v.spacing[a] > 0) || !std::isfinite(v.spacing[a]) || !std::isfinite(v.origin[a]))
-            throw InputError(fileMessage(path, "spacing must be positive and finite"));
-    checkFinite(path, v);
-    return v;
 }
 
 }  // namespace wavamr::detail

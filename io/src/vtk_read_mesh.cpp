@@ -20,10 +20,14 @@
 #include <vtkXMLFileReadTester.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <sstream>
 
+#include "input_checks.h"
 #include "wavamr/error.h"
 
 namespace wavamr {
@@ -83,18 +87,113 @@ std::string dataObjectName(int t) {
     }
 }
 
+std::vector<std::string> wordsOf(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string w;
+    while (ss >> w) out.push_back(w);
+    return out;
+}
+
+/// Legacy .vtk: VTK's reader trusts every count it reads (POINTS -1 crashes
+/// it, a huge one allocates before it reads). Every line that starts with a
+/// section keyword has its counts parsed here as whole non-negative integers
+/// that the file's bytes could hold (one byte a value at the least) before
+/// VTK opens it.
+void checkLegacyCounts(const std::string& path, std::uint64_t fileSize) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, what)); };
+    // keyword -> which words (1-based) are counts, and how many values each counts
+    struct Rule {
+        std::vector<int> countWords;
+        std::uint64_t valuesPer;
+    };
+    static const std::map<std::string, Rule> rules = {
+        {"POINTS", {{1}, 3}}, {"CELLS", {{1, 2}, 1}}, {"CELL_TYPES", {{1}, 1}}, {"POINT_DATA", {{1}, 1}},
+        {"CELL_DATA", {{1}, 1}}, {"OFFSETS", {{}, 1}}, {"CONNECTIVITY", {{}, 1}}, {"FIELD", {{2}, 1}},
+        {"SCALARS", {{3}, 1}}, {"COLOR_SCALARS", {{2}, 1}}, {"TEXTURE_COORDINATES", {{2}, 1}}, {"LOOKUP_TABLE", {{2}, 4}}};
+    int lines = 0;
+    while (std::getline(in, line)) {
+        if (++lines > 1 << 22) break;  // enough: the binary payload follows the keywords
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        const auto w = wordsOf(line);
+        if (w.empty()) continue;
+        if (line.find('\0') != std::string::npos && lines <= 4) fail("a NUL byte in the legacy VTK header");
+        const auto it = rules.find(w[0]);
+        if (it == rules.end()) continue;
+        for (int k : it->second.countWords) {
+            if (std::size_t(k) >= w.size()) {
+                if (w[0] == "SCALARS" || w[0] == "LOOKUP_TABLE") continue;  // optional component count / table name only
+                fail("the legacy VTK line '" + line.substr(0, 60) + "' lacks its count");
+            }
+            std::int64_t n = 0;
+            if (w[0] == "LOOKUP_TABLE" && !detail::parseInt64(w[std::size_t(k)], n)) continue;  // "LOOKUP_TABLE default"
+            if (!detail::parseInt64(w[std::size_t(k)], n) || n < 0)
+                fail("the legacy VTK line '" + line.substr(0, 60) + "' has a count that is not a non-negative integer");
+            if (double(n) * double(it->second.valuesPer) > double(fileSize))
+                fail("the legacy VTK line '" + line.substr(0, 60) + "' declares more values than the file's " + std::to_string(fileSize) +
+                     " bytes can hold (truncated?)");
+        }
+        if (w[0] == "SCALARS" && w.size() >= 4) {
+            std::int64_t c = 0;
+            if (!detail::parseInt64(w[3], c) || c < 1 || c > 4) fail("the legacy VTK line '" + line.substr(0, 60) + "' has 1 to 4 components");
+        }
+    }
+}
+
+/// XML .vtu: the counts VTK sizes its arrays by (NumberOfPoints and
+/// NumberOfCells of each piece, NumberOfComponents/NumberOfTuples of each
+/// array) are checked as whole non-negative integers that the file could hold,
+/// compressed at most 1:1100.
+void checkVtuCounts(const std::string& path, std::uint64_t fileSize) {
+    std::ifstream in(path, std::ios::binary);
+    std::string text(static_cast<std::size_t>(std::min<std::uint64_t>(fileSize, std::uint64_t(1) << 20)), '\0');
+    in.read(text.data(), std::streamsize(text.size()));
+    const std::string head = text.substr(0, text.find("<AppendedData"));
+    const double limit = 1100.0 * double(fileSize) + 4096;
+    auto count = [&](const std::map<std::string, std::string>& tag, const char* key, const char* tagName, bool required, double most) {
+        const auto it = tag.find(key);
+        if (it == tag.end()) {
+            if (required) throw InputError(fileMessage(path, std::string("a <") + tagName + "> without " + key));
+            return;
+        }
+        std::int64_t n = 0;
+        if (!detail::parseInt64(it->second, n) || n < 0 || double(n) > most)
+            throw InputError(fileMessage(path, std::string(tagName) + " " + key + "=\"" + it->second.substr(0, 30) +
+                                                   "\" (a non-negative integer the file could hold is needed)"));
+    };
+    for (std::size_t from = 0;;) {
+        std::size_t at = 0;
+        const auto piece = detail::xmlTagAttributes(path, head, "Piece", from, at);
+        if (at == std::string::npos) break;
+        from = at + 1;
+        count(piece, "NumberOfPoints", "Piece", true, limit / 3);
+        count(piece, "NumberOfCells", "Piece", true, limit);
+    }
+    for (std::size_t from = 0;;) {
+        std::size_t at = 0;
+        const auto arr = detail::xmlTagAttributes(path, head, "DataArray", from, at);
+        if (at == std::string::npos) break;
+        from = at + 1;
+        count(arr, "NumberOfComponents", "DataArray", false, 64);
+        count(arr, "NumberOfTuples", "DataArray", false, limit);
+        count(arr, "offset", "DataArray", false, double(fileSize));
+        const auto c = arr.find("NumberOfComponents");
+        if (c != arr.end() && c->second == "0") throw InputError(fileMessage(path, "a DataArray with NumberOfComponents=\"0\""));
+    }
+}
+
 }  // namespace
 
 CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
-    {
-        std::ifstream probe(path, std::ios::binary);
-        if (!probe) throw InputError(fileMessage(path, "cannot open the file"));
-    }
+    const std::uint64_t fileSize = detail::requireRegularFile(path);  // stat first: a FIFO would block
     ErrorCatcher errors;
     vtkSmartPointer<vtkUnstructuredGrid> grid;
     vtkNew<vtkXMLFileReadTester> tester;
     tester->SetFileName(path.c_str());
     if (tester->TestReadFile()) {
+        checkVtuCounts(path, fileSize);
         const std::string type = tester->GetFileDataType() ? tester->GetFileDataType() : "";
         if (type != "UnstructuredGrid")
             throw InputError(fileMessage(path, "is a VTK XML " + (type.empty() ? std::string("file of unknown type") : type + " file") +
@@ -110,6 +209,7 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
             throw InputError(fileMessage(path, "VTK could not read it: " + (errors.message.empty() ? std::string("read error") : errors.message)));
         grid = r->GetOutput();
     } else {
+        checkLegacyCounts(path, fileSize);
         vtkNew<vtkGenericDataObjectReader> g;
         g->SetFileName(path.c_str());
         const int type = g->ReadOutputType();
@@ -132,6 +232,8 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
     // One cell type, known to CellMesh.
     if (nCells > 0) {
         vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+        if (!types || types->GetNumberOfValues() < nCells)
+            throw InputError(fileMessage(path, "the cell types do not cover the " + std::to_string(nCells) + " cells"));
         const int first = types->GetValue(0);
         for (vtkIdType c = 1; c < nCells; ++c)
             if (types->GetValue(c) != first)
@@ -151,12 +253,19 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
         throw InputError(fileMessage(path, std::string("holds ") + cellTypeName(m.cellType) + " cells; " + cellTypeName(options.required) + " cells are required"));
     m.nodesPerCell = nodesOfCellType(m.cellType);
 
-    // Points.
+    // Points: finite, and within float's range (they become float32).
     m.points.resize(std::size_t(3 * nPoints));
     if (nPoints > 0) {
-        vtkDataArray* pd = grid->GetPoints()->GetData();
+        vtkDataArray* pd = grid->GetPoints() ? grid->GetPoints()->GetData() : nullptr;
+        if (!pd || pd->GetNumberOfTuples() < nPoints || pd->GetNumberOfComponents() != 3)
+            throw InputError(fileMessage(path, "the points array does not hold " + std::to_string(nPoints) + " points of 3 coordinates"));
         for (vtkIdType i = 0; i < nPoints; ++i)
-            for (int a = 0; a < 3; ++a) m.points[std::size_t(3 * i + a)] = float(pd->GetComponent(i, a));
+            for (int a = 0; a < 3; ++a) {
+                const double x = pd->GetComponent(i, a);
+                if (!std::isfinite(x) || std::abs(x) > double(std::numeric_limits<float>::max()))
+                    throw InputError(fileMessage(path, "point " + std::to_string(i) + " has a coordinate that is not finite in float32"));
+                m.points[std::size_t(3 * i + a)] = float(x);
+            }
     }
     // Cells.
     vtkCellArray* cells = grid->GetCells();
@@ -188,6 +297,19 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
             if (a && a->GetNumberOfComponents() == 1 && std::string(a->GetName() ? a->GetName() : "") != "level") field = a;
         }
     }
+    // Arrays VTK read shorter than the points (a truncated or inconsistent file).
+    auto checkLength = [&](vtkDataArray* a, vtkIdType n, const char* what) {
+        if (a && (a->GetNumberOfTuples() < n || a->GetNumberOfComponents() < 1))
+            throw InputError(fileMessage(path, std::string(what) + " array '" + (a->GetName() ? a->GetName() : "") + "' has " +
+                                                   std::to_string(a->GetNumberOfTuples()) + " values for " + std::to_string(n)));
+    };
+    auto levelOf = [&](double x, const char* what, vtkIdType i) {
+        if (!(x >= 0 && x <= 255)) throw InputError(fileMessage(path, std::string(what) + " 'level' " + std::to_string(i) + " is outside 0..255"));
+        return std::uint8_t(x);
+    };
+    checkLength(field, nPoints, "point");
+    checkLength(pdat->GetArray("level"), nPoints, "point");
+    checkLength(grid->GetCellData()->GetArray("level"), nCells, "cell");
     m.values.assign(std::size_t(nPoints), 0.0);
     if (field) {
         m.fieldName = field->GetName() ? field->GetName() : "";
@@ -195,10 +317,10 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
     }
     m.nodeLevel.assign(std::size_t(nPoints), 0);
     if (vtkDataArray* lv = pdat->GetArray("level"))
-        for (vtkIdType i = 0; i < nPoints; ++i) m.nodeLevel[std::size_t(i)] = std::uint8_t(lv->GetComponent(i, 0));
+        for (vtkIdType i = 0; i < nPoints; ++i) m.nodeLevel[std::size_t(i)] = levelOf(lv->GetComponent(i, 0), "point", i);
     m.cellLevel.assign(std::size_t(nCells), 0);
     if (vtkDataArray* lv = grid->GetCellData()->GetArray("level"))
-        for (vtkIdType c = 0; c < nCells; ++c) m.cellLevel[std::size_t(c)] = std::uint8_t(lv->GetComponent(c, 0));
+        for (vtkIdType c = 0; c < nCells; ++c) m.cellLevel[std::size_t(c)] = levelOf(lv->GetComponent(c, 0), "cell", c);
     return m;
 }
 

@@ -70,12 +70,24 @@ RawFile readRaw(const std::string& path) {
         h5::Handle type(H5Dget_type(ds.id()), h5::Handle::DatatypeK);
         const H5T_class_t cls = H5Tget_class(type.id());
         if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw InputError(fileMessage(path, "dataset 'blocks' is not numeric"));
+        // Extents checked before anything is sized by them: blocks of at most
+        // 2^12 points per axis, and values the file really stores.
+        std::uint64_t total = 1;
+        for (std::size_t a = 0; a < r.shape.size(); ++a) {
+            if (a > 0 && (r.shape[a] < 1 || r.shape[a] > 4096))
+                throw InputError(fileMessage(path, "dataset 'blocks' has " + std::to_string(r.shape[a]) +
+                                                       " points per block along an axis (1 to 4096 supported)"));
+            if (__builtin_mul_overflow(total, std::uint64_t(r.shape[a]), &total))
+                throw InputError(fileMessage(path, "dataset 'blocks' has a shape whose size overflows 64 bits"));
+        }
+        if (r.shape.size() == 3 || r.shape.size() == 4) h5::checkDatasetStorage(path, ds.id(), "blocks", total);
     }
     if (r.shape.size() != 3 && r.shape.size() != 4)
         throw InputError(fileMessage(path, "dataset 'blocks' has rank " + std::to_string(r.shape.size()) + " (expected 3 for 2-D, 4 for 3-D)"));
     r.dim = int(r.shape.size()) - 1;
     const std::size_t N = std::size_t(r.shape[0]);
     if (N == 0) throw InputError(fileMessage(path, "dataset 'blocks' holds no block"));
+    if (N > (std::size_t(1) << 31) - 1) throw InputError(fileMessage(path, "dataset 'blocks' holds more than 2^31 - 1 blocks"));
     h5::Handle ds(H5Dopen2(root, "blocks", H5P_DEFAULT), h5::Handle::DatasetK);
     const hid_t b = ds.id();
     for (const char* need : {"block-size", "domain-size"})
@@ -84,6 +96,9 @@ RawFile readRaw(const std::string& path) {
     const auto bsAttr = h5::readVectorAttr<int>(path, b, "block-size");
     for (std::size_t a = 0; a < bsAttr.size() && a < 3; ++a) r.blockSize[a] = bsAttr[a];
     r.domain = h5::readVectorAttr<double>(path, b, "domain-size");
+    for (double x : r.domain)
+        if (!std::isfinite(x) || !(x > 0) || x > 1e100)
+            throw InputError(fileMessage(path, "attribute 'domain-size' of 'blocks' holds " + std::to_string(x) + " (positive and at most 1e100 needed)"));
     if (int(r.domain.size()) < r.dim)
         throw InputError(fileMessage(path, "attribute 'domain-size' of 'blocks' has " + std::to_string(r.domain.size()) + " values for a " +
                                                std::to_string(r.dim) + "-D file"));
@@ -99,12 +114,27 @@ RawFile readRaw(const std::string& path) {
         const auto p = h5::readVectorAttr<int>(path, b, "periodic_BC");
         for (std::size_t a = 0; a < p.size() && a < 3; ++a) r.periodic[a] = p[a] != 0;
     }
-    std::vector<hsize_t> oshape, sshape;
-    r.origin = h5::readDataset<double>(path, root, "coords_origin", &oshape);
-    r.spacing = h5::readDataset<double>(path, root, "coords_spacing", &sshape);
+    // Shapes checked against the blocks before anything is read.
     const std::vector<hsize_t> want = {hsize_t(N), hsize_t(r.dim)};
-    if (oshape != want) throw InputError(fileMessage(path, "dataset 'coords_origin' is not (N, dim) = (" + std::to_string(N) + ", " + std::to_string(r.dim) + ")"));
-    if (sshape != want) throw InputError(fileMessage(path, "dataset 'coords_spacing' is not (N, dim)"));
+    r.origin = h5::readDataset<double>(path, root, "coords_origin", nullptr, &want);
+    r.spacing = h5::readDataset<double>(path, root, "coords_spacing", nullptr, &want);
+    for (std::size_t k = 0; k < r.origin.size(); ++k)
+        if (!std::isfinite(r.origin[k]) || !std::isfinite(r.spacing[k]))
+            throw InputError(fileMessage(path, std::string("dataset '") + (std::isfinite(r.origin[k]) ? "coords_spacing" : "coords_origin") +
+                                                   "': " + blockName(int(k / std::size_t(r.dim))) + " holds a non-finite value"));
+    if (h5::hasAttr(b, "max_level") && (r.treeMaxLevel < 0 || r.treeMaxLevel > 30 || r.treeMaxLevel * r.dim > 63))
+        throw InputError(fileMessage(path, "attribute 'max_level' of 'blocks' is " + std::to_string(r.treeMaxLevel) +
+                                               " (0 to 30, and at most 63 tree-code bits)"));
+    // A 1-D dataset of N entries, checked before it is read.
+    auto perBlock = [&](const char* name) {
+        const std::vector<hsize_t> s = h5::datasetShape(path, root, name);
+        std::uint64_t n = 1;
+        for (hsize_t x : s) n = x == 0 || n > (std::uint64_t(1) << 40) / x ? (x == 0 ? 0 : std::uint64_t(1) << 41) : n * x;
+        if (n != N)
+            throw InputError(fileMessage(path, std::string("dataset '") + name + "' has " + std::to_string(n) + " entries for " +
+                                                   std::to_string(N) + " blocks"));
+        return s;
+    };
 
     // Tree codes: numeric (current) or digit rows (version 20231602).
     r.index.assign(N, {0, 0, 0});
@@ -119,10 +149,12 @@ RawFile readRaw(const std::string& path) {
         if (D == 3) r.index[blk][2] += bz << (L - l);
     };
     if (h5::hasLink(root, "block_treecode_num")) {
-        r.treecode = h5::readDataset<std::int64_t>(path, root, "block_treecode_num");
+        const std::vector<hsize_t> tshape = perBlock("block_treecode_num");
+        r.treecode = h5::readDataset<std::int64_t>(path, root, "block_treecode_num", nullptr, &tshape);
         if (r.treecode.size() != N) throw InputError(fileMessage(path, "dataset 'block_treecode_num' has " + std::to_string(r.treecode.size()) + " entries for " + std::to_string(N) + " blocks"));
         if (!h5::hasLink(root, "level")) throw InputError(fileMessage(path, "dataset 'block_treecode_num' without dataset 'level'"));
-        r.level = h5::readDataset<int>(path, root, "level");
+        const std::vector<hsize_t> lshape = perBlock("level");
+        r.level = h5::readDataset<int>(path, root, "level", nullptr, &lshape);
         if (r.level.size() != N) throw InputError(fileMessage(path, "dataset 'level' has " + std::to_string(r.level.size()) + " entries for " + std::to_string(N) + " blocks"));
         if (r.treeMaxLevel < 0) throw InputError(fileMessage(path, "dataset 'blocks' has no attribute 'max_level' for its numeric tree codes"));
         for (std::size_t k = 0; k < N; ++k) {
@@ -138,9 +170,10 @@ RawFile readRaw(const std::string& path) {
             }
         }
     } else if (h5::hasLink(root, "block_treecode")) {
-        std::vector<hsize_t> tshape;
-        const std::vector<int> tc = h5::readDataset<int>(path, root, "block_treecode", &tshape);
-        if (tshape.size() != 2 || tshape[0] != N) throw InputError(fileMessage(path, "dataset 'block_treecode' is not (N, Jmax)"));
+        const std::vector<hsize_t> tshape = h5::datasetShape(path, root, "block_treecode");
+        if (tshape.size() != 2 || tshape[0] != N || tshape[1] > 30)
+            throw InputError(fileMessage(path, "dataset 'block_treecode' is not (N, Jmax) with Jmax at most 30"));
+        const std::vector<int> tc = h5::readDataset<int>(path, root, "block_treecode", nullptr, &tshape);
         const std::size_t J = std::size_t(tshape[1]);
         for (std::size_t k = 0; k < N; ++k) {
             int L = 0;
@@ -179,6 +212,8 @@ double wabbitTime(const std::string& path) {
 
 bool isWabbitFile(const std::string& path) {
     h5::Silence quiet;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return false;  // a FIFO would block H5Fis_hdf5
     if (H5Fis_hdf5(path.c_str()) <= 0) return false;
     try {
         h5::File f = h5::File::open(path);
@@ -235,7 +270,11 @@ Layout readLayout(const std::string& path) {
             const double x0 = r.origin[k * std::size_t(D) + col];
             if (!(dx > 0)) throw InputError(fileMessage(path, "dataset 'coords_spacing': " + blockName(int(k)) + " has a non-positive spacing"));
             const double width = d.domain[std::size_t(a)] / double(1 << L);
-            const int c = int(std::lround(width / dx));
+            const double ratio = width / dx;
+            if (!(ratio >= 0.5 && ratio < 4096.5))
+                throw InputError(fileMessage(path, "dataset 'coords_spacing': " + blockName(int(k)) + " spacing " + std::to_string(dx) +
+                                                       " gives " + std::to_string(ratio) + " cells per block (1 to 4096 supported)"));
+            const int c = int(std::lround(ratio));
             if (c < 1 || std::abs(c * dx - width) > 1e-6 * width)
                 throw InputError(fileMessage(path, "dataset 'coords_spacing': " + blockName(int(k)) + " spacing " + std::to_string(dx) +
                                                        " does not divide its level-" + std::to_string(L) + " width " + std::to_string(width)));
@@ -248,6 +287,9 @@ Layout readLayout(const std::string& path) {
                                                        std::to_string(r.index[k][std::size_t(a)]) + " on level " + std::to_string(L) + ")"));
             const double expected = r.index[k][std::size_t(a)] * width;
             const double shift = (expected - x0) / dx;
+            if (!(std::abs(shift) < 4096))
+                throw InputError(fileMessage(path, "dataset 'coords_origin': " + blockName(int(k)) + " origin " + std::to_string(x0) +
+                                                       " does not match its tree code (expected " + std::to_string(expected) + ")"));
             const int g = int(std::lround(shift));
             if (std::abs(shift - g) > 1e-6 || g < 0)
                 throw InputError(fileMessage(path, "dataset 'coords_origin': " + blockName(int(k)) + " origin " + std::to_string(x0) +
@@ -263,6 +305,9 @@ Layout readLayout(const std::string& path) {
             throw InputError(fileMessage(path, "dataset 'blocks' holds " + std::to_string(stored[std::size_t(a)]) + " points per block along " +
                                                    std::string(1, "xyz"[a]) + ", fewer than " + std::to_string(ghosts) + " ghosts + " +
                                                    std::to_string(cells[std::size_t(a)]) + " cells + 1"));
+        if (std::int64_t(cells[std::size_t(a)]) << d.maxLevel > (std::int64_t(1) << 30))
+            throw InputError(fileMessage(path, "the finest grid has " + std::to_string(std::int64_t(cells[std::size_t(a)]) << d.maxLevel) +
+                                                   " cells along " + std::string(1, "xyz"[a]) + " (at most 2^30)"));
         d.fineCells[std::size_t(a)] = cells[std::size_t(a)] << d.maxLevel;
     }
 

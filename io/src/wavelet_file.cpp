@@ -3,10 +3,13 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 #include "hdf5_util.h"
+#include "input_checks.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
 
@@ -59,6 +62,8 @@ void writeWaveletFile(const std::string& path, const WaveletField& f) {
 
 bool isWaveletFile(const std::string& path) {
     h5::Silence quiet;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return false;  // a FIFO would block H5Fis_hdf5
     if (H5Fis_hdf5(path.c_str()) <= 0) return false;
     try {
         h5::File file = h5::File::open(path);
@@ -101,6 +106,7 @@ WaveletField readWaveletFile(const std::string& path) {
         f.spacing[std::size_t(a)] = spacing[std::size_t(a)];
         if (!(spacing[std::size_t(a)] > 0)) throw InputError(fileMessage(path, "spacing must be positive"));
     }
+    detail::checkGeometry(path, std::array<int, 3>{dims[0], dims[1], dims[2]}, f.origin, f.spacing);
     f.name = h5::readStringAttr(path, root, "field_name");
     f.sourceType = h5::readStringAttr(path, root, "source_type");
     f.eps = h5::readAttr<double>(path, root, "eps");
@@ -112,10 +118,20 @@ WaveletField readWaveletFile(const std::string& path) {
     f.normValue = h5::readAttr<double>(path, root, "norm_value");
     f.inputMin = h5::readAttr<double>(path, root, "input_min");
     f.inputMax = h5::readAttr<double>(path, root, "input_max");
-    f.coarse = h5::readDataset<double>(path, root, "coarse");
-    f.groupOffset = h5::readDataset<std::int64_t>(path, root, "group_offset");
-    f.index = h5::readDataset<std::uint64_t>(path, root, "detail_index");
-    f.value = h5::readDataset<double>(path, root, "detail_value");
+    for (const double x : {f.eps, f.normValue, f.inputMin, f.inputMax})
+        if (!std::isfinite(x)) throw InputError(fileMessage(path, "a non-finite eps, norm_value, input_min or input_max"));
+    // Every extent checked against the grid and against the others before
+    // anything is read: nothing is sized by what the file merely declares.
+    const GridHierarchy& g = f.grid;
+    const std::vector<hsize_t> coarseShape = {hsize_t(g.count(2, 0)), hsize_t(g.count(1, 0)), hsize_t(g.count(0, 0))};
+    const std::vector<hsize_t> groupShape = {hsize_t((g.maxLevel() + 1) * 8 + 1)};
+    const std::vector<hsize_t> detailShape = h5::datasetShape(path, root, "detail_index");
+    if (detailShape.size() != 1 || detailShape[0] > hsize_t(g.paddedCount()))
+        throw InputError(fileMessage(path, "dataset 'detail_index' is not one-dimensional with at most one entry per grid point"));
+    f.coarse = h5::readDataset<double>(path, root, "coarse", nullptr, &coarseShape);
+    f.groupOffset = h5::readDataset<std::int64_t>(path, root, "group_offset", nullptr, &groupShape);
+    f.index = h5::readDataset<std::uint64_t>(path, root, "detail_index", nullptr, &detailShape);
+    f.value = h5::readDataset<double>(path, root, "detail_value", nullptr, &detailShape);
     f.validate(path);
     return f;
 }

@@ -1,6 +1,7 @@
 #include "wavamr/render/png.h"
 
 #include <png.h>
+#include <sys/stat.h>
 
 #include <csetjmp>
 #include <cstdio>
@@ -72,6 +73,9 @@ void writePng(const std::string& path, const PixelImage& image) {
 }
 
 PixelImage readPng(const std::string& path) {
+    struct stat fileStat {};
+    if (::stat(path.c_str(), &fileStat) != 0) throw InputError(fileMessage(path, "cannot open the file (missing)"));
+    if (!S_ISREG(fileStat.st_mode)) throw InputError(fileMessage(path, "not a regular file"));  // a FIFO would block fopen
     File f(std::fopen(path.c_str(), "rb"));
     if (!f) throw InputError(fileMessage(path, "cannot open the file"));
     png_byte sig[8];
@@ -94,9 +98,18 @@ PixelImage readPng(const std::string& path) {
     png_set_sig_bytes(png, 8);
     png_read_info(png, info);
     const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
-    if (w > 65536 || h > 65536) {
+    // Checked before any row is allocated: at most 2^26 pixels (8192 x 8192),
+    // and no more than deflate could have packed into the file (1:1032).
+    const std::uint64_t pixels = std::uint64_t(w) * std::uint64_t(h);
+    if (w > 65536 || h > 65536 || pixels > (std::uint64_t(1) << 26)) {
         png_destroy_read_struct(&png, &info, nullptr);
-        throw InputError(fileMessage(path, "image larger than 65536 pixels on a side"));
+        throw InputError(fileMessage(path, "the PNG header declares " + std::to_string(w) + " x " + std::to_string(h) +
+                                               " pixels (at most 2^26 pixels, 65536 on a side)"));
+    }
+    if (pixels > 1100 * std::uint64_t(fileStat.st_size) + 4096) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        throw InputError(fileMessage(path, "truncated: the PNG header declares " + std::to_string(w) + " x " + std::to_string(h) +
+                                               " pixels, more than its " + std::to_string(fileStat.st_size) + " bytes can hold"));
     }
     png_set_expand(png);     // palette -> RGB, gray < 8 bit -> 8 bit, tRNS -> alpha
     png_set_strip_16(png);

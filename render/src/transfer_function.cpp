@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sys/stat.h>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -267,6 +269,10 @@ TransferFunction parseTransferFunction(const std::string& text, const std::strin
 }
 
 TransferFunction readTransferFunction(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) throw InputError(fileMessage(path, "cannot open the transfer-function file (missing)"));
+    if (!S_ISREG(st.st_mode)) throw InputError(fileMessage(path, "not a regular file"));  // a FIFO would block
+    if (st.st_size > (1 << 24)) throw InputError(fileMessage(path, "a transfer-function file of more than 16 MiB"));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fileMessage(path, "cannot open the transfer-function file"));
     std::stringstream ss;

@@ -1,0 +1,11 @@
+// `check`'s reader of unstructured grids: legacy .vtk (first byte even) or XML .vtu.
+#include "fuzz_util.h"
+#include "wavamr/io/vtk_read_mesh.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    using namespace wavamr;
+    if (size < 1) return 0;
+    const std::string path = fuzz::writeScratch(data[0] & 1 ? "in.vtu" : "in.vtk", data + 1, size - 1);
+    fuzz::expectCleanOutcome([&] { readVtkMesh(path); });
+    return 0;
+}
