@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int a = 0; a < 3; ++a) {
         // Mostly small sizes, sometimes huge or negative ones.
         const int b = std::int8_t(data[a]);
-        opt.dims[a] = data[6] & (1 << a) ? b * 0x1000001 : b;
+        // unsigned arithmetic: wraps instead of overflowing (the harness's own UB, found by the first run)
+        opt.dims[a] = data[6] & (1 << a) ? int(std::int32_t(std::uint32_t(b) * 0x1000001u)) : b;
     }
     opt.dtype = types[data[3] % 11];
     opt.endian = data[4] & 1 ? "big" : (data[4] & 2 ? "little" : "middle");

@@ -57,16 +57,18 @@ for name, a, t, big in (("i2", head, "int16", False), ("u1", iron, "uint8", Fals
     put("raw", name + ".bin", opts + a.tobytes())
 
 # NRRD: first byte even = attached .nrrd, odd = detached .nhdr (+ "--data--" + data file).
-def nrrd_header(a, typ, endian="little", enc="raw", extra=""):
+def nrrd_header(a, typ, endian="little", enc="raw", extra="", spacings="spacings: 0.5 1 2\n"):
     nz, ny, nx = a.shape
-    return ("NRRD0004\n# seed\ntype: %s\ndimension: 3\nsizes: %d %d %d\nspacings: 0.5 1 2\nendian: %s\nencoding: %s\n%s"
-            % (typ, nx, ny, nz, endian, enc, extra)).encode()
+    return ("NRRD0004\n# seed\ntype: %s\ndimension: 3\nsizes: %d %d %d\n%sendian: %s\nencoding: %s\n%s"
+            % (typ, nx, ny, nz, spacings, endian, enc, extra)).encode()
 put("nrrd", "attached_i2.bin", b"\x00" + nrrd_header(head, "short") + b"\n" + head.tobytes())
 put("nrrd", "attached_be_f4.bin", b"\x00" + nrrd_header(head, "float", "big") + b"\n" + head.astype(">f4").tobytes())
 put("nrrd", "attached_ascii.bin", b"\x00" + nrrd_header(iron, "uchar", enc="ascii", extra="space origin: (1,2,3)\n") + b"\n" +
     " ".join(str(v) for v in iron.ravel()).encode() + b"\n")
 put("nrrd", "attached_dirs.bin", b"\x00" + nrrd_header(iron, "uint8", extra="space: left-posterior-superior\n"
-    "space directions: (2,0,0) (0,3,0) (0,0,4)\nkinds: domain domain domain\nkey:=value\n") + b"\n" + iron.tobytes())
+    "space directions: (2,0,0) (0,3,0) (0,0,4)\nkinds: domain domain domain\nkey:=value\n", spacings="") + b"\n" + iron.tobytes())
+import gzip  # noqa: E402
+put("nrrd", "attached_gzip.bin", b"\x00" + nrrd_header(head, "short", enc="gzip") + b"\n" + gzip.compress(head.tobytes()))
 put("nrrd", "detached.bin", b"\x01" + nrrd_header(head, "int16", extra="line skip: 0\nbyte skip: 0\ndata file: data.raw\n") +
     b"\n--data--\n" + head.tobytes())
 put("nrrd", "one_d.bin", b"\x00NRRD0005\ntype: double\ndimension: 1\nsizes: 6\nendian: little\nencoding: raw\n\n" +
@@ -75,6 +77,14 @@ put("nrrd", "one_d.bin", b"\x00NRRD0005\ntype: double\ndimension: 1\nsizes: 6\ne
 # .vti (VTK's writer): ascii, inline binary, appended raw / base64, zlib.
 import vtk  # noqa: E402
 from vtk.util import numpy_support  # noqa: E402
+
+
+def as_bytes(x):
+    return x if isinstance(x, (bytes, bytearray)) else x.encode("latin-1", "surrogateescape")
+
+
+def writer_output(w):
+    return as_bytes(w.GetOutputStdString() if hasattr(w, "GetOutputStdString") else w.GetOutputString())
 
 
 def image(a, vtype):
@@ -100,7 +110,7 @@ def vti_bytes(img, mode, compress, encode=False):
     else:
         w.SetCompressorTypeToNone()
     w.Write()
-    return w.GetOutputString().encode("latin-1") if isinstance(w.GetOutputString(), str) else bytes(w.GetOutputString())
+    return writer_output(w)
 
 
 for mode in ("ascii", "binary", "appended"):
@@ -133,8 +143,7 @@ for binary in (False, True):
     w.WriteToOutputStringOn()
     w.SetFileTypeToBinary() if binary else w.SetFileTypeToASCII()
     w.Write()
-    put("vtk_mesh", "legacy_%s.bin" % ("bin" if binary else "ascii"), b"\x00" + bytes(w.GetOutputStdString(), "latin-1")
-        if hasattr(w, "GetOutputStdString") else b"\x00" + w.GetOutputString().encode("latin-1"))
+    put("vtk_mesh", "legacy_%s.bin" % ("bin" if binary else "ascii"), b"\x00" + writer_output(w))
 for mode in ("ascii", "appended"):
     w = vtk.vtkXMLUnstructuredGridWriter()
     w.SetInputData(ug)
@@ -143,7 +152,7 @@ for mode in ("ascii", "appended"):
     w.SetCompressorTypeToNone()
     w.EncodeAppendedDataOff()
     w.Write()
-    put("vtk_mesh", "vtu_%s.bin" % mode, b"\x01" + w.GetOutputString().encode("latin-1"))
+    put("vtk_mesh", "vtu_%s.bin" % mode, b"\x01" + writer_output(w))
 
 # WABBIT: the independent writer of the tests, small grids.
 import tempfile  # noqa: E402

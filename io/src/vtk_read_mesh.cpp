@@ -95,6 +95,47 @@ std::vector<std::string> wordsOf(const std::string& s) {
     return out;
 }
 
+/// The legacy (pre-5.0) cell list after "CELLS n size": n records "k id1 ..
+/// idk" that must fill exactly size values. VTK copies each record's k ids
+/// unchecked (a k past the list read out of bounds; found by fuzz_vtk_mesh).
+/// Version 5 files (OFFSETS and CONNECTIVITY follow) are left alone.
+void walkLegacyCells(const std::string& path, std::ifstream& in, bool binary, std::int64_t n, std::int64_t size) {
+    const std::streampos start = in.tellg();
+    std::string peek;
+    {
+        std::getline(in, peek);
+        if (!binary && peek.find_first_not_of(" \t\r") == std::string::npos) std::getline(in, peek);
+        in.clear();
+        in.seekg(start);
+        if (peek.rfind("OFFSETS", 0) == 0 || peek.find("OFFSETS") != std::string::npos) return;
+    }
+    auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, "CELLS " + std::to_string(n) + " " + std::to_string(size) + ": " + what)); };
+    auto next = [&](std::int64_t& v) {
+        if (binary) {
+            unsigned char b[4];
+            if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
+            v = std::int32_t(std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3]);
+            return true;
+        }
+        std::string t;
+        return bool(in >> t) && detail::parseInt64(t, v);
+    };
+    std::int64_t used = 0;
+    for (std::int64_t c = 0; c < n; ++c) {
+        std::int64_t k = 0;
+        if (!next(k)) fail("the cell list ends early (truncated?)");
+        if (k < 0 || used + 1 + k > size) fail("cell " + std::to_string(c) + " has " + std::to_string(k) + " points, past the list's " + std::to_string(size) + " values");
+        for (std::int64_t i = 0; i < k; ++i) {
+            std::int64_t id = 0;
+            if (!next(id)) fail("the cell list ends early (truncated?)");
+        }
+        used += 1 + k;
+    }
+    if (used != size) fail("the cells fill " + std::to_string(used) + " values, not " + std::to_string(size));
+    std::string rest;
+    std::getline(in, rest);  // the end of the last line
+}
+
 /// Legacy .vtk: VTK's reader trusts every count it reads (POINTS -1 crashes
 /// it, a huge one allocates before it reads). Every line that starts with a
 /// section keyword has its counts parsed here as whole non-negative integers
@@ -114,12 +155,15 @@ void checkLegacyCounts(const std::string& path, std::uint64_t fileSize) {
         {"CELL_DATA", {{1}, 1}}, {"OFFSETS", {{}, 1}}, {"CONNECTIVITY", {{}, 1}}, {"FIELD", {{2}, 1}},
         {"SCALARS", {{3}, 1}}, {"COLOR_SCALARS", {{2}, 1}}, {"TEXTURE_COORDINATES", {{2}, 1}}, {"LOOKUP_TABLE", {{2}, 4}}};
     int lines = 0;
+    std::int64_t cellsCount = -1, typesCount = -1;
+    bool binary = false;
     while (std::getline(in, line)) {
         if (++lines > 1 << 22) break;  // enough: the binary payload follows the keywords
         if (!line.empty() && line.back() == '\r') line.pop_back();
         const auto w = wordsOf(line);
         if (w.empty()) continue;
         if (line.find('\0') != std::string::npos && lines <= 4) fail("a NUL byte in the legacy VTK header");
+        if (lines == 3) binary = w[0] == "BINARY";
         const auto it = rules.find(w[0]);
         if (it == rules.end()) continue;
         for (int k : it->second.countWords) {
@@ -135,11 +179,22 @@ void checkLegacyCounts(const std::string& path, std::uint64_t fileSize) {
                 fail("the legacy VTK line '" + line.substr(0, 60) + "' declares more values than the file's " + std::to_string(fileSize) +
                      " bytes can hold (truncated?)");
         }
+        std::int64_t first = 0;
+        if (w[0] == "CELLS" && cellsCount < 0 && detail::parseInt64(w[1], first)) {
+            cellsCount = first;
+            std::int64_t size = 0;
+            if (w.size() >= 3 && detail::parseInt64(w[2], size)) walkLegacyCells(path, in, binary, first, size);
+        }
+        if (w[0] == "CELL_TYPES" && typesCount < 0 && detail::parseInt64(w[1], first)) typesCount = first;
         if (w[0] == "SCALARS" && w.size() >= 4) {
             std::int64_t c = 0;
             if (!detail::parseInt64(w[3], c) || c < 1 || c > 4) fail("the legacy VTK line '" + line.substr(0, 60) + "' has 1 to 4 components");
         }
     }
+    // Version 5 files count offsets (cells + 1) in CELLS, older ones cells.
+    if (typesCount > 0 && cellsCount < 0) fail("CELL_TYPES " + std::to_string(typesCount) + " without a CELLS section");
+    if (typesCount >= 0 && cellsCount >= 0 && cellsCount != typesCount && cellsCount != typesCount + 1)
+        fail("CELLS " + std::to_string(cellsCount) + " does not match CELL_TYPES " + std::to_string(typesCount));
 }
 
 /// XML .vtu: the counts VTK sizes its arrays by (NumberOfPoints and
@@ -270,12 +325,14 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
     // Cells.
     vtkCellArray* cells = grid->GetCells();
     vtkNew<vtkIdTypeArray> conn;
-    cells->ExportLegacyFormat(conn);  // n, ids..., n, ids...
+    // A grid without cells may have no cell array at all (found by fuzz_vtk_mesh).
+    if (!cells && nCells > 0) throw InputError(fileMessage(path, "declares " + std::to_string(nCells) + " cells but holds no connectivity"));
+    if (cells) cells->ExportLegacyFormat(conn);  // n, ids..., n, ids...
     const vtkIdType len = conn->GetNumberOfValues();
     const bool wide = nPoints >= std::numeric_limits<std::int32_t>::max() || nCells * m.nodesPerCell >= std::numeric_limits<std::int32_t>::max();
     vtkIdType at = 0;
     for (vtkIdType c = 0; c < nCells; ++c) {
-        if (at >= len || conn->GetValue(at) != m.nodesPerCell)
+        if (at + m.nodesPerCell >= len || conn->GetValue(at) != m.nodesPerCell)
             throw InputError(fileMessage(path, "cell " + std::to_string(c) + " does not have " + std::to_string(m.nodesPerCell) + " points"));
         for (int k = 1; k <= m.nodesPerCell; ++k) {
             const vtkIdType v = conn->GetValue(at + k);

@@ -366,11 +366,19 @@ TEST(Hardening, MeshCountsAreCheckedBeforeVtkReads) {
         {"POINTS 3 float\n0 0 0 1 0 0 0 1 0\nCELLS 1 -4\n3 0 1 2\n", "not a non-negative integer"},
         {"POINTS 3 float\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 99999999999\n5\n", "more values than the file"},
         {"POINTS 3 float\n0 0 0 1 0 0 0 1 0\nCELLS x 4\n", "not a non-negative integer"},
+        // Found by fuzz_vtk_mesh: a cell record longer than the list (VTK read past it).
+        {"POINTS 3 float\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n1000 0 1 2\nCELL_TYPES 1\n5\n", "past the list"},
+        {"POINTS 3 float\n0 0 0 1 0 0 0 1 0\nCELLS 1 5\n3 0 1 2\nCELL_TYPES 1\n5\n", "fill 4 values, not 5"},
     };
     for (const auto& c : cases) {
         writeText(vtk, head + c.body);
         expectRefused([&] { readVtkMesh(vtk); }, vtk, c.problem);
     }
+    // Found by fuzz_vtk_mesh: cell types but no CELLS section (no cell array:
+    // a null dereference in our reader before).
+    writeText(vtk, "# vtk DataFile Version 5.1\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n"
+                   "CELL_TYPES 2\n10\n10\n\nPOINT_DATA 3\n");
+    expectRefused([&] { readVtkMesh(vtk); }, vtk, "CELL_TYPES 2 without a CELLS section");
     // A good triangle still reads.
     writeText(vtk, head + "POINTS 3 float\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\n");
     EXPECT_EQ(readVtkMesh(vtk).points.size(), 9u);

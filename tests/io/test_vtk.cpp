@@ -1,5 +1,6 @@
-// .vti written by VTK's own Python writer, .nrrd/.nhdr headers written here,
-// both read through VTK's readers; the real headsq CT scan.
+// .vti written by VTK's own Python writer and read through VTK's reader;
+// .nrrd/.nhdr headers written here, read by our own NRRD reader; the real
+// headsq CT scan.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -231,7 +232,7 @@ TEST(NrrdReader, BadInputNamesTheFile) {
     msg = inputErrorOf([&] { readVolume(nan); });
     EXPECT_NE(msg.find("NaN value at sample 7"), std::string::npos) << msg;
 
-    // Headers VTK's reader would crash on, or that are not scalar volumes.
+    // Headers VTK's NRRD reader crashed on, or that are not scalar volumes.
     for (const char* sizes : {"dimension: 1\nsizes: 12", "dimension: 2\nsizes: 5 4", "dimension: 3\nsizes: 5 0 3",
                               "dimension: 4\nsizes: 3 5 4 3"}) {
         const std::string odd = dir.file("odd.nrrd");
@@ -242,8 +243,8 @@ TEST(NrrdReader, BadInputNamesTheFile) {
     }
 }
 
-// vtkNrrdReader takes a short x axis as vector components: a 3-D header with 5
-// samples along x still gives a 5x4x3 scalar volume, spacing included.
+// vtkNrrdReader (no longer used) took a short x axis as vector components: a
+// 3-D header with 5 samples along x gives a 5x4x3 scalar volume, spacing included.
 TEST(NrrdReader, ShortXAxisIsNotComponents) {
     ScratchDir dir("nrrd");
     const std::string path = dir.file("short.nrrd");

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <zlib.h>
 
 #include <filesystem>
 #include <fstream>
@@ -58,6 +60,52 @@ TEST(Png, BadFilesAreInputErrorsAndFailedWritesLeaveNoFile) {
     PixelImage empty;
     EXPECT_THROW(writePng(temp("empty.png"), empty), InputError);
     EXPECT_FALSE(std::filesystem::exists(temp("empty.png")));
+}
+
+namespace {
+/// A PNG of a signature, an IHDR chunk (CRC computed here) claiming w x h RGBA and an empty IDAT.
+std::string pngHeaderOnly(std::uint32_t w, std::uint32_t h) {
+    auto be32 = [](std::uint32_t v) {
+        return std::string{char(v >> 24), char((v >> 16) & 0xff), char((v >> 8) & 0xff), char(v & 0xff)};
+    };
+    const std::string body = "IHDR" + be32(w) + be32(h) + std::string("\x08\x06\x00\x00\x00", 5);
+    const uLong crc = crc32(0, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size()));
+    // An empty IDAT after it: libpng's png_read_info stops at the first IDAT.
+    const uLong idat = crc32(0, reinterpret_cast<const Bytef*>("IDAT"), 4);
+    return std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + body + be32(std::uint32_t(crc)) + be32(0) + "IDAT" + be32(std::uint32_t(idat));
+}
+}  // namespace
+
+// Issue 15: a header claiming 30000 x 30000 cost 2.7 GB before the error.
+TEST(Png, HeaderSizeIsCheckedBeforeAllocating) {
+    const std::string p = temp("huge.png");
+    std::ofstream(p, std::ios::binary) << pngHeaderOnly(30000, 30000);
+    try {
+        readPng(p);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find(p), std::string::npos) << m;
+        EXPECT_NE(m.find("30000 x 30000"), std::string::npos) << m;
+    }
+    // Within the pixel limit but more than the file's few bytes could inflate to.
+    std::ofstream(p, std::ios::binary) << pngHeaderOnly(4000, 4000);
+    try {
+        readPng(p);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    }
+    const std::string fifo = temp("fifo.png");
+    std::filesystem::remove(fifo);
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    try {
+        readPng(fifo);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(fifo);
 }
 
 TEST(Png, RadianceQuantisationWithAndWithoutAlpha) {

@@ -1,4 +1,7 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cstdio>
 
 #include <fstream>
 #include <random>
@@ -93,6 +96,17 @@ TEST(TransferFunction, BadFilesAreInputErrorsThatNameTheFileAndTheProblem) {
         }
     }
     EXPECT_THROW(readTransferFunction("/nonexistent/tf.json"), InputError);
+    // A FIFO must not block the reader (issue 15): it is refused after a stat.
+    const std::string fifo = ::testing::TempDir() + "/tf_fifo.json";
+    std::remove(fifo.c_str());
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    try {
+        readTransferFunction(fifo);
+        ADD_FAILURE() << "a FIFO was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+    std::remove(fifo.c_str());
 }
 
 TEST(TransferFunction, BackgroundColours) {
