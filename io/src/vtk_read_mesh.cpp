@@ -98,17 +98,8 @@ std::vector<std::string> wordsOf(const std::string& s) {
 /// The legacy (pre-5.0) cell list after "CELLS n size": n records "k id1 ..
 /// idk" that must fill exactly size values. VTK copies each record's k ids
 /// unchecked (a k past the list read out of bounds; found by fuzz_vtk_mesh).
-/// Version 5 files (OFFSETS and CONNECTIVITY follow) are left alone.
+/// Version 5 files (OFFSETS and CONNECTIVITY follow) are not walked.
 void walkLegacyCells(const std::string& path, std::ifstream& in, bool binary, std::int64_t n, std::int64_t size) {
-    const std::streampos start = in.tellg();
-    std::string peek;
-    {
-        std::getline(in, peek);
-        if (!binary && peek.find_first_not_of(" \t\r") == std::string::npos) std::getline(in, peek);
-        in.clear();
-        in.seekg(start);
-        if (peek.rfind("OFFSETS", 0) == 0 || peek.find("OFFSETS") != std::string::npos) return;
-    }
     auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, "CELLS " + std::to_string(n) + " " + std::to_string(size) + ": " + what)); };
     auto next = [&](std::int64_t& v) {
         if (binary) {
@@ -156,13 +147,26 @@ void checkLegacyCounts(const std::string& path, std::uint64_t fileSize) {
         {"SCALARS", {{3}, 1}}, {"COLOR_SCALARS", {{2}, 1}}, {"TEXTURE_COORDINATES", {{2}, 1}}, {"LOOKUP_TABLE", {{2}, 4}}};
     int lines = 0;
     std::int64_t cellsCount = -1, typesCount = -1;
-    bool binary = false;
+    bool binary = false, version5 = false;
     while (std::getline(in, line)) {
         if (++lines > 1 << 22) break;  // enough: the binary payload follows the keywords
         if (!line.empty() && line.back() == '\r') line.pop_back();
         const auto w = wordsOf(line);
         if (w.empty()) continue;
         if (line.find('\0') != std::string::npos && lines <= 4) fail("a NUL byte in the legacy VTK header");
+        if (lines == 1) {
+            // VTK reads the cells in the pre-5.0 layout whenever it cannot
+            // parse the version (found by fuzz_vtk_mesh: "Version 5.)" with
+            // 5.0 OFFSETS crashed it): the version must be N.M.
+            const std::string tag = "# vtk DataFile Version ";
+            const std::string ver = line.rfind(tag, 0) == 0 ? line.substr(tag.size()) : "";
+            const auto dot = ver.find('.');
+            std::int64_t major = 0, minor = 0;
+            if (dot == std::string::npos || !detail::parseInt64(ver.substr(0, dot), major) || !detail::parseInt64(ver.substr(dot + 1), minor) ||
+                major < 1 || minor < 0)
+                fail("the first line is not '# vtk DataFile Version N.M'");
+            version5 = major >= 5;
+        }
         if (lines == 3) binary = w[0] == "BINARY";
         const auto it = rules.find(w[0]);
         if (it == rules.end()) continue;
@@ -183,7 +187,7 @@ void checkLegacyCounts(const std::string& path, std::uint64_t fileSize) {
         if (w[0] == "CELLS" && cellsCount < 0 && detail::parseInt64(w[1], first)) {
             cellsCount = first;
             std::int64_t size = 0;
-            if (w.size() >= 3 && detail::parseInt64(w[2], size)) walkLegacyCells(path, in, binary, first, size);
+            if (!version5 && w.size() >= 3 && detail::parseInt64(w[2], size)) walkLegacyCells(path, in, binary, first, size);
         }
         if (w[0] == "CELL_TYPES" && typesCount < 0 && detail::parseInt64(w[1], first)) typesCount = first;
         if (w[0] == "SCALARS" && w.size() >= 4) {

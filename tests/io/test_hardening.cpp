@@ -379,6 +379,11 @@ TEST(Hardening, MeshCountsAreCheckedBeforeVtkReads) {
     writeText(vtk, "# vtk DataFile Version 5.1\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n"
                    "CELL_TYPES 2\n10\n10\n\nPOINT_DATA 3\n");
     expectRefused([&] { readVtkMesh(vtk); }, vtk, "CELL_TYPES 2 without a CELLS section");
+    // Found by fuzz_vtk_mesh: a version VTK cannot parse makes it read 5.0
+    // OFFSETS as pre-5.0 cell records (it crashed).
+    writeText(vtk, "# vtk DataFile Version 5.)\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n"
+                   "CELLS 2 3\nOFFSETS vtktypeint64\n0 3\nCONNECTIVITY vtktypeint64\n0 1 2\nCELL_TYPES 1\n5\n");
+    expectRefused([&] { readVtkMesh(vtk); }, vtk, "Version N.M");
     // A good triangle still reads.
     writeText(vtk, head + "POINTS 3 float\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\n");
     EXPECT_EQ(readVtkMesh(vtk).points.size(), 9u);
