@@ -39,6 +39,7 @@ def main():
     p.add_argument("--cells", default="voxel")
     p.add_argument("--compression", default="zlib")
     p.add_argument("--threads", type=int, default=0, help="threads per process, serial and per rank (0: all cores)")
+    p.add_argument("--skip-serial", action="store_true", help="no serial wavamr run (the peaks are compared with P = 1's)")
     p.add_argument("--out", default=None)
     a = p.parse_args()
     os.makedirs(a.work, exist_ok=True)
@@ -52,15 +53,19 @@ def main():
         rec = {"level": J, "threads": a.threads, "file_bytes": os.path.getsize(src), "cells": a.cells, "compression": a.compression, "runs": []}
         out = os.path.join(a.work, "s.vtkhdf")
         t = time.time()
-        r = subprocess.run(["/usr/bin/time", "-f", "PEAK %M", a.wavamr, "convert", src, "-o", out, "--cells", a.cells,
+        r = None if a.skip_serial else subprocess.run(["/usr/bin/time", "-f", "PEAK %M", a.wavamr, "convert", src, "-o", out, "--cells", a.cells,
                             "--compression", a.compression, "--threads", str(a.threads), "--json"], capture_output=True, text=True, env=env)
-        if r.returncode != 0:
+        if r is not None and r.returncode != 0:
             sys.exit("serial convert failed: " + r.stderr[-2000:])
-        j = json.loads(r.stdout)
-        rec["serial"] = {"seconds": time.time() - t, "seconds_tool": j["seconds"], "kernel_peak_bytes": kernel_peaks(r.stderr)[0],
-                         "cells_written": j["cells"], "bytes": j["bytes"], "blocks": j["solver"]["blocks"]}
-        print("J=%d serial: %.1f s, peak %.0f MB, %d cells" % (J, rec["serial"]["seconds"], rec["serial"]["kernel_peak_bytes"] / 1e6, j["cells"]), flush=True)
-        os.remove(out)
+        j = json.loads(r.stdout) if r else None
+        if r is None:
+            rec["serial"] = None
+        else:
+            rec["serial"] = {"seconds": time.time() - t, "seconds_tool": j["seconds"], "kernel_peak_bytes": kernel_peaks(r.stderr)[0],
+                             "cells_written": j["cells"], "bytes": j["bytes"], "blocks": j["solver"]["blocks"]}
+            print("J=%d serial: %.1f s, peak %.0f MB, %d cells" % (J, rec["serial"]["seconds"], rec["serial"]["kernel_peak_bytes"] / 1e6, j["cells"]),
+                  flush=True)
+            os.remove(out)
         for P in a.ranks:
             out = os.path.join(a.work, "p%d.vtkhdf" % P)
             t = time.time()
@@ -83,14 +88,15 @@ def main():
         for run in rec["runs"]:
             if t1:
                 run["efficiency"] = t1 / (run["ranks"] * run["seconds_tool"])
-            run["peak_over_serial_per_rank"] = run["kernel_peak_max"] / (rec["serial"]["kernel_peak_bytes"] / run["ranks"])
+            base = rec["serial"]["kernel_peak_bytes"] if rec["serial"] else rec["runs"][0]["kernel_peak_max"]
+            run["peak_over_serial_per_rank"] = run["kernel_peak_max"] / (base / run["ranks"])  # P = 1's peak without a serial run
         records.append(rec)
     result = {"machine": "%s, %d cores, %s" % (platform.processor() or platform.machine(), os.cpu_count(), platform.platform()),
               "command": " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M"), "records": records}
     if a.out:
         with open(a.out, "w") as f:
             json.dump(result, f, indent=1)
-    print(json.dumps([{"J": r["level"], "serial_s": round(r["serial"]["seconds"], 1),
+    print(json.dumps([{"J": r["level"], "serial_s": round(r["serial"]["seconds"], 1) if r["serial"] else None,
                        "runs": [(x["ranks"], round(x["seconds_tool"], 1), round(x.get("efficiency", 0), 2), round(x["kernel_peak_max"] / 1e6))
                                 for x in r["runs"]]} for r in records]))
 
