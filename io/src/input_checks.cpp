@@ -45,7 +45,7 @@ std::uint64_t checkedMul(const std::string& file, std::uint64_t a, std::uint64_t
 }
 
 void checkGeometry(const std::string& file, const std::array<std::int64_t, 3>& dims, const std::array<double, 3>& origin,
-                   const std::array<double, 3>& spacing) {
+                   const std::array<double, 3>& spacing, bool dense) {
     std::uint64_t count = 1;
     for (int a = 0; a < 3; ++a) {
         const std::int64_t n = dims[std::size_t(a)];
@@ -55,7 +55,7 @@ void checkGeometry(const std::string& file, const std::array<std::int64_t, 3>& d
                                                    std::to_string(INT_MAX) + ")"));
         count = checkedMul(file, count, std::uint64_t(n), "the sample count");
     }
-    if (count > kMaxSamples)
+    if (dense && count > kMaxSamples)
         throw InputError(fileMessage(file, "declares " + std::to_string(count) + " samples (at most 2^40)"));
     for (int a = 0; a < 3; ++a) {
         const double s = spacing[std::size_t(a)], o = origin[std::size_t(a)];
@@ -72,8 +72,8 @@ void checkGeometry(const std::string& file, const std::array<std::int64_t, 3>& d
 }
 
 void checkGeometry(const std::string& file, const std::array<int, 3>& dims, const std::array<double, 3>& origin,
-                   const std::array<double, 3>& spacing) {
-    checkGeometry(file, std::array<std::int64_t, 3>{dims[0], dims[1], dims[2]}, origin, spacing);
+                   const std::array<double, 3>& spacing, bool dense) {
+    checkGeometry(file, std::array<std::int64_t, 3>{dims[0], dims[1], dims[2]}, origin, spacing, dense);
 }
 
 bool parseInt64(const std::string& text, std::int64_t& out) {

@@ -25,14 +25,16 @@ std::uint64_t requireRegularFile(const std::string& path);
 /// a * b, or an InputError naming @p file and @p what when it overflows 64 bits.
 std::uint64_t checkedMul(const std::string& file, std::uint64_t a, std::uint64_t b, const std::string& what);
 
-/// Checks dims (1..INT_MAX each, product <= kMaxSamples), and origin and
-/// spacing: finite, spacing in [kMinSpacing, kMaxCoordinate], and every
-/// coordinate origin + spacing * (dims - 1) within +-kMaxCoordinate.
+/// Checks dims (1..INT_MAX each, product <= kMaxSamples when @p dense), and
+/// origin and spacing: finite, spacing in [kMinSpacing, kMaxCoordinate], and
+/// every coordinate origin + spacing * (dims - 1) within +-kMaxCoordinate.
+/// @param dense false for sparse data (a *.wlt.h5 at 16384^3 holds what it
+///        keeps, not the grid): no limit on the product.
 /// @throws InputError naming @p file and the axis.
 void checkGeometry(const std::string& file, const std::array<std::int64_t, 3>& dims, const std::array<double, 3>& origin,
-                   const std::array<double, 3>& spacing);
+                   const std::array<double, 3>& spacing, bool dense = true);
 void checkGeometry(const std::string& file, const std::array<int, 3>& dims, const std::array<double, 3>& origin,
-                   const std::array<double, 3>& spacing);
+                   const std::array<double, 3>& spacing, bool dense = true);
 
 /// Parses a whole decimal integer (optional sign, digits, nothing else).
 /// @return false when @p text is not one or it overflows 64 bits.

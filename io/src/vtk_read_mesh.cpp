@@ -164,7 +164,7 @@ void checkLegacyCounts(const std::string& path, std::uint64_t fileSize) {
             std::int64_t major = 0, minor = 0;
             if (dot == std::string::npos || !detail::parseInt64(ver.substr(0, dot), major) || !detail::parseInt64(ver.substr(dot + 1), minor) ||
                 major < 1 || minor < 0)
-                fail("the first line is not '# vtk DataFile Version N.M'");
+                fail("not a VTK file: the first line is not '# vtk DataFile Version N.M'");
             version5 = major >= 5;
         }
         if (lines == 3) binary = w[0] == "BINARY";
@@ -252,11 +252,11 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
     vtkNew<vtkXMLFileReadTester> tester;
     tester->SetFileName(path.c_str());
     if (tester->TestReadFile()) {
-        checkVtuCounts(path, fileSize);
         const std::string type = tester->GetFileDataType() ? tester->GetFileDataType() : "";
         if (type != "UnstructuredGrid")
             throw InputError(fileMessage(path, "is a VTK XML " + (type.empty() ? std::string("file of unknown type") : type + " file") +
                                                    ", not an unstructured grid (.vtu)"));
+        checkVtuCounts(path, fileSize);
         vtkNew<vtkXMLUnstructuredGridReader> r;
         errors.watch(r);
         // XML and data errors are raised by the reader's internal parser.

@@ -312,7 +312,7 @@ WaveletField readWaveletFile(const std::string& path) {
         f.spacing[std::size_t(a)] = spacing[std::size_t(a)];
         if (!(spacing[std::size_t(a)] > 0)) throw InputError(fileMessage(path, "spacing must be positive"));
     }
-    detail::checkGeometry(path, std::array<int, 3>{dims[0], dims[1], dims[2]}, f.origin, f.spacing);
+    detail::checkGeometry(path, std::array<int, 3>{dims[0], dims[1], dims[2]}, f.origin, f.spacing, /*dense=*/false);
     f.name = h5::readStringAttr(path, root, "field_name");
     f.sourceType = h5::readStringAttr(path, root, "source_type");
     f.eps = h5::readAttr<double>(path, root, "eps");

@@ -178,7 +178,7 @@ TEST_F(MemoryFixture, MaxLevelKeepsTheCoarseLevelsExactly) {
     const auto perLevel = j["leaf_cells_per_level"].get<std::vector<long long>>();
     for (std::size_t l = std::size_t(L) + 1; l < perLevel.size(); ++l) EXPECT_EQ(perLevel[l], 0) << "level " << l;
     EXPECT_LT(j["amr_nodes"].get<long long>(), jf["amr_nodes"].get<long long>());
-    ASSERT_EQ(runWavamr("decode " + p("c.wlt.h5") + " --level " + std::to_string(L) + " -o " + p("l.npy")).status, 0);
+    ASSERT_EQ(runWavamr("decode " + p("c.wlt.h5") + " --level " + std::to_string(L) + " -o " + p("l.npy") + " --dtype float64").status, 0);
     // Every node lies on the level-L grid and carries decode --level L's value there.
     const std::string py = "/usr/bin/python3 -c \"import numpy as np\n"
                            "from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader as R\n"

@@ -421,7 +421,9 @@ std::string goodWaveletFile(const ScratchDir& dir, const std::string& name) {
     opt.order = 4;
     opt.eps = 1e-3;
     const std::string p = dir.file(name);
-    writeWaveletFile(p, encode(vol, opt));
+    WaveletFileOptions v1;  // the datasets of version 1 (version 2's coded stream has its own tests)
+    v1.version = 1;
+    writeWaveletFile(p, encode(vol, opt), v1);
     return p;
 }
 }  // namespace
