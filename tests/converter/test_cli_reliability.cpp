@@ -103,6 +103,8 @@ TEST_P(FullDisk, EveryOutputFormatFailsCleanly) {
         {"convert '" + f + "' -o '" + p("o.vtu") + "'", p("o.vtu")},
         {"convert '" + f + "' -o '" + p("o.vtu") + "' --compression none", p("o.vtu")},
         {"convert '" + f + "' -o '" + p("o.vtk") + "'", p("o.vtk")},
+        {"convert '" + f + "' -o '" + p("o.vtkhdf") + "'", p("o.vtkhdf")},
+        {"convert '" + f + "' -o '" + p("n.vtkhdf") + "' --compression none", p("n.vtkhdf")},
         {"convert '" + f + "' -o '" + p("o.hdf5") + "'", p("o.hdf5")},
         {"convert '" + f + "' -o '" + p("o.vdb") + "'", p("o.vdb")},
         {"convert '" + f + "' -o '" + p("o1.vdb") + "' --vdb single --vdb-resolution 32", p("o1.vdb")},
