@@ -35,7 +35,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 from bench_machine import machine, timed  # noqa: E402
 
-SHARED = "/work/shared/data/volumes"
+# The shared volumes: WAVAMR_SHARED_DATA (as the tests use it), else ../shared/data beside the checkout.
+SHARED = os.path.join(os.environ.get("WAVAMR_SHARED_DATA") or os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "data"),
+                      "volumes")
 
 
 def inputs(tmp, wavamr, quick):
