@@ -478,6 +478,20 @@ std::int64_t AmrSampler::locateCached(const double u[3], SampleCounters* counter
     return t;
 }
 
+namespace {
+/// The trilinear interpolant of a leaf's corner values @p v (x fastest) at
+/// local coordinates @p t in [0, 1]^3.
+inline double leafTrilinear(const double* v, const double t[3]) {
+    const double c00 = v[0] + t[0] * (v[1] - v[0]);
+    const double c10 = v[2] + t[0] * (v[3] - v[2]);
+    const double c01 = v[4] + t[0] * (v[5] - v[4]);
+    const double c11 = v[6] + t[0] * (v[7] - v[6]);
+    const double c0 = c00 + t[1] * (c10 - c00);
+    const double c1 = c01 + t[1] * (c11 - c01);
+    return c0 + t[2] * (c1 - c0);
+}
+}  // namespace
+
 double AmrSampler::evaluate(const Leaf& L, const double u[3], SampleCounters* counters) const {
     const int j = L.level;
     const auto& s = stride_[std::size_t(j)];
@@ -486,14 +500,7 @@ double AmrSampler::evaluate(const Leaf& L, const double u[3], SampleCounters* co
         t[a] = std::clamp((u[a] - L.lo[a]) / s[std::size_t(a)], 0.0, 1.0);
         uc[a] = L.lo[a] + t[a] * s[std::size_t(a)];
     }
-    const double* v = L.v;
-    const double c00 = v[0] + t[0] * (v[1] - v[0]);
-    const double c10 = v[2] + t[0] * (v[3] - v[2]);
-    const double c01 = v[4] + t[0] * (v[5] - v[4]);
-    const double c11 = v[6] + t[0] * (v[7] - v[6]);
-    const double c0 = c00 + t[1] * (c10 - c00);
-    const double c1 = c01 + t[1] * (c11 - c01);
-    double f = c0 + t[2] * (c1 - c0);
+    double f = leafTrilinear(L.v, t);
     if (L.termCount == 0) return f;
     // The hats of the leaf's hanging nodes (most are 0 away from the faces).
     const HangingTerm* h = terms_.data() + L.firstTerm;
@@ -519,14 +526,7 @@ double AmrSampler::evaluateByLookup(const Leaf& L, const double u[3]) const {
     const auto& s = stride_[std::size_t(j)];
     double t[3];
     for (int a = 0; a < 3; ++a) t[a] = std::clamp((u[a] - L.lo[a]) / s[std::size_t(a)], 0.0, 1.0);
-    const double* v = L.v;
-    const double c00 = v[0] + t[0] * (v[1] - v[0]);
-    const double c10 = v[2] + t[0] * (v[3] - v[2]);
-    const double c01 = v[4] + t[0] * (v[5] - v[4]);
-    const double c11 = v[6] + t[0] * (v[7] - v[6]);
-    const double c0 = c00 + t[1] * (c10 - c00);
-    const double c1 = c01 + t[1] * (c11 - c01);
-    double f = c0 + t[2] * (c1 - c0);
+    double f = leafTrilinear(L.v, t);
     if (!L.hanging) return f;
 
     // Hats of the hanging nodes: level by level, the level-j' grid points
