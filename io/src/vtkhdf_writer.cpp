@@ -27,6 +27,11 @@ bool vtkHdfLz4Available() {
     return (flags & H5Z_FILTER_CONFIG_ENCODE_ENABLED) != 0;
 }
 
+void checkVtkHdfCompression(const std::string& path, VtkCompression compression) {
+    if (compression == VtkCompression::Lz4 && !vtkHdfLz4Available())
+        throw InputError(fileMessage(path, "--compression lz4 needs HDF5's LZ4 filter plugin (Debian: hdf5-filter-plugin); use zlib or none"));
+}
+
 bool isVtkHdfPath(const std::string& path) { return extensionOf(path) == ".vtkhdf"; }
 
 namespace detail {
@@ -243,24 +248,12 @@ std::int64_t vtkHdfWriteWorkBytes(std::int64_t cells, bool wideIds, const VtkHdf
 }
 
 void writeVtkHdfMesh(const std::string& path, const CellMesh& mesh, const VtkHdfWriteOptions& options) {
-    if (options.compression == VtkCompression::Lz4 && !vtkHdfLz4Available())
-        throw InputError(fileMessage(path, "--compression lz4 needs HDF5's LZ4 filter plugin (Debian: hdf5-filter-plugin); use zlib or none"));
+    checkVtkHdfCompression(path, options.compression);
     AtomicOutput out(path);
-    h5::Silence quiet;  // failures become our messages
-    {
-        h5::Handle fcpl(H5Pcreate(H5P_FILE_CREATE), h5::Handle::PlistK);
-        H5Pset_obj_track_times(fcpl.id(), 0);
-        const hid_t id = H5Fcreate(out.tempPath().c_str(), H5F_ACC_TRUNC, fcpl.id(), H5P_DEFAULT);
-        if (id < 0) throw RuntimeError(fileMessage(path, "cannot create the HDF5 file" + h5::causeSuffix()));
-        try {
-            detail::writeVtkHdfPartition(id, mesh, detail::VtkHdfLayout::single(mesh), options, H5P_DEFAULT, path);
-            if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to flush the file" + h5::causeSuffix()));
-        } catch (...) {
-            H5Fclose(id);
-            throw;
-        }
-        if (H5Fclose(id) < 0) throw RuntimeError(fileMessage(path, "HDF5 failed to close the file" + h5::causeSuffix()));
-    }
+    // The shared HDF5 write: every status checked up to the close, the cause named.
+    h5::writeFile(out.tempPath(), path, [&](hid_t file) {
+        detail::writeVtkHdfPartition(file, mesh, detail::VtkHdfLayout::single(mesh), options, H5P_DEFAULT, path);
+    });
     out.commit();
 }
 

@@ -156,8 +156,7 @@ int convert(const Args& a) {
             throw InputError(fileMessage(a.output, "wavamr-mpi writes .vtkhdf (one partition per rank) or .pvtu (one .vtu piece per rank)"));
         wo.compression = parseVtkCompression(a.compression);
         wo.compressionLevel = a.compressionLevel;
-        if (wo.compression == VtkCompression::Lz4 && !vtkHdfLz4Available())
-            throw InputError(fileMessage(a.output, "--compression lz4 needs HDF5's LZ4 filter plugin (Debian: hdf5-filter-plugin); use zlib or none"));
+        checkVtkHdfCompression(a.output, wo.compression);
         checkOutputPath(a.output);
         if (!isWabbitFile(a.input)) throw InputError(fileMessage(a.input, "not a WABBIT file (wavamr-mpi reads WABBIT files)"));
         layout = wabbitLayout(a.input);

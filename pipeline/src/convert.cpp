@@ -140,8 +140,7 @@ void validateVdb(const ConvertOptions& a) {
 
 void validateVtkHdf(const ConvertOptions& a) {
     findCellKind(a.cells);
-    if (parseVtkCompression(a.compression) == VtkCompression::Lz4 && !vtkHdfLz4Available())
-        throw InputError(fileMessage(a.output, "--compression lz4 needs HDF5's LZ4 filter plugin (Debian: hdf5-filter-plugin); use zlib or none"));
+    checkVtkHdfCompression(a.output, parseVtkCompression(a.compression));
 }
 
 const std::vector<OutputFormat>& outputFormats() {

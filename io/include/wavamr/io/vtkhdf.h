@@ -37,6 +37,9 @@ namespace wavamr {
 
 /// True when HDF5 can encode with the LZ4 filter (the plugin is installed).
 bool vtkHdfLz4Available();
+/// Refuses a compression this HDF5 cannot write (lz4 without the plugin).
+/// @throws InputError naming @p path and the remedy.
+void checkVtkHdfCompression(const std::string& path, VtkCompression compression);
 
 /// Options of writeVtkHdfMesh().
 struct VtkHdfWriteOptions {
