@@ -327,7 +327,7 @@ void addRenderCommand(CLI::App& app) {
                 const GridHierarchy g(volume.dims, {false, false, false}, 2, 0);
                 fineRegion(*region, g, volume.origin, volume.spacing);
             }
-            Box r;
+            WorldBox r;
             r.lo = {region->lo[0], region->lo[1], region->hasZ ? region->lo[2] : -INFINITY};
             r.hi = {region->hi[0], region->hi[1], region->hasZ ? region->hi[2] : INFINITY};
             clipped = std::make_unique<ClippedSampler>(whole, r);
@@ -341,7 +341,7 @@ void addRenderCommand(CLI::App& app) {
             lo -= pad;
             hi += pad;
         }
-        const Box box = s.bounds();
+        const WorldBox box = s.bounds();
         if (!tfFile) tf = presetTransferFunction(a->tf, lo, hi, a->density / std::max(box.largestSide(), 1e-300));
 
         RenderOptions ro;

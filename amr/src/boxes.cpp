@@ -7,9 +7,9 @@
 namespace wavamr {
 namespace {
 
-Box domainBox(const GridHierarchy& g, int rootLevel, int level) {
+IndexBox domainBox(const GridHierarchy& g, int rootLevel, int level) {
     const std::array<int, 3> n = croppedCellDims(g, rootLevel, level);
-    Box b;
+    IndexBox b;
     for (std::size_t a = 0; a < 3; ++a) {
         b.lo[a] = 0;
         b.hi[a] = n[a] - 1;
@@ -17,16 +17,16 @@ Box domainBox(const GridHierarchy& g, int rootLevel, int level) {
     return b;
 }
 
-bool inside(const std::array<int, 3>& c, const Box& b) { return b.contains(c); }
+bool inside(const std::array<int, 3>& c, const IndexBox& b) { return b.contains(c); }
 
 /// Cuts @p b into boxes of at most @p maxSize cells per axis (0: no cut), z, y, x order.
-std::vector<Box> tile(const Box& b, int maxSize) {
+std::vector<IndexBox> tile(const IndexBox& b, int maxSize) {
     if (maxSize <= 0) return {b};
-    std::vector<Box> out;
+    std::vector<IndexBox> out;
     for (int z = b.lo[2]; z <= b.hi[2]; z += maxSize)
         for (int y = b.lo[1]; y <= b.hi[1]; y += maxSize)
             for (int x = b.lo[0]; x <= b.hi[0]; x += maxSize) {
-                Box t;
+                IndexBox t;
                 t.lo = {x, y, z};
                 t.hi = {std::min(x + maxSize - 1, b.hi[0]), std::min(y + maxSize - 1, b.hi[1]), std::min(z + maxSize - 1, b.hi[2])};
                 out.push_back(t);
@@ -34,7 +34,7 @@ std::vector<Box> tile(const Box& b, int maxSize) {
     return out;
 }
 
-Box coarsen(Box b, const std::array<bool, 3>& used) {
+IndexBox coarsen(IndexBox b, const std::array<bool, 3>& used) {
     for (std::size_t a = 0; a < 3; ++a)
         if (used[a]) {
             b.lo[a] >>= 1;  // indices are non-negative: >> is floor division
@@ -43,7 +43,7 @@ Box coarsen(Box b, const std::array<bool, 3>& used) {
     return b;
 }
 
-Box refine(Box b, const std::array<bool, 3>& used) {
+IndexBox refine(IndexBox b, const std::array<bool, 3>& used) {
     for (std::size_t a = 0; a < 3; ++a)
         if (used[a]) {
             b.lo[a] = 2 * b.lo[a];
@@ -52,7 +52,7 @@ Box refine(Box b, const std::array<bool, 3>& used) {
     return b;
 }
 
-Box growClip(Box b, int n, const std::array<bool, 3>& used, const Box& domain) {
+IndexBox growClip(IndexBox b, int n, const std::array<bool, 3>& used, const IndexBox& domain) {
     for (std::size_t a = 0; a < 3; ++a)
         if (used[a]) {
             b.lo[a] = std::max(b.lo[a] - n, domain.lo[a]);
@@ -61,7 +61,7 @@ Box growClip(Box b, int n, const std::array<bool, 3>& used, const Box& domain) {
     return b;
 }
 
-std::int64_t overlapCells(const Box& a, const Box& b) {
+std::int64_t overlapCells(const IndexBox& a, const IndexBox& b) {
     std::int64_t n = 1;
     for (std::size_t k = 0; k < 3; ++k) {
         const int lo = std::max(a.lo[k], b.lo[k]), hi = std::min(a.hi[k], b.hi[k]);
@@ -84,7 +84,7 @@ std::vector<LevelBoxes> levelBoxes(const TreeLevels& levels, const GridHierarchy
     int top = R;
     for (int j = R; j <= J; ++j) {
         const LevelCells& L = levels.at(j);
-        const Box d = domainBox(g, R, j);
+        const IndexBox d = domainBox(g, R, j);
         std::int64_t n = 0;
         for (std::int64_t t = 0; t < L.count(); ++t) n += inside(L.cell(t), d);
         inDomain[std::size_t(j - R)] = n;
@@ -104,7 +104,7 @@ std::vector<LevelBoxes> levelBoxes(const TreeLevels& levels, const GridHierarchy
     for (int j = top; j > R; --j) {
         LevelBoxes& B = out[std::size_t(j - R)];
         const LevelCells& P = levels.at(j - 1);
-        const Box pd = domainBox(g, R, j - 1);
+        const IndexBox pd = domainBox(g, R, j - 1);
         std::vector<std::array<int, 3>> tags;
         for (std::int64_t t = 0; t < P.count(); ++t) {
             if (P.leaf[std::size_t(t)]) continue;
@@ -112,13 +112,13 @@ std::vector<LevelBoxes> levelBoxes(const TreeLevels& levels, const GridHierarchy
             if (inside(c, pd)) tags.push_back(c);
         }
         if (j < top)  // nesting margin around the finer level's boxes
-            for (const Box& f : out[std::size_t(j + 1 - R)].boxes) {
-                const Box m = coarsen(growClip(coarsen(f, used), opt.nestingBuffer, used, B.domain), used);
+            for (const IndexBox& f : out[std::size_t(j + 1 - R)].boxes) {
+                const IndexBox m = coarsen(growClip(coarsen(f, used), opt.nestingBuffer, used, B.domain), used);
                 for (int z = m.lo[2]; z <= m.hi[2]; ++z)
                     for (int y = m.lo[1]; y <= m.hi[1]; ++y)
                         for (int x = m.lo[0]; x <= m.hi[0]; ++x) tags.push_back({x, y, z});
             }
-        for (const Box& c : clusterBoxes(std::move(tags), co)) {
+        for (const IndexBox& c : clusterBoxes(std::move(tags), co)) {
             B.boxes.push_back(refine(c, used));
             B.boxCells += B.boxes.back().cells();
         }
@@ -129,11 +129,11 @@ std::vector<LevelBoxes> levelBoxes(const TreeLevels& levels, const GridHierarchy
     return out;
 }
 
-bool properlyNested(const std::vector<Box>& fine, const std::vector<Box>& coarse, const Box& domain, std::array<bool, 3> refine, int buffer) {
-    for (const Box& f : fine) {
-        const Box m = growClip(coarsen(f, refine), buffer, refine, domain);
+bool properlyNested(const std::vector<IndexBox>& fine, const std::vector<IndexBox>& coarse, const IndexBox& domain, std::array<bool, 3> refine, int buffer) {
+    for (const IndexBox& f : fine) {
+        const IndexBox m = growClip(coarsen(f, refine), buffer, refine, domain);
         std::int64_t covered = 0;
-        for (const Box& c : coarse) covered += overlapCells(m, c);
+        for (const IndexBox& c : coarse) covered += overlapCells(m, c);
         if (covered != m.cells()) return false;
     }
     return true;

@@ -8,8 +8,8 @@ namespace {
 
 using Point = std::array<int, 3>;
 
-Box boundingBox(const std::vector<Point>& pts) {
-    Box b;
+IndexBox boundingBox(const std::vector<Point>& pts) {
+    IndexBox b;
     b.lo = pts.front();
     b.hi = pts.front();
     for (const Point& p : pts)
@@ -24,7 +24,7 @@ Box boundingBox(const std::vector<Point>& pts) {
 /// Prefers a hole in a signature (a plane with no tag), then the strongest
 /// inflection of the signature's second difference, then the middle of the
 /// longest axis.
-bool chooseCut(const std::vector<Point>& pts, const Box& b, const ClusterOptions& opt, int& axis, int& at) {
+bool chooseCut(const std::vector<Point>& pts, const IndexBox& b, const ClusterOptions& opt, int& axis, int& at) {
     std::array<std::vector<std::int64_t>, 3> sig;
     for (std::size_t a = 0; a < 3; ++a) sig[a].assign(std::size_t(b.hi[a] - b.lo[a] + 1), 0);
     for (const Point& p : pts)
@@ -83,9 +83,9 @@ bool chooseCut(const std::vector<Point>& pts, const Box& b, const ClusterOptions
     return true;
 }
 
-void clusterRecursive(std::vector<Point>& pts, const ClusterOptions& opt, std::vector<Box>& out) {
+void clusterRecursive(std::vector<Point>& pts, const ClusterOptions& opt, std::vector<IndexBox>& out) {
     if (pts.empty()) return;
-    const Box b = boundingBox(pts);
+    const IndexBox b = boundingBox(pts);
     const double eff = double(pts.size()) / double(b.cells());
     bool tooBig = false;
     if (opt.maxSize > 0)
@@ -113,19 +113,19 @@ void clusterRecursive(std::vector<Point>& pts, const ClusterOptions& opt, std::v
 
 }  // namespace
 
-std::vector<Box> clusterBoxes(std::vector<std::array<int, 3>> tags, const ClusterOptions& options) {
+std::vector<IndexBox> clusterBoxes(std::vector<std::array<int, 3>> tags, const ClusterOptions& options) {
     std::sort(tags.begin(), tags.end(), [](const Point& a, const Point& b) {
         return a[2] != b[2] ? a[2] < b[2] : a[1] != b[1] ? a[1] < b[1] : a[0] < b[0];
     });
     tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
-    std::vector<Box> out;
+    std::vector<IndexBox> out;
     clusterRecursive(tags, options, out);
     return out;
 }
 
-double coveringEfficiency(const std::vector<Box>& boxes, std::int64_t taggedCells) {
+double coveringEfficiency(const std::vector<IndexBox>& boxes, std::int64_t taggedCells) {
     std::int64_t total = 0;
-    for (const Box& b : boxes) total += b.cells();
+    for (const IndexBox& b : boxes) total += b.cells();
     return total == 0 ? 1.0 : double(taggedCells) / double(total);
 }
 

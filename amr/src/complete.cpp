@@ -11,10 +11,10 @@ namespace wavamr {
 namespace {
 
 /// Cell index arithmetic on one level: linear cell ids (x fastest).
-struct LevelCells {
+struct LevelIndexing {
     int n[3];   ///< cells per axis
     int s[3];   ///< stride of the level's grid per axis (fine cells)
-    LevelCells(const GridHierarchy& g, int l) {
+    LevelIndexing(const GridHierarchy& g, int l) {
         for (int a = 0; a < 3; ++a) {
             n[a] = cellCount(g, a, l);
             s[a] = g.stride(a, l);
@@ -33,7 +33,7 @@ struct LevelCells {
 
 /// Level-l cells (per axis candidates) whose closure holds fine point p.
 /// @return number of candidates per axis in cnt, indices in idx.
-void cellsAround(const GridHierarchy& g, const LevelCells& lc, const int p[3], int idx[3][2], int cnt[3]) {
+void cellsAround(const GridHierarchy& g, const LevelIndexing& lc, const int p[3], int idx[3][2], int cnt[3]) {
     for (int a = 0; a < 3; ++a) {
         cnt[a] = 0;
         if (g.axis(a).size <= 1) {
@@ -80,14 +80,14 @@ AmrTree completeByBisection(const WaveletField& field, const CompleteOptions& op
     const GridHierarchy& g = field.grid;
     const int J = g.maxLevel();
     auto report = [&](double pct) {
-        if (options.progress && options.progress(pct)) throw RuntimeError("interrupted");
+        reportProgress(options.progress, pct);
     };
     report(0.0);
 
     // split[l]: sorted ids of the level-l cells to bisect, l = 0 .. J-1.
     std::vector<std::vector<std::uint64_t>> split(std::size_t(std::max(J, 0)));
     for (int l = J - 1; l >= 0; --l) {
-        const LevelCells lc(g, l);
+        const LevelIndexing lc(g, l);
         // (a) cells whose closure holds a kept point of level l+1.
         const std::int64_t b = field.groupOffset[std::size_t((l + 1) * 8)];
         const std::int64_t e = field.groupOffset[std::size_t((l + 1) * 8 + 8)];
@@ -109,7 +109,7 @@ AmrTree completeByBisection(const WaveletField& field, const CompleteOptions& op
         });
         // (b) parents of the split cells of level l+1 (ancestors are split).
         if (l + 1 <= J - 1) {
-            const LevelCells fc(g, l + 1);
+            const LevelIndexing fc(g, l + 1);
             const bool r[3] = {g.refines(0, l + 1), g.refines(1, l + 1), g.refines(2, l + 1)};
             auto& out = parts.back();
             out.reserve(split[std::size_t(l + 1)].size());
@@ -133,7 +133,7 @@ AmrTree completeByBisection(const WaveletField& field, const CompleteOptions& op
     tree.levelOffset.assign(std::size_t(J + 2), 0);
     std::vector<std::uint64_t>& corner = tree.corner;
     {
-        const LevelCells lc(g, 0);
+        const LevelIndexing lc(g, 0);
         const std::uint64_t total = std::uint64_t(levelCellCount(g, 0));
         const std::vector<std::uint64_t> none;
         const std::vector<std::uint64_t>& s0 = J > 0 ? split[0] : none;
@@ -150,7 +150,7 @@ AmrTree completeByBisection(const WaveletField& field, const CompleteOptions& op
         tree.levelOffset[1] = tree.leafCount();
     }
     for (int l = 1; l <= J; ++l) {
-        const LevelCells pc(g, l - 1), lc(g, l);
+        const LevelIndexing pc(g, l - 1), lc(g, l);
         const bool r[3] = {g.refines(0, l), g.refines(1, l), g.refines(2, l)};
         const std::vector<std::uint64_t>& parents = split[std::size_t(l - 1)];
         int nk[3];

@@ -123,7 +123,7 @@ std::vector<double> nodeValues(const AmrNodes& nodes, const WaveletField& field,
     const GridHierarchy& g = field.grid;
     const int J = g.maxLevel();
     auto report = [&](double pct) {
-        if (options.progress && options.progress(pct)) throw RuntimeError("interrupted");
+        reportProgress(options.progress, pct);
     };
     report(0.0);
     const Plan p = plan(nodes, g, options.finest);

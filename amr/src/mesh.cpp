@@ -35,10 +35,6 @@ constexpr int kSixTetra[6][4] = {{0, 1, 2, 5}, {1, 3, 2, 5}, {0, 2, 4, 5}, {2, 6
 // Two counter-clockwise triangles of a pixel.
 constexpr int kTwoTriangles[2][3] = {{0, 1, 3}, {0, 3, 2}};
 
-bool needsWideIds(std::int64_t nodes, std::int64_t connLength) {
-    const std::int64_t lim = std::numeric_limits<std::int32_t>::max();
-    return nodes >= lim || connLength >= lim;
-}
 }  // namespace
 
 std::int64_t CellMesh::bytes() const {
@@ -86,7 +82,7 @@ CellMesh buildCellMesh(const AmrTree& tree, const AmrNodes& nodes, std::vector<d
     if (std::int64_t(values.size()) != nodes.count())
         throw InputError("buildCellMesh: " + std::to_string(values.size()) + " values for " + std::to_string(nodes.count()) + " nodes");
     auto report = [&](double pct) {
-        if (options.progress && options.progress(pct)) throw RuntimeError("interrupted");
+        reportProgress(options.progress, pct);
     };
     report(0.0);
     int used[3], d = 0;

@@ -15,8 +15,8 @@ namespace wavamr {
 
 namespace {
 
-Box toChomboAxes(const Box& b, const std::array<int, 3>& axes, int dim) {
-    Box c;
+IndexBox toChomboAxes(const IndexBox& b, const std::array<int, 3>& axes, int dim) {
+    IndexBox c;
     for (int q = 0; q < 3; ++q) {
         c.lo[std::size_t(q)] = q < dim ? b.lo[std::size_t(axes[std::size_t(q)])] : 0;
         c.hi[std::size_t(q)] = q < dim ? b.hi[std::size_t(axes[std::size_t(q)])] : 0;
@@ -32,7 +32,7 @@ namespace {
 /// @p c (Chombo axes, tree-level stride @p S), i ascending: cell centres, or
 /// nodes (to hi + 1) when @p node.
 template <class F>
-void forRowSamples(const Box& c, int D, const std::array<int, 3>& axes, int S, bool node, int j, int k, F&& f) {
+void forRowSamples(const IndexBox& c, int D, const std::array<int, 3>& axes, int S, bool node, int j, int k, F&& f) {
     for (int i = c.lo[0]; i <= c.hi[0] + (node ? 1 : 0); ++i) {
         const int idx[3] = {i, j, k};
         double p[3] = {0, 0, 0};
@@ -43,7 +43,7 @@ void forRowSamples(const Box& c, int D, const std::array<int, 3>& axes, int S, b
 
 /// The same over the whole box in the file's order (Fortran order, i fastest).
 template <class F>
-void forBoxSamples(const Box& c, int D, const std::array<int, 3>& axes, int S, bool node, F&& f) {
+void forBoxSamples(const IndexBox& c, int D, const std::array<int, 3>& axes, int S, bool node, F&& f) {
     const int extra = node ? 1 : 0;
     const int kHi = D == 3 ? c.hi[2] + extra : 0;
     for (int k = c.lo[2]; k <= kHi; ++k)
@@ -92,8 +92,8 @@ ChomboPlan planChombo(const WaveletField& field, const AmrTree& tree, const Chom
         L.dx = h * g.stride(plan.axes[0], B.treeLevel);
         L.probDomain = toChomboAxes(B.domain, plan.axes, D);
         std::vector<std::int64_t> offset(1, 0);
-        for (const Box& box : B.boxes) {
-            const Box c = toChomboAxes(box, plan.axes, D);
+        for (const IndexBox& box : B.boxes) {
+            const IndexBox c = toChomboAxes(box, plan.axes, D);
             boxRows.push_back({b, L.boxes.size(), rows});
             rows += std::int64_t(c.hi[1] - c.lo[1] + 1 + extra) * (D == 3 ? c.hi[2] - c.lo[2] + 1 + extra : 1);
             L.boxes.push_back(c);
@@ -105,7 +105,7 @@ ChomboPlan planChombo(const WaveletField& field, const AmrTree& tree, const Chom
     const detail::FieldSamples probe(field);
     plan.points = detail::collectPoints(rows, 16, [&](std::int64_t n, std::vector<std::uint64_t>& pts) {
         const auto it = std::upper_bound(boxRows.begin(), boxRows.end(), n, [](std::int64_t v, const RowRef& r) { return v < r.firstRow; }) - 1;
-        const Box& c = plan.out[it->level].boxes[it->box];
+        const IndexBox& c = plan.out[it->level].boxes[it->box];
         const int S = g.stride(plan.axes[0], plan.blocks[it->level].treeLevel);
         const std::int64_t r = n - it->firstRow, ny = c.hi[1] - c.lo[1] + 1 + extra;
         const int j = c.lo[1] + int(r % ny), k = D == 3 ? c.lo[2] + int(r / ny) : 0;
@@ -131,7 +131,7 @@ std::int64_t chomboExportWorkBytes(const WaveletField& field, const AmrTree& tre
     levelBytes += 16 * widest;  // treeLevels' leaves and split lists of one level while it builds
     for (std::size_t b = 0; b < plan.out.size(); ++b) {
         values += plan.offset[b].back();
-        boxBytes += std::int64_t(plan.out[b].boxes.size() + plan.blocks[b].boxes.size()) * std::int64_t(sizeof(Box)) + 8 * std::int64_t(plan.offset[b].size());
+        boxBytes += std::int64_t(plan.out[b].boxes.size() + plan.blocks[b].boxes.size()) * std::int64_t(sizeof(IndexBox)) + 8 * std::int64_t(plan.offset[b].size());
     }
     const std::int64_t U = std::int64_t(plan.points.size());
     const std::int64_t evaluate = detail::FieldSamples::workBytes(field, plan.points);

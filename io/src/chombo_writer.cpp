@@ -15,7 +15,7 @@
 
 namespace wavamr {
 
-std::int64_t chomboBoxValues(const Box& b, int spaceDim, bool nodeCentred) {
+std::int64_t chomboBoxValues(const IndexBox& b, int spaceDim, bool nodeCentred) {
     std::int64_t n = 1;
     for (int a = 0; a < spaceDim; ++a) n *= std::int64_t(b.hi[std::size_t(a)]) - b.lo[std::size_t(a)] + 1 + (nodeCentred ? 1 : 0);
     return n;
@@ -38,7 +38,7 @@ std::vector<std::string> boxFieldNames(int dim) {
     return n;
 }
 
-std::vector<int> boxInts(const Box& b, int dim) {
+std::vector<int> boxInts(const IndexBox& b, int dim) {
     std::vector<int> v;
     for (int a = 0; a < dim; ++a) v.push_back(b.lo[std::size_t(a)]);
     for (int a = 0; a < dim; ++a) v.push_back(b.hi[std::size_t(a)]);
@@ -59,22 +59,22 @@ h5::Handle makeGroup(hid_t loc, const std::string& name) {
     return g;
 }
 
-bool insideBox(const Box& inner, const Box& outer, int dim) {
+bool insideBox(const IndexBox& inner, const IndexBox& outer, int dim) {
     for (int a = 0; a < dim; ++a)
         if (inner.lo[std::size_t(a)] < outer.lo[std::size_t(a)] || inner.hi[std::size_t(a)] > outer.hi[std::size_t(a)]) return false;
     return true;
 }
 
 /// True if every cell of `b` (level l+1) lies in the union of `coarse` boxes refined by r.
-bool nestedIn(const Box& b, const std::vector<Box>& coarse, int r, int dim) {
-    Box c = b;
+bool nestedIn(const IndexBox& b, const std::vector<IndexBox>& coarse, int r, int dim) {
+    IndexBox c = b;
     for (int a = 0; a < dim; ++a) {
         c.lo[std::size_t(a)] = b.lo[std::size_t(a)] / r;
         c.hi[std::size_t(a)] = b.hi[std::size_t(a)] / r;
     }
     // Count coarse cells of c covered by the (disjoint) coarse boxes.
     std::int64_t covered = 0;
-    for (const Box& o : coarse) {
+    for (const IndexBox& o : coarse) {
         std::int64_t n = 1;
         for (int a = 0; a < dim; ++a) {
             const int lo = std::max(c.lo[std::size_t(a)], o.lo[std::size_t(a)]), hi = std::min(c.hi[std::size_t(a)], o.hi[std::size_t(a)]);
@@ -82,7 +82,7 @@ bool nestedIn(const Box& b, const std::vector<Box>& coarse, int r, int dim) {
         }
         covered += n;
     }
-    Box c2 = c;
+    IndexBox c2 = c;
     for (int a = dim; a < 3; ++a) c2.lo[std::size_t(a)] = c2.hi[std::size_t(a)] = 0;
     return covered == c2.cells();
 }
@@ -102,7 +102,7 @@ void writeLevelData(const std::string& path, hid_t group, std::size_t level, con
         return;
     }
     std::int64_t total = 0;
-    for (const Box& b : L.boxes) total += chomboBoxValues(b, D, nodeCentred) * nc;
+    for (const IndexBox& b : L.boxes) total += chomboBoxValues(b, D, nodeCentred) * nc;
     const hsize_t n = hsize_t(total);
     h5::Handle space(H5Screate_simple(1, &n, nullptr), h5::Handle::DataspaceK);
     h5::Handle plist(H5Pcreate(H5P_DATASET_CREATE), h5::Handle::PlistK);
@@ -158,7 +158,7 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
     for (std::size_t l = 0; l < f.levels.size(); ++l) {
         const ChomboLevel& L = f.levels[l];
         std::int64_t expect = 0;
-        for (const Box& b : L.boxes) {
+        for (const IndexBox& b : L.boxes) {
             if (!insideBox(b, L.probDomain, D))
                 throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + ": a box lies outside the level's domain"));
             expect += chomboBoxValues(b, D, f.nodeCentred) * nc;
@@ -167,7 +167,7 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
             throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + ": " + std::to_string(L.data.size()) +
                                                    " values for boxes that hold " + std::to_string(expect)));
         if (checkNesting && l > 0)
-            for (const Box& b : L.boxes)
+            for (const IndexBox& b : L.boxes)
                 if (!nestedIn(b, f.levels[l - 1].boxes, f.refRatio, D))
                     throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + " is not properly nested in level " + std::to_string(l - 1)));
     }
@@ -204,7 +204,7 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
                 h5::writeAttr(g.id(), (std::string("is_periodic_") + std::to_string(a)).c_str(), f.periodic[std::size_t(a)] ? 1 : 0);
             // boxes
             std::vector<int> boxes;
-            for (const Box& b : L.boxes) {
+            for (const IndexBox& b : L.boxes) {
                 const auto v = boxInts(b, D);
                 boxes.insert(boxes.end(), v.begin(), v.end());
             }
@@ -220,7 +220,7 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
             }
             writeLevelData(path, g.id(), l, L, D, f.nodeCentred, nc, fill, batch);
             std::vector<std::int64_t> offsets(1, 0);
-            for (const Box& b : L.boxes) offsets.push_back(offsets.back() + chomboBoxValues(b, D, f.nodeCentred) * nc);
+            for (const IndexBox& b : L.boxes) offsets.push_back(offsets.back() + chomboBoxValues(b, D, f.nodeCentred) * nc);
             h5::writeDataset(g.id(), "data:offsets=0", offsets, {hsize_t(offsets.size())});
             h5::writeDataset(g.id(), "Processors", std::vector<int>(L.boxes.size(), 0), {hsize_t(L.boxes.size())});
             h5::Handle da = makeGroup(g.id(), "data_attributes");

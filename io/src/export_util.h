@@ -17,7 +17,7 @@ class Reporter {
 public:
     explicit Reporter(const ProgressCallback& cb) : cb_(cb) {}
     void operator()(double percent) const {
-        if (cb_ && cb_(percent)) throw RuntimeError("interrupted");
+        reportProgress(cb_, percent);
     }
 private:
     const ProgressCallback& cb_;

@@ -333,7 +333,7 @@ CellMesh readVtkMesh(const std::string& path, const VtkReadOptions& options) {
     if (!cells && nCells > 0) throw InputError(fileMessage(path, "declares " + std::to_string(nCells) + " cells but holds no connectivity"));
     if (cells) cells->ExportLegacyFormat(conn);  // n, ids..., n, ids...
     const vtkIdType len = conn->GetNumberOfValues();
-    const bool wide = nPoints >= std::numeric_limits<std::int32_t>::max() || nCells * m.nodesPerCell >= std::numeric_limits<std::int32_t>::max();
+    const bool wide = needsWideIds(nPoints, nCells * m.nodesPerCell);
     vtkIdType at = 0;
     for (vtkIdType c = 0; c < nCells; ++c) {
         if (at + m.nodesPerCell >= len || conn->GetValue(at) != m.nodesPerCell)

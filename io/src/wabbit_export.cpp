@@ -47,8 +47,8 @@ constexpr int kHalo = 2;
 struct LevelPlan {
     int treeLevel = 0;
     int stride = 1;          ///< fine cells a cell of the level spans
-    Box domain;              ///< the level's cells
-    std::vector<Box> boxes;  ///< cell indices of the level (x, y[, z]: WABBIT's axes are Chombo's)
+    IndexBox domain;              ///< the level's cells
+    std::vector<IndexBox> boxes;  ///< cell indices of the level (x, y[, z]: WABBIT's axes are Chombo's)
     std::vector<int> block;  ///< per box: the block it is, or -1 for a refined tile
     int tileSide = 1;        ///< cells a side of the level's tiles (the block size; boxes start on multiples of it)
 };
@@ -130,13 +130,13 @@ std::string makePlan(const WabbitData& d, Plan& plan) {
         const std::array<int, 3> cells = croppedCellDims(g, R, t);
         for (int a = 0; a < 3; ++a) L.domain.lo[std::size_t(a)] = 0, L.domain.hi[std::size_t(a)] = a < D ? cells[std::size_t(a)] - 1 : 0;
         struct Item {
-            Box box;
+            IndexBox box;
             int block;
         };
         std::vector<Item> items;
         for (const int b : byLevel[std::size_t(t)]) {
             const WabbitBlock& blk = d.blocks[std::size_t(b)];
-            Box box;
+            IndexBox box;
             for (int a = 0; a < 3; ++a) {
                 const int s = a < D ? g.stride(a, t) : 1;
                 if (a < D && blk.lower[std::size_t(a)] % s != 0) return "block " + std::to_string(b) + " is not on the cells of its level";
@@ -147,8 +147,8 @@ std::string makePlan(const WabbitData& d, Plan& plan) {
         }
         if (!down.empty()) {
             std::map<std::array<int, 3>, std::int64_t> tiles;  // (z, y, x) tile -> cells refined
-            for (const Box& f : down.back().boxes) {
-                Box c = f;
+            for (const IndexBox& f : down.back().boxes) {
+                IndexBox c = f;
                 std::array<int, 3> key{0, 0, 0};
                 for (int a = 0; a < D; ++a) {
                     const std::size_t A = std::size_t(a);
@@ -161,7 +161,7 @@ std::string makePlan(const WabbitData& d, Plan& plan) {
                 tiles[key] += c.cells();
             }
             for (const auto& [key, n] : tiles) {
-                Box tile;
+                IndexBox tile;
                 for (int a = 0; a < 3; ++a) {
                     const std::size_t A = std::size_t(a);
                     tile.lo[A] = a < D ? key[std::size_t(2 - a)] * d.bs[A] : 0;
@@ -181,7 +181,7 @@ std::string makePlan(const WabbitData& d, Plan& plan) {
         down.push_back(std::move(L));
     }
     std::int64_t rootCells = 0;
-    for (const Box& b : down.back().boxes) rootCells += b.cells();
+    for (const IndexBox& b : down.back().boxes) rootCells += b.cells();
     if (rootCells != down.back().domain.cells()) return "the blocks do not cover Chombo's level 0";
     plan.levels.assign(down.rbegin(), down.rend());
     return "";
@@ -196,7 +196,7 @@ public:
     /// Values of box @p n of level @p b, Fortran order (x fastest), to @p out.
     void fill(std::size_t b, std::size_t n, double* out) const {
         const LevelPlan& L = plan_.levels[b];
-        const Box& box = L.boxes[n];
+        const IndexBox& box = L.boxes[n];
         const int D = d_.dim, S = L.stride, extra = node_ ? 1 : 0;
         const int hi[3] = {box.hi[0] + extra, D > 1 ? box.hi[1] + extra : 0, D > 2 ? box.hi[2] + extra : 0};
         const int blockId = L.block[n];
@@ -402,17 +402,17 @@ std::int64_t wabbitChomboWorkBytes(const WabbitData& d, const ChomboExportOption
     const Plan plan = requirePlan(d, d.path);
     std::int64_t boxes = 0;
     for (const LevelPlan& L : plan.levels) boxes += std::int64_t(L.boxes.size());
-    // The block hash (two slots a block, 12 bytes a slot), the boxes (a Box and
+    // The block hash (two slots a block, 12 bytes a slot), the boxes (a IndexBox and
     // a block id, twice: the plan and the file's levels), a block array with
     // its halo per thread, and the write batch.
     const std::int64_t perThread = 8 * std::int64_t(d.bs[0] + 1 + 2 * kHalo) * (d.bs[1] + 1 + 2 * kHalo) * (d.dim > 2 ? d.bs[2] + 1 + 2 * kHalo : 1);
     std::int64_t largest = 0;
     for (const LevelPlan& L : plan.levels) {
         std::int64_t v = 0;
-        for (const Box& b : L.boxes) v += chomboBoxValues(b, d.dim, options.nodeCentred);
+        for (const IndexBox& b : L.boxes) v += chomboBoxValues(b, d.dim, options.nodeCentred);
         largest = std::max(largest, v);
     }
-    return 24 * std::int64_t(d.blocks.size()) + boxes * (2 * std::int64_t(sizeof(Box)) + 4) +
+    return 24 * std::int64_t(d.blocks.size()) + boxes * (2 * std::int64_t(sizeof(IndexBox)) + 4) +
            perThread * std::int64_t(tbb::this_task_arena::max_concurrency()) + chomboStreamWorkBytes(std::int64_t(1) << 22, largest);
 }
 
@@ -450,7 +450,7 @@ Prepared prepare(const WabbitData& d, const std::string& path, const ChomboExpor
         lf.treeLevel = L.treeLevel;
         lf.dx = lv.dx;
         lf.boxes = L.boxes;
-        for (const Box& b : L.boxes) {
+        for (const IndexBox& b : L.boxes) {
             lf.treeCells += b.cells();
             fig.values += chomboBoxValues(b, D, options.nodeCentred);
         }
@@ -507,7 +507,7 @@ ChomboFile buildWabbitChombo(const WabbitData& d, const ChomboExportOptions& opt
     for (std::size_t b = 0; b < p.file.levels.size(); ++b) {
         ChomboLevel& L = p.file.levels[b];
         std::int64_t n = 0;
-        for (const Box& box : L.boxes) n += chomboBoxValues(box, d.dim, options.nodeCentred);
+        for (const IndexBox& box : L.boxes) n += chomboBoxValues(box, d.dim, options.nodeCentred);
         L.data.resize(std::size_t(n));
         fillBoxes(values, p.plan, d.dim, options.nodeCentred, b, 0, L.boxes.size(), L.data.data());
         report(100.0 * double(b + 1) / double(p.file.levels.size()));
@@ -711,7 +711,7 @@ std::int64_t wabbitHtgWorkBytes(const WabbitData& d) {
     // bits and counts; a batch of 256 boxes' values twice (filled, reordered);
     // a block array with its halo per thread.
     const std::int64_t perThread = 8 * std::int64_t(d.bs[0] + 1 + 2 * kHalo) * (d.bs[1] + 1 + 2 * kHalo) * (d.dim > 2 ? d.bs[2] + 1 + 2 * kHalo : 1);
-    return 24 * std::int64_t(d.blocks.size()) + boxes * (std::int64_t(sizeof(Box)) + 84) + std::int64_t(h.bits.size()) +
+    return 24 * std::int64_t(d.blocks.size()) + boxes * (std::int64_t(sizeof(IndexBox)) + 84) + std::int64_t(h.bits.size()) +
            12 * std::int64_t(h.depth.size()) + 8 * std::int64_t(h.perDepth.size()) + 2 * std::min<std::int64_t>(256, widest) * 8 * blockValues +
            perThread * std::int64_t(tbb::this_task_arena::max_concurrency()) + (std::int64_t(8) << 20);
 }
@@ -791,7 +791,7 @@ HtgExportFigures exportWabbitHtg(const WabbitData& d, const std::string& path, c
                             parallelFor(std::int64_t(first), std::int64_t(end), [&](std::int64_t n) {
                                 const Piece& p = pieces[std::size_t(n)];
                                 const LevelPlan& L = h.plan.levels[std::size_t(p.level)];
-                                const Box& box = L.boxes[std::size_t(p.box)];
+                                const IndexBox& box = L.boxes[std::size_t(p.box)];
                                 std::vector<double> full(std::size_t(box.cells()));
                                 values.fill(std::size_t(p.level), std::size_t(p.box), full.data());
                                 const int side = p.side, bitsSide = log2Exact(side);

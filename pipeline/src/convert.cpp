@@ -173,17 +173,6 @@ const OutputFormat& findFormat(const std::string& path, const std::string& name)
     throw InputError(fileMessage(path, "unknown output extension '" + ext + "' (expected " + known + ", or --format NAME)"));
 }
 
-int nodesPerCellOf(CellType t) {
-    switch (t) {
-        case CellType::Line: return 2;
-        case CellType::Triangle: return 3;
-        case CellType::Pixel:
-        case CellType::Tetra: return 4;
-        case CellType::Voxel: return 8;
-    }
-    return 8;
-}
-
 /// Refuses an export predicted to need more than --max-memory: what is resident
 /// now plus the export's own work bytes (its *ExportWorkBytes function).
 void checkExportMemory(ConvertJob& job, const char* format, std::int64_t workBytes);
@@ -204,7 +193,7 @@ void writeVtkFormat(ConvertJob& job) {
     // The legacy writer exports the cells to VTK's legacy layout (npts, ids...
     // in 64-bit) and byte-swaps it in part: about 1.5 such copies (measured).
     const bool vtkhdf = extensionOf(a.output) == ".vtkhdf";
-    std::int64_t writerCopy = extensionOf(a.output) == ".vtk" ? cells * (nodesPerCellOf(type) + 1) * 8 * 3 / 2 : 0;
+    std::int64_t writerCopy = extensionOf(a.output) == ".vtk" ? cells * (nodesOfCellType(type) + 1) * 8 * 3 / 2 : 0;
     VtkHdfWriteOptions ho;
     if (vtkhdf) {
         ho.compression = parseVtkCompression(a.compression);

@@ -35,7 +35,7 @@ CameraFrame cameraFrame(const Camera& camera) {
     return {right, up, -1.0 * normal};
 }
 
-void resetCamera(Camera& camera, const Box& bounds) {
+void resetCamera(Camera& camera, const WorldBox& bounds) {
     const Vec3 centre = bounds.centre();
     const Vec3 w = bounds.size();
     double radius = dot(w, w);
@@ -75,7 +75,7 @@ void zoom(Camera& camera, double factor) {
     else camera.parallelScale /= factor;
 }
 
-Camera cameraForBounds(const Box& bounds, const ViewOptions& o) {
+Camera cameraForBounds(const WorldBox& bounds, const ViewOptions& o) {
     if (o.width < 1 || o.height < 1) throw InputError("image size must be at least 1x1");
     if (!(o.viewAngle > 0 && o.viewAngle < 180)) throw InputError("--view-angle must be in (0, 180) degrees");
     if (!(o.zoom > 0) || !std::isfinite(o.zoom)) throw InputError("--zoom must be a positive number");

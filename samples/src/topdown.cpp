@@ -339,7 +339,7 @@ WaveletField TopDown::run(TopDownStats* stats) {
                 heldVal[std::size_t(j)].push_back(d[t]);
             }
         held += std::int64_t(heldIdx[std::size_t(j)].size());
-        if (o_.progress && o_.progress(90.0 * j / J)) throw RuntimeError("interrupted");
+        reportProgress(o_.progress, 90.0 * j / J);
     }
 
     // Keep |d| > eps ||u|| with the final norm, and close under the stencils,

@@ -9,10 +9,10 @@ using namespace wavamr;
 using P = std::array<int, 3>;
 
 namespace {
-void expectCoverWithoutOverlap(const std::vector<P>& tags, const std::vector<Box>& boxes) {
+void expectCoverWithoutOverlap(const std::vector<P>& tags, const std::vector<IndexBox>& boxes) {
     for (const P& t : tags) {
         int n = 0;
-        for (const Box& b : boxes) n += b.contains(t);
+        for (const IndexBox& b : boxes) n += b.contains(t);
         EXPECT_EQ(n, 1) << t[0] << "," << t[1] << "," << t[2];
     }
     for (std::size_t i = 0; i < boxes.size(); ++i)
@@ -85,6 +85,6 @@ TEST(Cluster, MaxSizeCutsLargeBoxes) {
     o.maxSize = 16;
     const auto boxes = clusterBoxes(tags, o);
     EXPECT_EQ(boxes.size(), 4u);
-    for (const Box& b : boxes) EXPECT_LE(b.hi[0] - b.lo[0] + 1, 16);
+    for (const IndexBox& b : boxes) EXPECT_LE(b.hi[0] - b.lo[0] + 1, 16);
     expectCoverWithoutOverlap(tags, boxes);
 }

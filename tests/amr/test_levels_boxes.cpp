@@ -65,9 +65,9 @@ void expectLevelsMatch(const AmrTree& t, int first) {
     }
 }
 
-std::int64_t boxCellsAt(const std::vector<Box>& boxes, const Cell& c) {
+std::int64_t boxCellsAt(const std::vector<IndexBox>& boxes, const Cell& c) {
     std::int64_t n = 0;
-    for (const Box& b : boxes) n += b.contains(c);
+    for (const IndexBox& b : boxes) n += b.contains(c);
     return n;
 }
 
@@ -81,9 +81,9 @@ void expectValidBlocks(const AmrTree& t, const std::vector<LevelBoxes>& blocks, 
     ASSERT_FALSE(blocks.empty());
     // Level 0: the domain, cropped to whole root cells covering the input.
     const std::array<int, 3> d0 = croppedCellDims(g, R, R);
-    EXPECT_EQ(blocks[0].domain, (Box{{0, 0, 0}, {d0[0] - 1, d0[1] - 1, d0[2] - 1}}));
+    EXPECT_EQ(blocks[0].domain, (IndexBox{{0, 0, 0}, {d0[0] - 1, d0[1] - 1, d0[2] - 1}}));
     std::int64_t cells0 = 0;
-    for (const Box& b : blocks[0].boxes) cells0 += b.cells();
+    for (const IndexBox& b : blocks[0].boxes) cells0 += b.cells();
     EXPECT_EQ(cells0, blocks[0].domain.cells());
     for (std::size_t b = 0; b < blocks.size(); ++b) {
         const LevelBoxes& B = blocks[b];
@@ -91,7 +91,7 @@ void expectValidBlocks(const AmrTree& t, const std::vector<LevelBoxes>& blocks, 
         // Boxes inside the domain, disjoint, aligned to whole parent cells.
         std::int64_t sum = 0;
         for (std::size_t i = 0; i < B.boxes.size(); ++i) {
-            const Box& x = B.boxes[i];
+            const IndexBox& x = B.boxes[i];
             sum += x.cells();
             for (int a = 0; a < 3; ++a) {
                 EXPECT_GE(x.lo[std::size_t(a)], B.domain.lo[std::size_t(a)]);
@@ -122,7 +122,7 @@ void expectValidBlocks(const AmrTree& t, const std::vector<LevelBoxes>& blocks, 
         // Proper nesting, cell by cell: each fine cell's parent grown by the
         // buffer (inside the domain) is covered by the coarser level.
         if (b > 0)
-            for (const Box& f : B.boxes)
+            for (const IndexBox& f : B.boxes)
                 for (int z = f.lo[2]; z <= f.hi[2]; ++z)
                     for (int y = f.lo[1]; y <= f.hi[1]; ++y)
                         for (int x = f.lo[0]; x <= f.hi[0]; ++x) {
@@ -305,7 +305,7 @@ TEST(Boxes, MaxSizeTilesLevelZeroAndLimitsBoxes) {
     opt.maxSize = 8;
     const auto blocks = levelBoxes(treeLevels(t, 0), g, opt);
     for (const LevelBoxes& B : blocks)
-        for (const Box& b : B.boxes)
+        for (const IndexBox& b : B.boxes)
             for (int a = 0; a < 2; ++a) EXPECT_LE(b.hi[std::size_t(a)] - b.lo[std::size_t(a)] + 1, 8);
     const std::array<int, 3> d = croppedCellDims(g, 0, 0);
     EXPECT_EQ(blocks[0].boxes.size(), std::size_t(((d[0] + 7) / 8) * ((d[1] + 7) / 8)));  // level 0 in 8-cell tiles
@@ -314,8 +314,8 @@ TEST(Boxes, MaxSizeTilesLevelZeroAndLimitsBoxes) {
 }
 
 TEST(Boxes, NestingValidatorCatchesAFineBoxOutsideItsParents) {
-    const Box domain{{0, 0, 0}, {15, 15, 0}};
-    const std::vector<Box> coarse = {{{0, 0, 0}, {7, 7, 0}}};
+    const IndexBox domain{{0, 0, 0}, {15, 15, 0}};
+    const std::vector<IndexBox> coarse = {{{0, 0, 0}, {7, 7, 0}}};
     const std::array<bool, 3> used{true, true, false};
     EXPECT_TRUE(properlyNested({{{2, 2, 0}, {11, 11, 0}}}, coarse, domain, used, 1));
     EXPECT_FALSE(properlyNested({{{2, 2, 0}, {15, 13, 0}}}, coarse, domain, used, 1));  // no margin past coarse cell 7

@@ -19,7 +19,7 @@ double f(double x, double y, double z) { return x + 2 * y + 3 * z + 0.5 * x * y;
 // Fills a level's boxes with f at cell centres (Fortran order per box).
 void fill(ChomboLevel& L, int dim) {
     L.data.clear();
-    for (const Box& b : L.boxes)
+    for (const IndexBox& b : L.boxes)
         for (int k = b.lo[2]; k <= (dim == 3 ? b.hi[2] : b.lo[2]); ++k)
             for (int j = b.lo[1]; j <= b.hi[1]; ++j)
                 for (int i = b.lo[0]; i <= b.hi[0]; ++i)
@@ -56,7 +56,7 @@ TEST(Chombo, TwoLevelFileOpensInYtWithTheRightGridsParentsAndValues) {
             const double x = u(rng), y = u(rng), z = dim == 3 ? u(rng) : 0.5;
             const int p[3] = {int(x * 32), int(y * 32), int(z * 32)};
             bool fine = false;
-            for (const Box& b : l1.boxes)
+            for (const IndexBox& b : l1.boxes)
                 fine |= b.contains({p[0], p[1], dim == 3 ? p[2] : 0});
             const double dx = fine ? 1.0 / 32 : 1.0 / 16;
             auto c = [&](double t) { return (std::floor(t / dx) + 0.5) * dx; };

@@ -25,7 +25,7 @@ int finestLevelAt(const ChomboExportFigures& fig, const GridHierarchy& g, const 
         const int S = g.stride(fig.axes[0], fig.levels[std::size_t(b)].treeLevel);
         std::array<int, 3> c{0, 0, 0};
         for (int q = 0; q < dim; ++q) c[std::size_t(q)] = int(std::floor(p[std::size_t(fig.axes[std::size_t(q)])] / S));
-        for (const Box& box : fig.levels[std::size_t(b)].boxes)
+        for (const IndexBox& box : fig.levels[std::size_t(b)].boxes)
             if (box.contains(c)) {
                 idx = c;
                 return b;
@@ -154,13 +154,13 @@ TEST(ChomboExport, NodeCentringWritesDataCentering7AndNodeValues) {
     nlohmann::json exact = nlohmann::json::array(), input = nlohmann::json::array();
     std::int64_t expectValues = 0;
     for (const auto& L : fig.levels)
-        for (const Box& b : L.boxes) expectValues += std::int64_t(b.hi[0] - b.lo[0] + 2) * (b.hi[1] - b.lo[1] + 2) * (b.hi[2] - b.lo[2] + 2);
+        for (const IndexBox& b : L.boxes) expectValues += std::int64_t(b.hi[0] - b.lo[0] + 2) * (b.hi[1] - b.lo[1] + 2) * (b.hi[2] - b.lo[2] + 2);
     EXPECT_EQ(fig.values, expectValues);
     while (exact.size() < 200) {
         const int lv = std::uniform_int_distribution<int>(0, int(fig.levels.size()) - 1)(rng);
         const auto& L = fig.levels[std::size_t(lv)];
         const int bi = std::uniform_int_distribution<int>(0, int(L.boxes.size()) - 1)(rng);
-        const Box& b = L.boxes[std::size_t(bi)];
+        const IndexBox& b = L.boxes[std::size_t(bi)];
         std::array<int, 3> n{};
         for (int a = 0; a < 3; ++a) n[std::size_t(a)] = std::uniform_int_distribution<int>(b.lo[std::size_t(a)], b.hi[std::size_t(a)] + 1)(rng);
         const int S = g.stride(0, L.treeLevel);

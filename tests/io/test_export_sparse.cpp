@@ -193,7 +193,7 @@ TEST(SparseExports, A2049CubedFieldWithAClusterOfDetailsExportsInAFewMegabytes) 
         const ChomboLevel& L = cf.levels[b];
         const int S = g.stride(0, fig.levels[b].treeLevel);
         std::int64_t at = 0;
-        for (const Box& box : L.boxes) {
+        for (const IndexBox& box : L.boxes) {
             // The box's first and last cells (Fortran order: i fastest).
             const std::array<int, 3> cells[2] = {box.lo, box.hi};
             const std::int64_t index[2] = {at, at + box.cells() - 1};

@@ -68,7 +68,7 @@ std::string vdbBytesWithoutUuid(const std::string& path) {
 /// Index of the value of cell (or node) @p c in level @p L's data, or -1 when no box holds it.
 std::int64_t valueIndex(const ChomboLevel& L, const std::array<int, 3>& c, int D, bool node) {
     std::int64_t offset = 0;
-    for (const Box& b : L.boxes) {
+    for (const IndexBox& b : L.boxes) {
         const std::int64_t n = chomboBoxValues(b, D, node);
         bool in = true;
         std::int64_t at = 0, mul = 1;
@@ -115,7 +115,7 @@ TEST_F(WabbitExport, ChomboFromTheBlocksEqualsTheFieldPathToRoundOff) {
                 EXPECT_EQ(bf.levels[b].treeCells, ff.levels[b].treeCells) << "level " << b;
                 EXPECT_EQ(bf.levels[b].efficiency, 1.0);
                 std::int64_t at = 0;
-                for (const Box& box : B.boxes) {
+                for (const IndexBox& box : B.boxes) {
                     const int e = node ? 1 : 0;
                     for (int k = box.lo[2]; k <= (D > 2 ? box.hi[2] + e : 0); ++k)
                         for (int j = box.lo[1]; j <= box.hi[1] + e; ++j)
@@ -197,7 +197,7 @@ TEST_F(WabbitExport, StreamedFileIsTheInMemoryOneAndYtReadsIt) {
         for (double v : L.data) scale = std::max(scale, std::abs(v));
     const ChomboLevel& top = whole.levels.back();
     for (std::size_t n = 0; n < top.boxes.size(); n += std::max<std::size_t>(1, top.boxes.size() / 7)) {
-        const Box& b = top.boxes[n];
+        const IndexBox& b = top.boxes[n];
         const std::array<int, 3> c = {(b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2, (b.lo[2] + b.hi[2]) / 2};
         const std::int64_t at = valueIndex(top, c, 3, false);
         samples.push_back({(c[0] + 0.5) * top.dx, (c[1] + 0.5) * top.dx, (c[2] + 0.5) * top.dx, top.data[std::size_t(at)]});

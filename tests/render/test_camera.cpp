@@ -18,7 +18,7 @@ void expectNear(Vec3 a, Vec3 b, double tol) {
 // normal (+z for the default camera) at the distance where the bounding
 // sphere touches the view cone: distance * sin(angle / 2) = radius.
 TEST(Camera, ResetCameraFitsTheBoundingSphereInTheViewAngle) {
-    const Box box{{0, 0, 0}, {10, 20, 5}};
+    const WorldBox box{{0, 0, 0}, {10, 20, 5}};
     for (auto [w, h] : {std::pair{400, 300}, std::pair{300, 400}}) {
         Camera c;
         c.width = w;
@@ -74,7 +74,7 @@ TEST(Camera, ZoomDividesTheViewAngleOrTheParallelScale) {
 // of the top edge is half the view angle off the axis (perspective) or the
 // parallel scale above it (orthographic); the right edge, aspect times that.
 TEST(Camera, PrimaryRaysSpanTheViewAngleOrTheParallelScale) {
-    const Box box{{-1, -2, -3}, {4, 5, 6}};
+    const WorldBox box{{-1, -2, -3}, {4, 5, 6}};
     for (Projection p : {Projection::Perspective, Projection::Orthographic}) {
         ViewOptions v;
         v.projection = p;
@@ -107,7 +107,7 @@ TEST(Camera, PrimaryRaysSpanTheViewAngleOrTheParallelScale) {
 }
 
 TEST(Camera, BadViewsAreInputErrors) {
-    const Box box{{0, 0, 0}, {1, 1, 1}};
+    const WorldBox box{{0, 0, 0}, {1, 1, 1}};
     ViewOptions v;
     v.width = 0;
     EXPECT_THROW(cameraForBounds(box, v), InputError);

@@ -24,7 +24,7 @@ TransferFunction constantColor(double lo, double hi, Rgb c, std::vector<std::arr
 }
 
 /// Face-on orthographic view of the box (looking down -z), square image.
-Camera faceOn(const Box& box, int size) {
+Camera faceOn(const WorldBox& box, int size) {
     ViewOptions v;
     v.projection = Projection::Orthographic;
     v.width = v.height = size;
@@ -33,7 +33,7 @@ Camera faceOn(const Box& box, int size) {
 
 /// Pixels whose ray passes through the box's x-y extent, a margin away from its edges.
 template <class F>
-void forInnerPixels(const Camera& cam, const Box& box, const F& f) {
+void forInnerPixels(const Camera& cam, const WorldBox& box, const F& f) {
     const CameraFrame fr = cameraFrame(cam);
     for (int y = 0; y < cam.height; ++y)
         for (int x = 0; x < cam.width; ++x) {
@@ -73,7 +73,7 @@ TEST(RayCast, ConstantFieldInACubeGivesTheClosedFormIntensity) {
         const FieldSampler* samplers[] = {&vs, &ws};
         for (const FieldSampler* s : samplers)
             for (bool adaptive : {true, false}) {
-                const Box box = s->bounds();
+                const WorldBox box = s->bounds();
                 const double L = box.hi.z - box.lo.z;
                 const Camera cam = faceOn(box, 40);
                 RenderOptions ro;

@@ -46,10 +46,6 @@ std::array<std::int64_t, 3> canonicalTri(std::array<std::int64_t, 3> t) {
     return best;
 }
 
-bool needsWideIds(std::int64_t nodes, std::int64_t connLength) {
-    const std::int64_t lim = std::numeric_limits<std::int32_t>::max();
-    return nodes >= lim || connLength >= lim;
-}
 
 /// Connectivity (32- or 64-bit ids) and per-cell level (the finest of its
 /// nodes) of sorted cells of K nodes.
@@ -80,7 +76,7 @@ CellMesh buildDelaunayMesh(const AmrNodes& nodes, std::vector<double> values, co
     if (std::int64_t(values.size()) != nodes.count())
         throw InputError("buildDelaunayMesh: " + std::to_string(values.size()) + " values for " + std::to_string(nodes.count()) + " nodes");
     auto report = [&](double pct) {
-        if (options.progress && options.progress(pct)) throw RuntimeError("interrupted");
+        reportProgress(options.progress, pct);
     };
     report(0.0);
     int used[3] = {0, 1, 2}, d = 0;

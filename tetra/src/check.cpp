@@ -97,7 +97,7 @@ bool conformingVerdict(const MeshCheck& r, double tol, std::string* why) {
 
 MeshCheck checkMesh(const CellMesh& mesh, const MeshCheckOptions& options) {
     auto report = [&](double pct) {
-        if (options.progress && options.progress(pct)) throw RuntimeError("interrupted");
+        reportProgress(options.progress, pct);
     };
     MeshCheck r;
     if (mesh.cellType == CellType::Tetra) r.dimension = 3;

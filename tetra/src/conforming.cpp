@@ -560,10 +560,6 @@ private:
 };
 
 
-bool needsWideIds(std::int64_t nodes, std::int64_t connLength) {
-    const std::int64_t lim = std::numeric_limits<std::int32_t>::max();
-    return nodes >= lim || connLength >= lim;
-}
 
 }  // namespace
 
@@ -573,7 +569,7 @@ CellMesh buildConformingMesh(const AmrTree& tree, const AmrNodes& nodes, std::ve
     if (std::int64_t(values.size()) != nodes.count())
         throw InputError("buildConformingMesh: " + std::to_string(values.size()) + " values for " + std::to_string(nodes.count()) + " nodes");
     auto report = [&](double pct) {
-        if (options.progress && options.progress(pct)) throw RuntimeError("interrupted");
+        reportProgress(options.progress, pct);
     };
     int used[3] = {0, 1, 2}, d = 0;
     for (int a = 0; a < 3; ++a)

@@ -579,7 +579,7 @@ std::vector<double> valuesAt(const WaveletField& field, const std::vector<std::u
     const GridHierarchy& g = field.grid;
     const int J = g.maxLevel();
     auto report = [&](double pct) {
-        if (options.progress && options.progress(pct)) throw RuntimeError("interrupted");
+        reportProgress(options.progress, pct);
     };
     report(0.0);
     if (points.size() >= std::size_t(UINT32_MAX)) throw InputError("valuesAt: too many points (2^32 at most)");

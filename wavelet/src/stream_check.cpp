@@ -116,7 +116,7 @@ StreamErrors streamErrors(const WaveletField& field, PlaneSource& src, const Pro
             compareRow(got.data(), want.data() + ky * nx, nx);
         }
         for (std::int64_t t : set) det[std::size_t(t)] = 0.0;
-        if (progress && progress(100.0 * (kz + 1) / L.n[2])) throw RuntimeError("interrupted");
+        reportProgress(progress, 100.0 * (kz + 1) / L.n[2]);
     }
     return s;
 }

@@ -75,7 +75,7 @@ InputStats firstPass(PlaneSource& src, NormKind normKind, const ProgressCallback
             if (normKind == NormKind::Max) m = std::max(m, std::abs(v));
             else sq += (long double)v * v;
         }
-        if (progress && progress(pct * (z + 1) / d[2])) throw RuntimeError("interrupted");
+        reportProgress(progress, pct * (z + 1) / d[2]);
     }
     if (cl < s.padLo) s.padLo = cl;
     if (s.padHi < ch) s.padHi = ch;

@@ -272,7 +272,7 @@ void applyAt(const CoarseGrid& C, int j, const std::vector<double>& pred, std::v
 }
 
 inline void checkInterrupt(const ProgressCallback& progress, double pct) {
-    if (progress && progress(pct)) throw RuntimeError("interrupted");
+    reportProgress(progress, pct);
 }
 
 }  // namespace stream_detail

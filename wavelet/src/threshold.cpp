@@ -132,14 +132,14 @@ WaveletField encode(const double* values, std::array<int, 3> dims, const EncodeO
         lo = std::min(lo, v);
         hi = std::max(hi, v);
     }
-    if (opt.progress && opt.progress(0.0)) throw RuntimeError("interrupted");
+    reportProgress(opt.progress, 0.0);
     const std::vector<double> padded = padVolume(g, values);
-    if (opt.progress && opt.progress(20.0)) throw RuntimeError("interrupted");
+    reportProgress(opt.progress, 20.0);
     const std::vector<double> dense = forwardTransform(g, padded);
-    if (opt.progress && opt.progress(60.0)) throw RuntimeError("interrupted");
+    reportProgress(opt.progress, 60.0);
     const double norm = fieldNorm(values, count, opt.norm);
     const std::vector<std::uint8_t> keep = keepMask(g, dense, opt.eps * norm);
-    if (opt.progress && opt.progress(85.0)) throw RuntimeError("interrupted");
+    reportProgress(opt.progress, 85.0);
     WaveletField f = fieldFromDense(g, dense, keep);
     f.eps = opt.eps;
     f.norm = opt.norm;

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <functional>
+
+#include "wavamr/error.h"
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -33,5 +35,13 @@ void parallelForRange(std::int64_t begin, std::int64_t end, Body&& body, std::in
 /// percentage in [0, 100]; returning true asks the operation to stop.
 /// An empty function means no reporting.
 using ProgressCallback = std::function<bool(double percent)>;
+
+/// The one progress-and-interrupt check of every long operation: reports
+/// @p percent to @p progress (if any) and throws RuntimeError("interrupted")
+/// when it asks to stop. The command line turns that into exit status 1 with
+/// nothing written (docs/reliability.md).
+inline void reportProgress(const ProgressCallback& progress, double percent) {
+    if (progress && progress(percent)) throw RuntimeError("interrupted");
+}
 
 }  // namespace wavamr

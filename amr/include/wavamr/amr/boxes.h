@@ -45,8 +45,8 @@ struct BoxOptions {
 /// Boxes of one block level.
 struct LevelBoxes {
     int treeLevel = 0;             ///< the tree level the block level holds
-    Box domain;                    ///< the cropped domain on this level (cell indices, inclusive)
-    std::vector<Box> boxes;        ///< non-overlapping, inside the domain; unit axes span 0..0
+    IndexBox domain;                    ///< the cropped domain on this level (cell indices, inclusive)
+    std::vector<IndexBox> boxes;        ///< non-overlapping, inside the domain; unit axes span 0..0
     std::int64_t treeCells = 0;    ///< cells of the tree on this level inside the domain (the region to cover)
     std::int64_t boxCells = 0;     ///< cells of the boxes
     /// treeCells / boxCells (1 when there are no boxes).
@@ -65,6 +65,6 @@ std::vector<LevelBoxes> levelBoxes(const TreeLevels& levels, const GridHierarchy
 /// axes where @p refine is set) lies in the union of the disjoint @p coarse
 /// boxes, with a margin of @p buffer coarse cells except where the margin
 /// leaves @p domain (the coarse level's domain).
-bool properlyNested(const std::vector<Box>& fine, const std::vector<Box>& coarse, const Box& domain, std::array<bool, 3> refine, int buffer);
+bool properlyNested(const std::vector<IndexBox>& fine, const std::vector<IndexBox>& coarse, const IndexBox& domain, std::array<bool, 3> refine, int buffer);
 
 }  // namespace wavamr

@@ -11,7 +11,7 @@
 namespace wavamr {
 
 /// An index box, bounds inclusive (Chombo's convention).
-struct Box {
+struct IndexBox {
     std::array<int, 3> lo{0, 0, 0};
     std::array<int, 3> hi{-1, -1, -1};
     std::int64_t cells() const {
@@ -24,7 +24,7 @@ struct Box {
             if (p[std::size_t(a)] < lo[std::size_t(a)] || p[std::size_t(a)] > hi[std::size_t(a)]) return false;
         return true;
     }
-    bool operator==(const Box& o) const { return lo == o.lo && hi == o.hi; }
+    bool operator==(const IndexBox& o) const { return lo == o.lo && hi == o.hi; }
 };
 
 /// Options of clusterBoxes().
@@ -40,9 +40,9 @@ struct ClusterOptions {
 
 /// Covers every tagged cell with boxes that do not overlap. Deterministic.
 /// @param tags cell indices (x, y, z); duplicates allowed.
-std::vector<Box> clusterBoxes(std::vector<std::array<int, 3>> tags, const ClusterOptions& options = {});
+std::vector<IndexBox> clusterBoxes(std::vector<std::array<int, 3>> tags, const ClusterOptions& options = {});
 
 /// Tagged cells / cells of the boxes (1 when there are no boxes).
-double coveringEfficiency(const std::vector<Box>& boxes, std::int64_t taggedCells);
+double coveringEfficiency(const std::vector<IndexBox>& boxes, std::int64_t taggedCells);
 
 }  // namespace wavamr

@@ -36,6 +36,14 @@ enum class CellType : int {
 const char* cellTypeName(CellType t);
 /// Nodes of one cell of a type (2, 3, 4, 4, 8).
 int nodesOfCellType(CellType t);
+/// The one rule for connectivity ids in every mesh wavamr builds or reads:
+/// 64-bit where a node id or a position in the connectivity reaches 2^31 - 1,
+/// else 32-bit (CellMesh::conn32 / conn64).
+/// @param nodes number of points; @param connLength cells x nodes per cell.
+inline bool needsWideIds(std::int64_t nodes, std::int64_t connLength) {
+    const std::int64_t lim = 2147483647;  // INT32_MAX
+    return nodes >= lim || connLength >= lim;
+}
 
 /// How leaves become cells.
 enum class LeafCells {

@@ -17,8 +17,8 @@ namespace wavamr {
 /// One refinement level.
 struct ChomboLevel {
     double dx = 1.0;            ///< cell width (the same on every axis: Chombo's cells are cubes)
-    Box probDomain;             ///< the level's whole domain, inclusive cell indices
-    std::vector<Box> boxes;     ///< boxes of this level (cell indices of this level)
+    IndexBox probDomain;             ///< the level's whole domain, inclusive cell indices
+    std::vector<IndexBox> boxes;     ///< boxes of this level (cell indices of this level)
     /// Per box, all components one after another, each in Fortran order (i
     /// fastest), over the box's cells (cell-centred) or nodes (node-centred:
     /// hi+1 along each used axis).
@@ -40,7 +40,7 @@ struct ChomboFile {
 };
 
 /// Values a box holds per component: cells, or nodes when node-centred.
-std::int64_t chomboBoxValues(const Box& b, int spaceDim, bool nodeCentred);
+std::int64_t chomboBoxValues(const IndexBox& b, int spaceDim, bool nodeCentred);
 
 /// Writes @p file atomically. @throws InputError if it is inconsistent (data
 /// sizes, boxes outside the level's domain, a level not nested in the one

@@ -40,7 +40,7 @@ struct ChomboExportOptions {
 struct ChomboLevelFigures {
     int treeLevel = 0;
     double dx = 0;
-    std::vector<Box> boxes;         ///< in Chombo's axes (i, j[, k]), cell indices of the level
+    std::vector<IndexBox> boxes;         ///< in Chombo's axes (i, j[, k]), cell indices of the level
     std::int64_t treeCells = 0;     ///< cells of the tree on the level (inside the domain)
     std::int64_t boxCells = 0;
     double efficiency = 1;          ///< treeCells / boxCells

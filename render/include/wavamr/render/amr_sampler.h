@@ -72,7 +72,7 @@ public:
     AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::vector<double>& values, const WaveletField& field,
                const AmrSamplerOptions& options = {});
 
-    Box bounds() const override { return bounds_; }
+    WorldBox bounds() const override { return bounds_; }
     double finestStep() const override { return levelStep_.back(); }
     Span span(const RayContext& ray, double t) const override;
     void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
@@ -139,7 +139,7 @@ private:
     GridHierarchy grid_;
     std::uint64_t id_ = 0;  ///< distinct per sampler built in this process (the leaf cache's key)
     int J_ = 0;
-    Box bounds_;
+    WorldBox bounds_;
     std::array<double, 3> origin_{}, inverseSpacing_{}, spacing_{};
     std::array<int, 3> extent_{};     ///< fine length of the padded domain per axis
     std::array<bool, 3> periodic_{};

@@ -38,7 +38,7 @@ struct Camera {
 /// focal point at the box centre and backs off until the bounding sphere (radius
 /// half the diagonal) fits the view angle; parallel scale = that radius (divided
 /// by the aspect width/height when it is below 1).
-void resetCamera(Camera& camera, const Box& bounds);
+void resetCamera(Camera& camera, const WorldBox& bounds);
 /// vtkCamera::Azimuth: rotates the position about the view-up through the focal point.
 void azimuth(Camera& camera, double degrees);
 /// vtkCamera::Elevation: rotates the position about the camera's right axis
@@ -62,7 +62,7 @@ struct ViewOptions {
 
 /// The view wavamr render uses: vtkCamera defaults (looking down -z, y up),
 /// ResetCamera(bounds), Azimuth, Elevation, OrthogonalizeViewUp, Zoom, in that order.
-Camera cameraForBounds(const Box& bounds, const ViewOptions& options);
+Camera cameraForBounds(const WorldBox& bounds, const ViewOptions& options);
 
 /// The orthonormal frame of the camera: right, up and the direction of projection.
 struct CameraFrame {

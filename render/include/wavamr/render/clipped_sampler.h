@@ -15,12 +15,12 @@ namespace wavamr {
 ///      on some axis, and every ray misses it); @p inner outlives this object.
 class ClippedSampler : public FieldSampler {
 public:
-    ClippedSampler(const FieldSampler& inner, const Box& box) : inner_(inner) {
-        const Box b = inner.bounds();
+    ClippedSampler(const FieldSampler& inner, const WorldBox& box) : inner_(inner) {
+        const WorldBox b = inner.bounds();
         bounds_.lo = {std::max(b.lo.x, box.lo.x), std::max(b.lo.y, box.lo.y), std::max(b.lo.z, box.lo.z)};
         bounds_.hi = {std::min(b.hi.x, box.hi.x), std::min(b.hi.y, box.hi.y), std::min(b.hi.z, box.hi.z)};
     }
-    Box bounds() const override { return bounds_; }
+    WorldBox bounds() const override { return bounds_; }
     double finestStep() const override { return inner_.finestStep(); }
     Span span(const RayContext& ray, double t) const override { return inner_.span(ray, t); }
     void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
@@ -33,7 +33,7 @@ public:
 
 private:
     const FieldSampler& inner_;
-    Box bounds_;
+    WorldBox bounds_;
 };
 
 }  // namespace wavamr

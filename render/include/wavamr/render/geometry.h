@@ -26,7 +26,7 @@ inline Vec3 normalized(Vec3 a) {
 }
 
 /// Axis-aligned box [lo, hi] in world coordinates.
-struct Box {
+struct WorldBox {
     Vec3 lo, hi;
     Vec3 centre() const { return 0.5 * (lo + hi); }
     Vec3 size() const { return hi - lo; }
@@ -41,7 +41,7 @@ struct Ray {
 
 /// Parameter interval where @p ray is inside @p box (slab method).
 /// @param[out] t0, t1 entry and exit; t0 > t1 when the ray misses.
-inline void intersect(const Ray& ray, const Box& box, double& t0, double& t1) {
+inline void intersect(const Ray& ray, const WorldBox& box, double& t0, double& t1) {
     t0 = -INFINITY;
     t1 = INFINITY;
     for (int a = 0; a < 3; ++a) {

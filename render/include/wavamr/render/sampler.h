@@ -55,7 +55,7 @@ class FieldSampler {
 public:
     virtual ~FieldSampler() = default;
     /// World box the field occupies; rays are clipped to it.
-    virtual Box bounds() const = 0;
+    virtual WorldBox bounds() const = 0;
     /// Step length of the finest resolution anywhere (used for fixed stepping).
     virtual double finestStep() const = 0;
     /// The region that the ray enters at parameter @p t (just past t) and its

@@ -15,7 +15,7 @@ public:
     /// The volume must outlive the sampler.
     explicit VolumeSampler(const Volume& volume);
 
-    Box bounds() const override { return bounds_; }
+    WorldBox bounds() const override { return bounds_; }
     double finestStep() const override { return step_; }
     Span span(const RayContext& ray, double t) const override;
     void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
@@ -26,7 +26,7 @@ public:
 
 private:
     const Volume& volume_;
-    Box bounds_;
+    WorldBox bounds_;
     double step_ = 1;
     double inverseSpacing_[3] = {1, 1, 1};
 };

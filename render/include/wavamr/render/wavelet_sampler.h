@@ -82,7 +82,7 @@ public:
     /// outlive the sampler. @throws InputError for a 1-D/2-D field or bad options.
     explicit WaveletSampler(const WaveletField& field, const WaveletSamplerOptions& options = {});
 
-    Box bounds() const override { return bounds_; }
+    WorldBox bounds() const override { return bounds_; }
     double finestStep() const override { return finestStep_; }
     Span span(const RayContext& ray, double t) const override;
     void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
@@ -162,7 +162,7 @@ private:
     std::array<double, 3> inverseBlock_{1, 1, 1};  ///< 1 / block size (fine cells)
     std::int64_t details_ = 0;
     int maxCandidates_ = 1;
-    Box bounds_;
+    WorldBox bounds_;
     double finestStep_ = 1;
 };
 
