@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(WAVAMR_BUILD_TESTS "Build the GoogleTest suites" ON)
+# Shared libraries are what every figure in docs/results.md was measured with
+# (FindOpenVDB used to force it; now the option decides, default ON).
+option(BUILD_SHARED_LIBS "Build the wavamr libraries as shared libraries" ON)
+include(GNUInstallDirs)
+# Installed binaries and libraries find the libraries beside them, wherever the prefix is moved.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 option(WAVAMR_BUILD_BENCHMARKS "Build the benchmarks in bench/" OFF)
 option(WAVAMR_USE_CGAL "Build the CGAL Delaunay tetrahedralisation backend" ON)
 # wavamr-mpi (MPI + parallel HDF5, docs/mpi.md): AUTO builds it when both are
@@ -37,19 +43,30 @@ find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
-find_package(fmt REQUIRED)
-find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel IOXML IOLegacy IOImage FiltersCore FiltersGeneral)
-# OpenVDB ships only a Find module, in its own cmake folder.
-list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+set(WAVAMR_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOLegacy IOImage FiltersCore FiltersGeneral)
+find_package(VTK 9.1 REQUIRED COMPONENTS ${WAVAMR_VTK_COMPONENTS})
+string(REPLACE ";" " " WAVAMR_VTK_COMPONENTS "${WAVAMR_VTK_COMPONENTS}")
+# OpenVDB ships only a Find module, in its own cmake folder under the library
+# directory (Debian: lib/<multiarch>/cmake/OpenVDB); searched on the usual
+# prefixes (CMAKE_PREFIX_PATH, /usr, /usr/local), or given as WAVAMR_OPENVDB_MODULE_DIR.
+find_path(WAVAMR_OPENVDB_MODULE_DIR FindOpenVDB.cmake
+  PATH_SUFFIXES ${CMAKE_INSTALL_LIBDIR}/cmake/OpenVDB lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB lib/cmake/OpenVDB lib64/cmake/OpenVDB
+  DOC "Folder of OpenVDB's FindOpenVDB.cmake")
+if(NOT WAVAMR_OPENVDB_MODULE_DIR)
+  message(FATAL_ERROR "OpenVDB's FindOpenVDB.cmake not found (Debian: libopenvdb-dev); set WAVAMR_OPENVDB_MODULE_DIR")
+endif()
+list(APPEND CMAKE_MODULE_PATH ${WAVAMR_OPENVDB_MODULE_DIR})
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/WavamrModule.cmake)
+# FindOpenVDB sets BUILD_SHARED_LIBS ON in the caller's scope: keep ours.
+set(_wavamr_shared_libs ${BUILD_SHARED_LIBS})
 find_package(OpenVDB REQUIRED)
+set(BUILD_SHARED_LIBS ${_wavamr_shared_libs})
 if(WAVAMR_USE_CGAL)
   find_package(CGAL REQUIRED)
 endif()
 
-# Modules in dependency order: wavelet -> amr -> tetra -> io -> render -> pipeline -> converter.
-foreach(module wavelet samples amr tetra io render pipeline converter)
+# Modules in dependency order: core -> wavelet -> amr -> tetra -> io -> render -> pipeline -> converter.
+foreach(module core wavelet samples amr tetra io render pipeline converter)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
@@ -75,6 +92,38 @@ endif()
 if(WAVAMR_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The installed package (docs/library.md): headers, the static (or, with
+# BUILD_SHARED_LIBS, shared) libraries, the wavamr executable, the report's
+# scripts under share/wavamr, and wavamrConfig.cmake with the targets
+# wavamr::core, wavelet, samples, amr, tetra, io, render, pipeline.
+include(CMakePackageConfigHelpers)
+set(WAVAMR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/wavamr)
+install(EXPORT wavamrTargets NAMESPACE wavamr:: DESTINATION ${WAVAMR_CMAKE_DIR})
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/wavamrConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/wavamrConfig.cmake INSTALL_DESTINATION ${WAVAMR_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wavamrConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wavamrConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/wavamrConfigVersion.cmake
+  DESTINATION ${WAVAMR_CMAKE_DIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report DESTINATION ${CMAKE_INSTALL_DATADIR}/wavamr/scripts
+  PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
+# API reference from the public headers (Doxygen, Debian's doxygen): target
+# `doc` writes build/doc/html; the ctest api_reference builds it and fails on
+# any warning (WARN_AS_ERROR).
+find_program(WAVAMR_DOXYGEN doxygen)
+if(WAVAMR_DOXYGEN)
+  set(WAVAMR_DOC_DIR ${CMAKE_CURRENT_BINARY_DIR}/doc)
+  set(WAVAMR_DOC_INPUT "")
+  set(WAVAMR_DOC_INCLUDE_STRIP "")
+  foreach(m core wavelet samples amr tetra io render pipeline)
+    string(APPEND WAVAMR_DOC_INPUT " ${CMAKE_CURRENT_SOURCE_DIR}/${m}/include")
+    string(APPEND WAVAMR_DOC_INCLUDE_STRIP " ${CMAKE_CURRENT_SOURCE_DIR}/${m}/include")
+  endforeach()
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/docs/api/Doxyfile.in ${WAVAMR_DOC_DIR}/Doxyfile @ONLY)
+  add_custom_target(doc COMMAND ${WAVAMR_DOXYGEN} ${WAVAMR_DOC_DIR}/Doxyfile
+    WORKING_DIRECTORY ${WAVAMR_DOC_DIR} COMMENT "API reference in ${WAVAMR_DOC_DIR}/html")
+endif()
+
 if(WAVAMR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -1,16 +1,29 @@
 # wavamr_module(NAME DEPS...): a library target wavamr_NAME with alias
 # wavamr::NAME, built from NAME/src/*.cpp, public headers in NAME/include.
 # Sources are globbed so that modules can grow file by file.
+#
+# DEPS are the libraries the module's public headers need (PUBLIC); add the
+# ones only its sources use with target_link_libraries(wavamr_NAME PRIVATE ...).
+# The target is exported as wavamr::NAME (EXPORT_NAME NAME) into the
+# package's wavamrTargets.cmake, and its headers are installed under include/.
+include(GNUInstallDirs)
 function(wavamr_module name)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  set(_inc $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   if(_srcs)
     add_library(wavamr_${name} ${_srcs})
-    target_include_directories(wavamr_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(wavamr_${name} PUBLIC ${_inc})
     target_link_libraries(wavamr_${name} PUBLIC ${ARGN})
   else()  # headers only, for now
     add_library(wavamr_${name} INTERFACE)
-    target_include_directories(wavamr_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(wavamr_${name} INTERFACE ${_inc})
     target_link_libraries(wavamr_${name} INTERFACE ${ARGN})
   endif()
+  set_target_properties(wavamr_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME wavamr_${name})
   add_library(wavamr::${name} ALIAS wavamr_${name})
+  install(TARGETS wavamr_${name} EXPORT wavamrTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()

@@ -13,7 +13,7 @@
 #include <tbb/global_control.h>
 
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 
 namespace wavamr::cli {
 

@@ -5,7 +5,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/vtk_read_mesh.h"
 #include "wavamr/tetra/check.h"
 

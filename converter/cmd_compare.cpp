@@ -5,7 +5,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/render/image_metrics.h"
 #include "wavamr/render/png.h"
 

@@ -17,7 +17,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/pvd.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/pipeline/convert.h"

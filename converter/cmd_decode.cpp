@@ -9,7 +9,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/pipeline/decode.h"

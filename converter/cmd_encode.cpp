@@ -16,7 +16,7 @@
 #include "wavamr/amr/evaluate.h"
 #include "wavamr/amr/nodes.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/io/wavelet_file.h"

@@ -8,7 +8,7 @@
 #include "commands.h"
 #include "wavamr/pipeline/figures.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/io/wavelet_file.h"

@@ -17,7 +17,7 @@
 #include "wavamr/pipeline/load.h"
 #include "commands.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/amr/complete.h"

@@ -4,14 +4,17 @@
 // reference is then the field decoded at its finest kept level, or at L, over
 // the region: scripts/report/report.py says which in the page).
 // The report is orchestrated by scripts/report/report.py under Debian's
-// /usr/bin/python3 (matplotlib for the charts); it runs this binary in child
+// Python (WAVAMR_PYTHON; matplotlib for the charts); it runs this binary in child
 // processes with time and memory limits, so a failing run is recorded, not fatal.
 #include <unistd.h>
 
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -21,8 +24,14 @@
 #include "commands.h"
 #include "wavamr/error.h"
 
-#ifndef WAVAMR_SCRIPTS_DIR
-#define WAVAMR_SCRIPTS_DIR "scripts"
+// Where the report's scripts and interpreter are (CMake sets both): the
+// source tree's scripts/ (used by a binary in its build tree) and the Python
+// with numpy/matplotlib/VTK (WAVAMR_PYTHON, default Debian's /usr/bin/python3).
+#ifndef WAVAMR_SOURCE_SCRIPTS_DIR
+#define WAVAMR_SOURCE_SCRIPTS_DIR ""
+#endif
+#ifndef WAVAMR_PYTHON
+#define WAVAMR_PYTHON "python3"
 #endif
 
 namespace wavamr::cli {
@@ -36,6 +45,7 @@ struct ReportArgs {
     double budget = 300, memoryLimit = 0, targetPsnr = 0, azimuth = 0, elevation = 0;
     int order = 4, maxLevel = -1;
     bool stability = false;
+    bool where = false;
 };
 
 std::string selfPath() {
@@ -45,14 +55,40 @@ std::string selfPath() {
     buf[n] = '\0';
     return buf;
 }
+
+/// The folder holding report/report.py: $WAVAMR_SCRIPTS_DIR if set; else the
+/// installed layout relative to this binary (BIN/../share/wavamr/scripts, so an
+/// installed tree can be moved); else the source tree the binary was built
+/// from. @throws RuntimeError naming what was tried.
+std::string scriptsDir() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (const char* env = std::getenv("WAVAMR_SCRIPTS_DIR")) {
+        if (fs::exists(fs::path(env) / "report" / "report.py", ec)) return env;
+        throw RuntimeError(std::string("the report script is missing: ") + env + "/report/report.py (from WAVAMR_SCRIPTS_DIR)");
+    }
+    const fs::path installed = fs::path(selfPath()).parent_path().parent_path() / "share" / "wavamr" / "scripts";
+    if (fs::exists(installed / "report" / "report.py", ec)) return installed.string();
+    const std::string source = WAVAMR_SOURCE_SCRIPTS_DIR;
+    if (!source.empty() && fs::exists(fs::path(source) / "report" / "report.py", ec)) return source;
+    throw RuntimeError("the report scripts are missing: neither " + installed.string() + "/report/report.py" +
+                       (source.empty() ? std::string() : " nor " + source + "/report/report.py") + " exists (set WAVAMR_SCRIPTS_DIR)");
+}
+
+/// The interpreter of the report: $WAVAMR_PYTHON, else the one CMake chose.
+std::string pythonPath() {
+    const char* env = std::getenv("WAVAMR_PYTHON");
+    return env && *env ? env : WAVAMR_PYTHON;
+}
 }  // namespace
 
 void addReportCommand(CLI::App& app) {
     auto a = std::make_shared<ReportArgs>();
     CLI::App* cmd = app.add_subcommand("report", "Measure what every eps and format costs and loses: tables, charts, images, index.html");
     cmd->add_option("input", a->input, "Uniform volume (the ground truth): .npy, .raw (with --dims/--dtype), .vti, .nrrd, FILE.h5:/dataset; "
-                                        "or a field without one, *.wlt.h5 or WABBIT (reference: the field decoded at its finest kept level)")->required();
-    cmd->add_option("-o,--output", a->output, "Output folder (created)")->required();
+                                        "or a field without one, *.wlt.h5 or WABBIT (reference: the field decoded at its finest kept level)");
+    cmd->add_option("-o,--output", a->output, "Output folder (created)");
+    cmd->add_flag("--where", a->where, "Print the scripts folder and the Python the report would use, and exit");
     cmd->add_option("--eps", a->eps, "Comma-separated thresholds (default 1e-3,1e-2,5e-2)");
     cmd->add_option("--formats", a->formats, "Comma-separated: tetra, voxel, conforming, delaunay, chombo, vdb, htg");
     cmd->add_option("--renderers", a->renderers, "Comma-separated: wavelet, amr, vtk-pt, vtk-rc, vtk-zs (VTK's mappers)");
@@ -77,6 +113,12 @@ void addReportCommand(CLI::App& app) {
     cmd->callback([a]() {
         namespace fs = std::filesystem;
         std::error_code ec;
+        if (a->where) {
+            std::printf("scripts: %s\npython: %s\n", scriptsDir().c_str(), pythonPath().c_str());
+            return;
+        }
+        if (a->input.empty()) throw InputError("report: INPUT is required (run 'wavamr report --help')");
+        if (a->output.empty()) throw InputError("report: -o,--output is required (run 'wavamr report --help')");
         if (!fs::exists(a->input.substr(0, a->input.find(".h5:") == std::string::npos ? std::string::npos : a->input.find(".h5:") + 3), ec))
             throw InputError(fileMessage(a->input, "cannot open the file"));
         const fs::path parent = fs::path(a->output).has_parent_path() ? fs::path(a->output).parent_path() : fs::path(".");
@@ -123,10 +165,9 @@ void addReportCommand(CLI::App& app) {
         for (const std::string& r : items(a->renderers))
             if (std::find(knownRenderers.begin(), knownRenderers.end(), r) == knownRenderers.end())
                 throw InputError("--renderers: unknown renderer '" + r + "' (expected wavelet, amr, vtk-pt, vtk-rc, vtk-zs)");
-        const char* env = std::getenv("WAVAMR_SCRIPTS_DIR");
-        const std::string script = std::string(env ? env : WAVAMR_SCRIPTS_DIR) + "/report/report.py";
-        if (!fs::exists(script, ec)) throw RuntimeError("the report script " + script + " is missing (set WAVAMR_SCRIPTS_DIR)");
-        std::vector<std::string> args = {"/usr/bin/python3", script, a->input, "-o", a->output, "--wavamr", selfPath(),
+        const std::string script = scriptsDir() + "/report/report.py";
+        const std::string python = pythonPath();
+        std::vector<std::string> args = {python, script, a->input, "-o", a->output, "--wavamr", selfPath(),
                                          "--eps", a->eps, "--formats", a->formats, "--renderers", a->renderers,
                                          "--budget", std::to_string(a->budget), "--memory-limit", std::to_string(a->memoryLimit),
                                          "--order", std::to_string(a->order), "--periodic", a->periodic, "--size", a->size,
@@ -143,8 +184,8 @@ void addReportCommand(CLI::App& app) {
         std::vector<char*> argv;
         for (auto& s : args) argv.push_back(s.data());
         argv.push_back(nullptr);
-        ::execv(argv[0], argv.data());
-        throw RuntimeError("cannot run /usr/bin/python3 for the report");
+        ::execvp(argv[0], argv.data());
+        throw RuntimeError("cannot run " + python + " for the report (set WAVAMR_PYTHON): " + std::strerror(errno));
     });
 }
 

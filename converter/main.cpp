@@ -8,7 +8,7 @@
 
 #include "commands.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/quiet.h"
 
 int main(int argc, char** argv) {

@@ -5,9 +5,9 @@
 # into wavamr_io_h5mpi; wavelet and amr hold no HDF5.
 set(_io ${PROJECT_SOURCE_DIR}/io/src)
 add_library(wavamr_io_h5mpi STATIC
-  ${_io}/hdf5_util.cpp ${_io}/wabbit.cpp ${_io}/wabbit_tree.cpp ${_io}/atomic_file.cpp ${_io}/vtkhdf_writer.cpp ${_io}/vtu_piece.cpp ${_io}/vtk_compression.cpp ${_io}/input_checks.cpp)
+  ${_io}/hdf5_util.cpp ${_io}/wabbit.cpp ${_io}/wabbit_tree.cpp ${_io}/vtkhdf_writer.cpp ${_io}/vtu_piece.cpp ${_io}/vtk_compression.cpp ${_io}/input_checks.cpp)
 target_include_directories(wavamr_io_h5mpi PUBLIC ${PROJECT_SOURCE_DIR}/io/include)
-target_link_libraries(wavamr_io_h5mpi PUBLIC wavamr::amr wavamr::wavelet PkgConfig::WAVAMR_HDF5_MPI MPI::MPI_CXX)
+target_link_libraries(wavamr_io_h5mpi PUBLIC wavamr::amr wavamr::wavelet wavamr::core PkgConfig::WAVAMR_HDF5_MPI MPI::MPI_CXX)
 
 add_executable(wavamr-mpi src/main.cpp)
 target_link_libraries(wavamr-mpi PRIVATE wavamr_io_h5mpi CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

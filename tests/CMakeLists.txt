@@ -37,3 +37,17 @@ if(WAVAMR_CLANGXX14)
   set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1800
     ENVIRONMENT "WAVAMR_FUZZ_SECONDS=20;WAVAMR_FUZZ_BUILD=${PROJECT_BINARY_DIR}/fuzz-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
 endif()
+
+# The installed CMake package (docs/library.md): install, relocate, build the
+# README's C++ quick start and a core-only consumer against it.
+add_test(NAME package_install
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/package/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/package_test)
+set_tests_properties(package_install PROPERTIES TIMEOUT 900)
+
+# The API reference builds without a warning (docs/library.md). Debian's
+# doxygen is in scripts/packages.txt, so CI always runs it.
+if(WAVAMR_DOXYGEN)
+  add_test(NAME api_reference COMMAND ${WAVAMR_DOXYGEN} ${WAVAMR_DOC_DIR}/Doxyfile WORKING_DIRECTORY ${WAVAMR_DOC_DIR})
+else()
+  add_test(NAME api_reference COMMAND sh -c "echo 'doxygen not found: install it (scripts/packages.txt)'; exit 1")
+endif()

@@ -1,1 +1,1 @@
-wavamr_module(wavelet TBB::tbb)
+wavamr_module(wavelet wavamr::core)

@@ -11,7 +11,7 @@
 
 #include "hdf5_util.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 
 namespace wavamr {
 

@@ -17,7 +17,7 @@
 #include "decoded_grid.h"
 #include "export_util.h"
 #include "wavamr/amr/levels.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "vtk_messages.h"
 
 namespace wavamr {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "xml_util.h"
 
 namespace wavamr {

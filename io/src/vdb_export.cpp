@@ -9,7 +9,7 @@
 #include "decoded_grid.h"
 #include "export_util.h"
 #include "wavamr/amr/levels.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 
 namespace wavamr {
 

@@ -8,7 +8,7 @@
 #include <mutex>
 
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/vdb.h"
 #include "wavamr/parallel.h"
 

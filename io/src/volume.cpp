@@ -8,7 +8,7 @@
 #include "input_checks.h"
 #include "readers.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/volume.h"
 
 namespace wavamr {

@@ -12,7 +12,7 @@
 
 #include "readers.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/volume.h"
 
 namespace wavamr {

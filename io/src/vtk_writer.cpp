@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/vtk_mesh.h"
 #include "vtk_messages.h"
 

@@ -8,7 +8,7 @@
 #include "hdf5_util.h"
 #include "vtkhdf_part.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/vtkhdf.h"
 
 namespace wavamr {

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "xml_util.h"
 
 namespace wavamr {

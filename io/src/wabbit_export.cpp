@@ -27,7 +27,7 @@
 #include "xml_util.h"
 #include "wavamr/amr/levels.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/wabbit_export.h"
 #include "wavamr/parallel.h"
 

@@ -10,7 +10,7 @@
 #include "wabbit_source.h"
 #include "wavamr/amr/levels.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/wabbit_export.h"
 
 namespace wavamr {

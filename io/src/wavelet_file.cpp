@@ -13,7 +13,7 @@
 #include "hdf5_util.h"
 #include "input_checks.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/wavelet/sparse.h"
 
 namespace wavamr {

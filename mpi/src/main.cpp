@@ -32,7 +32,7 @@
 #include "wavamr/amr/mesh.h"
 #include "wavamr/amr/nodes.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/vtkhdf.h"
 #include "wavamr/io/vtu_piece.h"
 #include "wavamr/io/wabbit.h"

@@ -17,7 +17,7 @@
 #include "wavamr/amr/nodes.h"
 #include "wavamr/amr/restrict.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/chombo_export.h"
 #include "wavamr/io/htg.h"
 #include "wavamr/io/vdb_export.h"

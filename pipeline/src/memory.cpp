@@ -122,7 +122,7 @@ std::string MemoryPlan::peakStage() const {
 
 void MemoryPlan::require(long long limit, const std::string& target, const std::string& what, const std::string& remedy) const {
     const std::int64_t p = peak();
-    if (p <= limit) return;
+    if (limit <= 0 || p <= limit) return;  // <= 0: no limit (the options' documented default)
     std::string detail = "held " + megabytesText(held_);
     for (const Stage& s : stages_) detail += ", " + s.name + " " + megabytesText(s.bytes);
     throw InputError(fileMessage(target, what + " needs about " + megabytesText(p) + " at its " + peakStage() + " stage (" + detail +

@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 
 namespace wavamr {
 

@@ -263,7 +263,7 @@ def measure(R, W, row, wlt, tag, out, formats, renderers, size, view, restrict, 
                 row["render"][r] = {"failed": "no tetra mesh"}
                 continue
             mapper = {"vtk-pt": "projected", "vtk-rc": "raycast", "vtk-zs": "zsweep"}[r]
-            cmd = xvfb() + ["/usr/bin/python3", os.path.join(HERE, "vtk_render.py"), mesh, img,
+            cmd = xvfb() + [sys.executable, os.path.join(HERE, "vtk_render.py"), mesh, img,
                    "--mapper", mapper, "--size", size, "--reference", reference] + view
         if cmd is None:
             row["render"][r] = {"failed": "unknown renderer"}
@@ -351,7 +351,7 @@ def field_report(a, R, W, info, report, out, memory, eps_list, formats, renderer
         # The error against the reference, on the reference's points.
         ok, d, why, _ = R.run([W, "decode", wlt, "-o", decoded, "--dtype", "float64", "--json"] + where)
         if ok:
-            okm, m, whym, _ = R.run(["/usr/bin/python3", os.path.join(HERE, "field_error.py"), decoded, ref_npy])
+            okm, m, whym, _ = R.run([sys.executable, os.path.join(HERE, "field_error.py"), decoded, ref_npy])
             if okm:
                 row.update({"max_error": m["max_error"], "rms_error": m["rms_error"], "error_points": m["count"]})
                 norm = e.get("norm_value") or 0
@@ -412,7 +412,7 @@ def zfp_peer(R, W, input_path, raw, out, tag, tolerance, info):
         return {"failed": "zfp not installed"}
     npy = os.path.join(out, "files", "input_f32.raw")
     if not os.path.exists(npy):
-        ok, d, why, _ = R.run(["/usr/bin/python3", os.path.join(HERE, "to_raw.py"), input_path, npy] + raw, json_out=True)
+        ok, d, why, _ = R.run([sys.executable, os.path.join(HERE, "to_raw.py"), input_path, npy] + raw, json_out=True)
         if not ok:
             return {"failed": "to_raw: " + why}
     dims = info["dims"]
@@ -424,7 +424,7 @@ def zfp_peer(R, W, input_path, raw, out, tag, tolerance, info):
     if not ok:
         return {"failed": why}
     zbytes = os.path.getsize(z)
-    okm, m, whym, _ = R.run(["/usr/bin/python3", os.path.join(HERE, "to_raw.py"), "--maxdiff", npy, back], json_out=True)
+    okm, m, whym, _ = R.run([sys.executable, os.path.join(HERE, "to_raw.py"), "--maxdiff", npy, back], json_out=True)
     values = os.path.getsize(npy) // 4
     res = {"bytes": zbytes, "seconds": dt, "ratio": os.path.getsize(npy) / max(zbytes, 1), "tolerance": tolerance,
            "bits_per_value": zbytes * 8.0 / max(values, 1)}

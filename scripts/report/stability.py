@@ -2,6 +2,7 @@
 Each section builds its own small inputs (numpy), runs wavamr on them and
 returns {"title", "text", "table", "ok"}; ok is what tests assert on."""
 import json
+import sys
 import os
 
 import numpy as np
@@ -171,7 +172,7 @@ def vtk_memory(R, W, out):
     results = []
     for limit in (200e6, 0):
         R.memory = limit
-        okr, res, why, dt = R.run(["xvfb-run", "-a", "-n", str(100 + os.getpid() % 800), "/usr/bin/python3", os.path.join(here, "vtk_render.py"), mesh,
+        okr, res, why, dt = R.run(["xvfb-run", "-a", "-n", str(100 + os.getpid() % 800), sys.executable, os.path.join(here, "vtk_render.py"), mesh,
                                    os.path.join(out, "stab_vtk.png"), "--mapper", "raycast", "--size", "200x200", "--reference", p])
         results.append(okr)
         rows.append(["%.0f MB" % (limit / 1e6) if limit else "none", "ok in %.2f s" % dt if okr else "failed: " + why])

@@ -12,7 +12,7 @@
 
 #include "io_test_util.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/pvd.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wavelet_file.h"

@@ -8,7 +8,7 @@
 
 #include "io_test_util.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/io/wabbit_write.h"
 

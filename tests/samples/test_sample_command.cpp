@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../io/io_test_util.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/samples/samples.h"

@@ -56,7 +56,7 @@ public:
     std::int64_t peak() const;
     /// The stage at which the peak is reached ("" for an empty plan).
     std::string peakStage() const;
-    /// Refuses the job when peak() > limit: InputError "TARGET: WHAT needs about
+    /// Refuses the job when limit > 0 and peak() > limit (limit <= 0: no limit): InputError "TARGET: WHAT needs about
     /// X (stage S: ...), more than the L allowed by --max-memory; REMEDY".
     /// @param target the file named in the message; @param what "the conversion".
     /// @param remedy what would lower it ("raise --eps, ...").

@@ -1,4 +1,6 @@
-// Large allocations of the wavamr executable go on transparent huge pages.
+// Large allocations go on transparent huge pages: linked into the wavamr
+// executable, and into any program that links wavamr::huge_pages (an object
+// library: it replaces the global operator new / delete of that program).
 //
 // Why: on the virtual machines wavamr is benchmarked on, a 4 KiB page fault
 // costs about 10 us (the hypervisor handles it), so first touching the few

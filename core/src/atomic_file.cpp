@@ -1,4 +1,4 @@
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 
 #include <fcntl.h>
 #include <signal.h>
