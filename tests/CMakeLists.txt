@@ -10,7 +10,7 @@ set(WAVAMR_SHARED_DATA ${_shared} CACHE PATH "Folder of the shared sample data")
 function(wavamr_add_test name)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(${name} ${_srcs})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   # The same three values as compile definitions: gtest_discover_tests passes
   # only the first variable of a multi-variable ENVIRONMENT property through

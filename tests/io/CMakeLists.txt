@@ -1,3 +1,4 @@
-wavamr_add_test(test_io wavamr::io)
+# VTK (the reference reader of the .vtu/.vtk tests) and zlib: the tests use them directly.
+wavamr_add_test(test_io wavamr::io ${VTK_LIBRARIES} ZLIB::ZLIB)
 # The command-line checks (exit status, no partial output) run the tool.
 add_dependencies(test_io wavamr)

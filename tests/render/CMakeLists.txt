@@ -1,4 +1,4 @@
-wavamr_add_test(test_render wavamr::render wavamr::io)
+wavamr_add_test(test_render wavamr::render wavamr::io ZLIB::ZLIB)  # zlib: the PNG tests check CRCs
 # The CLI tests need the executable. The shared wavamr_add_test passes its
 # environment as a list that gtest_discover_tests splits (only the first
 # variable arrives), so the path is also compiled in.
