@@ -54,6 +54,11 @@ foreach(module wavelet samples amr tetra io render pipeline converter)
     add_subdirectory(${module})
   endif()
 endforeach()
+# The Python module (python/, docs/python.md): AUTO builds it when pybind11 and the Python 3 headers are found.
+set(WAVAMR_WITH_PYTHON AUTO CACHE STRING "Build the Python module: AUTO, ON or OFF")
+if(NOT WAVAMR_WITH_PYTHON STREQUAL "OFF")
+  add_subdirectory(python)
+endif()
 
 set(WAVAMR_HAVE_MPI OFF)
 if(NOT WAVAMR_WITH_MPI STREQUAL "OFF")

@@ -27,6 +27,10 @@ foreach(module wavelet samples amr tetra io render converter)
     add_subdirectory(${module})
   endif()
 endforeach()
+# The Python module's tests (tests/python/*.py under the module's interpreter).
+if(TARGET wavamr_python)
+  add_subdirectory(python)
+endif()
 
 # The fuzz targets (fuzz/, scripts/fuzz) as one ctest, label "fuzz": builds
 # them with clang-14 in build-fuzz/ (ASan+UBSan), replays the corpus and runs

@@ -1,0 +1,31 @@
+// The Python module wavamr._wavamr (imported by the package wavamr): pybind11
+// bindings over the libraries, not over the command line. docs/python.md.
+#include <signal.h>
+
+#include "bindings.h"
+#include "wavamr/error.h"
+#include "wavamr/io/atomic_file.h"
+
+PYBIND11_MODULE(_wavamr, m) {
+    namespace py = pybind11;
+    m.doc() = "wavamr: wavelet-adaptive fields to AMR files and images (the C++ library's Python module; see the package wavamr).";
+    // Bad input -> wavamr.InputError (a ValueError) with the CLI's message,
+    // naming the file; wavamr::RuntimeError is a std::runtime_error, which
+    // pybind11 raises as RuntimeError.
+    py::register_exception<wavamr::InputError>(m, "InputError", PyExc_ValueError);
+    m.attr("InputError").attr("__module__") = "wavamr";
+    m.attr("InputError").attr("__doc__") = "Bad input or options: the message names the file (where there is one) and the problem. A ValueError.";
+
+    // Temporaries of atomic writes are removed on SIGTERM, SIGHUP and SIGQUIT
+    // (io/atomic_file.h); SIGINT stays Python's (KeyboardInterrupt), which the
+    // long calls check for (bindings.h Interrupt) and which unwinds them, so
+    // their temporaries go too.
+    struct sigaction keep {};
+    ::sigaction(SIGINT, nullptr, &keep);
+    wavamr::installTemporaryCleanup();
+    ::sigaction(SIGINT, &keep, nullptr);
+
+    wavamr::python::bindField(m);
+    wavamr::python::bindRender(m);
+    wavamr::python::bindChombo(m);
+}

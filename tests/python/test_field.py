@@ -1,0 +1,218 @@
+"""wavamr.encode / load / Field against numpy and against the command line's files."""
+import os
+import threading
+import time
+import unittest
+
+import numpy as np
+
+import wavamr
+from wavamr_test_util import SHARED_DATA, TempDirTest, cli, smooth
+
+
+class EncodeDecode(TempDirTest):
+    def test_decode_within_the_eps_bound_all_orders(self):
+        # Padded sizes, bounded and periodic axes, 3-D and 2-D.
+        for shape in [(31, 29, 37), (29, 37)]:
+            for periodic in (False, True):
+                u = smooth(shape, periodic=periodic)
+                norm = np.abs(u).max()
+                for order in (2, 4, 6):
+                    eps = 1e-4
+                    f = wavamr.encode(u, eps=eps, order=order, periodic=periodic)
+                    with self.subTest(shape=shape, periodic=periodic, order=order):
+                        self.assertEqual(f.order, order)
+                        self.assertEqual(tuple(f.shape), shape)
+                        self.assertEqual(list(f.dims), list(shape[::-1]) + [1] * (3 - len(shape)))
+                        self.assertEqual(list(f.periodic)[:len(shape)], [periodic] * len(shape))
+                        back = f.decode()
+                        self.assertEqual(back.shape, shape)
+                        err = np.abs(back - u).max()
+                        # The threshold's promise: max |u - u_eps| <= C eps ||u|| (C of order 10).
+                        self.assertLess(err, 30 * eps * norm)
+                        self.assertGreater(f.kept, 0)
+                        self.assertAlmostEqual(f.sigma, f.kept / u.size)
+                        self.assertEqual(sum(f.details_per_level), f.details)
+                        self.assertEqual(f.levels, f.max_level + 1)
+                        self.assertEqual(f.figures["points_kept"], f.kept)
+
+    def test_evaluate_at_grid_points_is_decode(self):
+        u = smooth((17, 21, 19))
+        f = wavamr.encode(u, eps=1e-3, order=4, origin=(1.0, -2.0, 0.5), spacing=(0.5, 0.25, 2.0))
+        back = f.decode()
+        k, j, i = np.meshgrid(*[np.arange(n) for n in u.shape], indexing="ij")
+        index = np.stack([i.ravel(), j.ravel(), k.ravel()], axis=1).astype(np.float64)
+        got = f.evaluate(index, coordinates="index")
+        np.testing.assert_allclose(got, back.ravel(), rtol=0, atol=1e-12 * np.abs(back).max())
+        world = index * np.array([0.5, 0.25, 2.0]) + np.array([1.0, -2.0, 0.5])
+        np.testing.assert_allclose(f.evaluate(world), back.ravel(), rtol=0, atol=1e-12 * np.abs(back).max())
+        # Between the grid points: the trilinear interpolant of decode.
+        mid = f.evaluate(np.array([[3.5, 4.0, 5.0]]), coordinates="index")[0]
+        self.assertAlmostEqual(mid, 0.5 * (back[5, 4, 3] + back[5, 4, 4]), places=12)
+
+    def test_same_file_values_as_cli_encode(self):
+        u = smooth((21, 19, 23)).astype(np.float32)
+        npy = self.path("u.npy")
+        np.save(npy, u)
+        cli("encode", npy, "-o", self.path("cli.wlt.h5"), "--eps", "1e-3", "--order", "6", "--periodic", "xz", "--json")
+        f = wavamr.encode(u, eps=1e-3, order=6, periodic="xz")
+        self.assertEqual(f.source_type, "float32")
+        f.save(self.path("py.wlt.h5"))
+        # Both files decode to the same values, bit for bit (CLI decode vs the module's).
+        cli("decode", self.path("cli.wlt.h5"), "-o", self.path("cli.npy"), "--dtype", "float64", "--json")
+        want = np.load(self.path("cli.npy"))
+        got = wavamr.load(self.path("py.wlt.h5")).decode()
+        np.testing.assert_array_equal(got, want)
+        for level in range(f.max_level):
+            cli("decode", self.path("cli.wlt.h5"), "-o", self.path("cli%d.npy" % level), "--level", level, "--dtype", "float64", "--json")
+            np.testing.assert_array_equal(wavamr.load(self.path("py.wlt.h5")).decode(level=level), np.load(self.path("cli%d.npy" % level)))
+        region = "2,10,3,9,1,12"
+        cli("decode", self.path("cli.wlt.h5"), "-o", self.path("r.npy"), "--region", region, "--dtype", "float64", "--json")
+        np.testing.assert_array_equal(wavamr.load(self.path("cli.wlt.h5")).decode(region=region), np.load(self.path("r.npy")))
+
+    def test_load_reads_volumes_as_convert_encodes_them(self):
+        u = smooth((13, 17, 15))
+        np.save(self.path("v.npy"), u)
+        a = wavamr.load(self.path("v.npy"), eps=1e-3, order=2)
+        b = wavamr.encode(u, eps=1e-3, order=2)
+        self.assertEqual(a.kind, "volume")
+        self.assertEqual(b.kind, "array")
+        self.assertEqual(a.kept, b.kept)
+        np.testing.assert_array_equal(a.decode(), b.decode())
+
+
+class NoCopies(unittest.TestCase):
+    def test_arrays_own_their_vectors(self):
+        f = wavamr.encode(smooth((9, 11, 13)), eps=1e-2)
+        d = f.decode()
+        self.assertFalse(d.flags.owndata)                 # memory held by the capsule, not copied into numpy
+        self.assertEqual(type(d.base).__name__, "PyCapsule")
+        self.assertTrue(d.flags.c_contiguous)
+        c1, c2 = f.coarse, f.coarse
+        self.assertTrue(np.shares_memory(c1, c2))        # views of the field's own coarse values
+        self.assertIs(c1.base, f)
+        self.assertFalse(c1.flags.writeable)
+        e = f.evaluate(np.zeros((4, 3)), coordinates="index")
+        self.assertEqual(type(e.base).__name__, "PyCapsule")
+
+
+class Gil(unittest.TestCase):
+    def test_encode_releases_the_gil(self):
+        u = smooth((96, 96, 96))
+        ticks = [0]
+        stop = threading.Event()
+
+        def spin():
+            while not stop.is_set():
+                ticks[0] += 1
+
+        t = threading.Thread(target=spin)
+        t.start()
+        time.sleep(0.05)
+        before = ticks[0]
+        t0 = time.perf_counter()
+        wavamr.encode(u, eps=1e-3, order=6)
+        seconds = time.perf_counter() - t0
+        during = ticks[0] - before
+        stop.set()
+        t.join()
+        # The thread runs Python all through the call: with the GIL held it would
+        # get at most a switch interval's worth of ticks.
+        self.assertGreater(seconds, 0.05)
+        self.assertGreater(during, 20000)
+
+
+class Errors(TempDirTest):
+    def test_input_error_carries_the_cli_message_and_the_file(self):
+        missing = self.path("missing.wlt.h5")
+        with self.assertRaises(wavamr.InputError) as e:
+            wavamr.load(missing)
+        self.assertIsInstance(e.exception, ValueError)
+        self.assertIn(missing, str(e.exception))
+        _, stderr = cli("convert", missing, "-o", self.path("x.vtu"), expect=2)
+        self.assertIn(str(e.exception), stderr)
+
+        junk = self.path("junk.h5")
+        with open(junk, "wb") as out:
+            out.write(b"not an HDF5 file at all")
+        with self.assertRaises(wavamr.InputError) as e:
+            wavamr.load(junk)
+        _, stderr = cli("convert", junk, "-o", self.path("x.vtu"), expect=2)
+        self.assertIn(str(e.exception), stderr)
+        self.assertIn(junk, str(e.exception))
+
+    def test_options_and_outputs_refused(self):
+        f = wavamr.encode(smooth((9, 9, 9)), eps=1e-2)
+        f.save(self.path("f.wlt.h5"))
+        g = wavamr.load(self.path("f.wlt.h5"))
+        with self.assertRaises(wavamr.InputError) as e:
+            g.save(self.path("f.wlt.h5"))
+        self.assertIn("refusing to overwrite an input", str(e.exception))
+        with self.assertRaises(wavamr.InputError) as e:
+            g.decode(level=99)
+        self.assertIn("past the finest level", str(e.exception))
+        self.assertIn(self.path("f.wlt.h5"), str(e.exception))
+        with self.assertRaises(wavamr.InputError) as e:
+            f.save(self.path("f.npy"))
+        self.assertIn("must end in .wlt.h5", str(e.exception))
+        with self.assertRaises(wavamr.InputError) as e:
+            f.convert(self.path("out.xyz"))
+        _, stderr = cli("convert", self.path("f.wlt.h5"), "-o", self.path("out.xyz"), expect=2)
+        self.assertIn(str(e.exception), stderr)
+        with self.assertRaises(wavamr.InputError):
+            f.convert(self.path("out.vtu"), cells="pyramids")
+        with self.assertRaises(wavamr.InputError):
+            wavamr.encode(np.zeros((4, 4)), eps=0)
+        with self.assertRaises(wavamr.InputError):
+            wavamr.encode(np.array([[1.0, np.nan], [0, 0]]))
+        self.assertFalse(os.path.exists(self.path("out.vtu")))
+
+
+def same_file(a, b):
+    """Byte for byte; an OpenVDB file's header holds a random UUID (36 characters
+    from byte 21: two runs of the CLI differ there too), which is left out."""
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        x, y = fa.read(), fb.read()
+    if a.endswith(".vdb") and len(x) == len(y) and len(x) > 57:
+        x, y = x[:21] + x[57:], y[:21] + y[57:]
+    return x == y
+
+
+class Convert(TempDirTest):
+    def test_every_format_is_the_cli_file(self):
+        u = smooth((17, 19, 21))
+        np.save(self.path("u.npy"), u)
+        cli("encode", self.path("u.npy"), "-o", self.path("f.wlt.h5"), "--eps", "3e-3", "--json")
+        f = wavamr.load(self.path("f.wlt.h5"))
+        cases = [("a.vtu", {"cells": "tetra"}, []), ("b.vtu", {"cells": "voxel"}, ["--cells", "voxel"]),
+                 ("c.vtu", {"cells": "conforming"}, ["--cells", "conforming"]), ("d.vtk", {}, []),
+                 ("e.vtkhdf", {}, []), ("f.hdf5", {"centering": "node"}, ["--centering", "node"]),
+                 ("g.vdb", {}, []), ("h.htg", {}, []),
+                 ("i.vtu", {"eps": 1e-2, "cells": "voxel"}, ["--eps", "1e-2", "--cells", "voxel"]),
+                 ("j.vtu", {"max_level": 2}, ["--max-level", "2"])]
+        for name, kw, args in cases:
+            with self.subTest(output=name):
+                figures = f.convert(self.path("py_" + name), **kw)
+                want, _ = cli("convert", self.path("f.wlt.h5"), "-o", self.path("cli_" + name), "--json", *args)
+                self.assertTrue(same_file(self.path("py_" + name), self.path("cli_" + name)), name)
+                for key in ("bytes", "leaf_cells", "cells", "sigma", "points_kept"):
+                    if key in want:
+                        self.assertEqual(figures[key], want[key], key)
+                self.assertEqual(set(want) - set(figures), set())
+
+    def test_wabbit_as_the_cli_converts_it(self):
+        wabbit = os.path.join(SHARED_DATA, "wabbit", "TESTING__conv__blob_adaptive_3D_CDF40__phi1_000000000000.h5")
+        f = wavamr.load(wabbit)
+        self.assertEqual(f.kind, "wabbit")
+        self.assertIn("solver", f.figures)
+        for name, kw, args in [("w.vtu", {"cells": "voxel"}, ["--cells", "voxel"]), ("w.hdf5", {}, []),
+                               ("e.vtu", {"eps": 1e-2}, ["--eps", "1e-2"])]:
+            with self.subTest(output=name):
+                figures = f.convert(self.path("py_" + name), **kw)
+                want, _ = cli("convert", wabbit, "-o", self.path("cli_" + name), "--json", *args)
+                self.assertEqual(figures.get("via"), want.get("via"))
+                self.assertTrue(same_file(self.path("py_" + name), self.path("cli_" + name)), name)
+
+
+if __name__ == "__main__":
+    unittest.main()
