@@ -4,6 +4,7 @@
 // the JSON figures as Python dicts, and the error translation.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include <array>
 #include <memory>

@@ -57,6 +57,9 @@ class EncodeDecode(TempDirTest):
         cli("encode", npy, "-o", self.path("cli.wlt.h5"), "--eps", "1e-3", "--order", "6", "--periodic", "xz", "--json")
         f = wavamr.encode(u, eps=1e-3, order=6, periodic="xz")
         self.assertEqual(f.source_type, "float32")
+        self.assertEqual(list(f.periodic), [True, False, True])
+        same = wavamr.encode(u, eps=1e-3, order=6, periodic=(True, False, True))
+        np.testing.assert_array_equal(same.decode(), f.decode())
         f.save(self.path("py.wlt.h5"))
         # Both files decode to the same values, bit for bit (CLI decode vs the module's).
         cli("decode", self.path("cli.wlt.h5"), "-o", self.path("cli.npy"), "--dtype", "float64", "--json")
@@ -120,6 +123,27 @@ class Gil(unittest.TestCase):
         # get at most a switch interval's worth of ticks.
         self.assertGreater(seconds, 0.05)
         self.assertGreater(during, 20000)
+
+
+class Interrupt(unittest.TestCase):
+    def test_ctrl_c_stops_a_long_encode(self):
+        # SIGINT while encode runs in C++: the library's progress check sees it,
+        # the call stops early and raises KeyboardInterrupt.
+        code = ("import os, signal, threading, time\n"
+                "import numpy as np, wavamr\n"
+                "u = np.random.default_rng(1).random((200, 200, 200))\n"
+                "threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
+                "t0 = time.perf_counter()\n"
+                "try:\n"
+                "    wavamr.encode(u, eps=1e-3, order=6)\n"
+                "    print('finished', time.perf_counter() - t0)\n"
+                "except KeyboardInterrupt:\n"
+                "    print('interrupted', time.perf_counter() - t0)\n")
+        import subprocess
+        import sys
+        p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(p.stdout.startswith("interrupted"), p.stdout)
 
 
 class Errors(TempDirTest):
@@ -200,13 +224,42 @@ class Convert(TempDirTest):
                         self.assertEqual(figures[key], want[key], key)
                 self.assertEqual(set(want) - set(figures), set())
 
+    def test_regions_and_raw_volumes_as_the_cli(self):
+        u = smooth((17, 19, 21))
+        np.save(self.path("u.npy"), u)
+        cli("encode", self.path("u.npy"), "-o", self.path("f.wlt.h5"), "--eps", "3e-3", "--json")
+        f = wavamr.load(self.path("f.wlt.h5"))
+        region = (2.0, 12.0, 3.0, 15.0, 1.0, 9.0)
+        for name, args in [("r.vtu", ["--cells", "voxel"]), ("r.hdf5", [])]:
+            f.convert(self.path("py_" + name), region=region, **({"cells": "voxel"} if args else {}))
+            cli("convert", self.path("f.wlt.h5"), "-o", self.path("cli_" + name), "--region", "2,12,3,15,1,9", "--json", *args)
+            self.assertTrue(same_file(self.path("py_" + name), self.path("cli_" + name)), name)
+        raw = os.path.join(SHARED_DATA, "volumes", "ironProt_68x68x68_uint8.raw")
+        g = wavamr.load(raw, dims=(68, 68, 68), dtype="uint8", eps=2e-2, order=2, periodic="z")
+        self.assertEqual(g.source_type, "uint8")
+        g.convert(self.path("py_raw.vtu"), cells="voxel")
+        cli("convert", raw, "-o", self.path("cli_raw.vtu"), "--dims", "68,68,68", "--dtype", "uint8", "--eps", "2e-2",
+            "--order", "2", "--periodic", "z", "--cells", "voxel", "--json")
+        self.assertTrue(same_file(self.path("py_raw.vtu"), self.path("cli_raw.vtu")))
+        with self.assertRaises(wavamr.InputError) as e:
+            wavamr.load(raw)
+        _, stderr = cli("convert", raw, "-o", self.path("x.vtu"), expect=2)
+        self.assertIn(str(e.exception), stderr)
+
     def test_wabbit_as_the_cli_converts_it(self):
         wabbit = os.path.join(SHARED_DATA, "wabbit", "TESTING__conv__blob_adaptive_3D_CDF40__phi1_000000000000.h5")
+        two = os.path.join(SHARED_DATA, "wabbit", "TESTING__conv__blob_adaptive_2D_CDF40__phi1_000000000000.h5")
+        g = wavamr.load(two)
+        self.assertEqual(len(g.shape), 2)
+        g.convert(self.path("py_2d.vtu"))
+        cli("convert", two, "-o", self.path("cli_2d.vtu"), "--json")
+        self.assertTrue(same_file(self.path("py_2d.vtu"), self.path("cli_2d.vtu")))
         f = wavamr.load(wabbit)
         self.assertEqual(f.kind, "wabbit")
         self.assertIn("solver", f.figures)
         for name, kw, args in [("w.vtu", {"cells": "voxel"}, ["--cells", "voxel"]), ("w.hdf5", {}, []),
-                               ("e.vtu", {"eps": 1e-2}, ["--eps", "1e-2"])]:
+                               ("w.vdb", {}, []), ("f.hdf5", {"via": "field"}, ["--via", "field"]),
+                               ("e.vtu", {"eps": 1e-2}, ["--eps", "1e-2"]), ("m.vtu", {"max_level": 2}, ["--max-level", "2"])]:
             with self.subTest(output=name):
                 figures = f.convert(self.path("py_" + name), **kw)
                 want, _ = cli("convert", wabbit, "-o", self.path("cli_" + name), "--json", *args)
