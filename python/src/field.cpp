@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 
 #include "bindings.h"
@@ -17,6 +18,7 @@
 #include "wavamr/pipeline/figures.h"
 #include "wavamr/pipeline/memory.h"
 #include "wavamr/wavelet/evaluate.h"
+#include "wavamr/wavelet/stream_encode.h"
 #include "wavamr/wavelet/threshold.h"
 
 namespace wavamr::python {
@@ -59,11 +61,63 @@ std::array<double, 3> triple(const py::object& v, double fill, const char* what)
     return t;
 }
 
+/// The planes of a numpy array of any real dtype and strides, read in place
+/// (no copy of the array): the streaming encoder's source (wavelet/stream_encode.h),
+/// which gives the same field as the dense encode() in ~2 bytes a point.
+/// The buffer is read without the GIL: the array is kept alive by the caller.
+class ArrayPlanes : public PlaneSource {
+public:
+    ArrayPlanes(const py::array& a, Volume header) : header_(std::move(header)) {
+        base_ = static_cast<const char*>(a.data());
+        const py::ssize_t nd = a.ndim();
+        for (py::ssize_t t = 0; t < nd; ++t) stride_[std::size_t(t)] = a.strides(nd - 1 - t);  // x, y, z
+        kind_ = a.dtype().kind();
+        size_ = int(a.itemsize());
+        if (!((kind_ == 'f' && (size_ == 4 || size_ == 8)) || ((kind_ == 'i' || kind_ == 'u') && size_ <= 8) || kind_ == 'b'))
+            throw InputError("encode: the array's dtype " + header_.dtype + " is not a real number type");
+    }
+    const Volume& header() const override { return header_; }
+    void readPlane(int z, double* out) override {
+        const int nx = header_.dims[0], ny = header_.dims[1];
+        for (int y = 0; y < ny; ++y)
+            for (int x = 0; x < nx; ++x) {
+                const char* p = base_ + stride_[0] * x + stride_[1] * y + stride_[2] * z;
+                const double v = value(p);
+                if (!std::isfinite(v))
+                    throw InputError("encode: the array holds a value that is not finite (" + std::to_string(v) + " at x=" +
+                                     std::to_string(x) + ", y=" + std::to_string(y) + ", z=" + std::to_string(z) + ")");
+                *out++ = v;
+            }
+    }
+
+private:
+    template <class T>
+    static double as(const char* p) {
+        T v;
+        std::memcpy(&v, p, sizeof v);
+        return double(v);
+    }
+    double value(const char* p) const {
+        switch (kind_) {
+            case 'f': return size_ == 8 ? as<double>(p) : as<float>(p);
+            case 'b': return as<std::uint8_t>(p) ? 1.0 : 0.0;
+            case 'i': return size_ == 1 ? as<std::int8_t>(p) : size_ == 2 ? as<std::int16_t>(p) : size_ == 4 ? as<std::int32_t>(p) : as<std::int64_t>(p);
+            default: return size_ == 1 ? as<std::uint8_t>(p) : size_ == 2 ? as<std::uint16_t>(p) : size_ == 4 ? as<std::uint32_t>(p) : as<std::uint64_t>(p);
+        }
+    }
+    Volume header_;
+    const char* base_ = nullptr;
+    std::array<py::ssize_t, 3> stride_{0, 0, 0};
+    char kind_ = 'f';
+    int size_ = 8;
+};
+
 std::shared_ptr<Field> encodeArray(const py::array& input, double eps, int order, const py::object& periodic,
                                    const std::string& norm, const py::object& levels, const py::object& origin,
                                    const py::object& spacing, const std::string& name) {
     if (input.ndim() < 1 || input.ndim() > 3)
         throw InputError("encode: the array has " + std::to_string(input.ndim()) + " dimensions (expected 1, 2 or 3: (nz, ny, nx), (ny, nx) or (nx,))");
+    if (input.size() == 0) throw InputError("encode: the array is empty");
     if (order != 2 && order != 4 && order != 6) throw InputError("--order: " + std::to_string(order) + " is not one of 2, 4, 6");
     if (!(eps > 0) || !std::isfinite(eps) || eps > 1) throw InputError("--eps must be a positive number in (0, 1]");
     EncodeOptions opt;
@@ -73,25 +127,21 @@ std::shared_ptr<Field> encodeArray(const py::array& input, double eps, int order
     opt.periodic = periodicAxes(periodic);
     opt.maxLevels = levels.is_none() ? -1 : levels.cast<int>();
     if (!levels.is_none() && (opt.maxLevels < 1 || opt.maxLevels > 30)) throw InputError("--levels: must be in 1..30");
-    std::array<int, 3> dims{1, 1, 1};
-    for (py::ssize_t a = 0; a < input.ndim(); ++a) dims[std::size_t(a)] = int(input.shape(input.ndim() - 1 - a));
-    const std::string dtype = dtypeName(input);
-    // float64 in C order is read in place; anything else is converted once.
-    auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(input);
-    if (!values) throw InputError("encode: the array cannot be read as float64 numbers (dtype " + dtype + ")");
+    Volume header;
+    for (py::ssize_t a = 0; a < input.ndim(); ++a) header.dims[std::size_t(a)] = int(input.shape(input.ndim() - 1 - a));
+    header.dtype = dtypeName(input);
+    header.origin = triple(origin, 0.0, "origin");
+    header.spacing = triple(spacing, 1.0, "spacing");
+    header.name = name;
+    ArrayPlanes planes(input, header);
     auto out = std::make_shared<Field>();
     out->loaded.kind = InputKind::Volume;
     out->loaded.figures["input_kind"] = "array";
-    const double* data = values.data();
+    out->loaded.figures["encode_path"] = "stream";
     out->loaded.field = withoutGil([&](ProgressCallback stop) {
         opt.progress = stop;
-        return encode(data, dims, opt);
+        return encodeStream(planes, opt);
     });
-    WaveletField& f = out->loaded.field;
-    f.origin = triple(origin, 0.0, "origin");
-    f.spacing = triple(spacing, 1.0, "spacing");
-    f.name = name;
-    f.sourceType = dtype;
     out->options.encode = opt;
     out->options.encode.progress = nullptr;
     return out;

@@ -85,6 +85,21 @@ class EncodeDecode(TempDirTest):
 
 
 class NoCopies(unittest.TestCase):
+    def test_any_dtype_and_layout_is_read_in_place(self):
+        # The array is read plane by plane where it lies (strides, dtype): the
+        # same field as from a C-ordered float64 copy.
+        u = smooth((12, 26, 15))
+        views = [u[:, ::2, :], np.asfortranarray(u), u.astype(np.float32), (u * 1000).astype(np.int16),
+                 (u * 100).astype(np.uint8)]
+        for v in views:
+            with self.subTest(dtype=str(v.dtype), c=v.flags.c_contiguous):
+                a = wavamr.encode(v, eps=1e-3)
+                b = wavamr.encode(np.ascontiguousarray(v, dtype=np.float64), eps=1e-3)
+                self.assertEqual(a.source_type, str(v.dtype))
+                self.assertEqual(a.kept, b.kept)
+                np.testing.assert_array_equal(a.decode(), b.decode())
+                np.testing.assert_array_equal(a.coarse, b.coarse)
+
     def test_arrays_own_their_vectors(self):
         f = wavamr.encode(smooth((9, 11, 13)), eps=1e-2)
         d = f.decode()
@@ -123,6 +138,20 @@ class Gil(unittest.TestCase):
         # get at most a switch interval's worth of ticks.
         self.assertGreater(seconds, 0.05)
         self.assertGreater(during, 20000)
+
+
+class Imports(unittest.TestCase):
+    def test_beside_vtk_h5py_and_yt(self):
+        # wavamr first, then Debian's vtk, h5py and yt (test_yt and test_render import them first).
+        import subprocess
+        import sys
+        work = ("f = wavamr.encode(np.random.default_rng(0).random((9, 9, 9)))\n"
+                "assert vtk.vtkVersion.GetVTKMajorVersion() == 9 and h5py.version.hdf5_version and yt.__version__\n"
+                "print(f.kept)\n")
+        for first, then in [("import wavamr", "import vtk, h5py, yt")]:
+            code = "import numpy as np\n%s\n%s\n%s" % (first, then, work)
+            p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+            self.assertEqual(p.returncode, 0, p.stderr)
 
 
 class Interrupt(unittest.TestCase):
