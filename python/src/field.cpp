@@ -478,10 +478,12 @@ Completes the field to AMR and writes it, as ``wavamr convert`` (pipeline/conver
     m.def("encode", &encodeArray, py::arg("array"), py::kw_only(), py::arg("eps") = 1e-2, py::arg("order") = 4,
           py::arg("periodic") = py::none(), py::arg("norm") = "max", py::arg("levels") = py::none(), py::arg("origin") = py::none(),
           py::arg("spacing") = py::none(), py::arg("name") = "u", R"doc(
-Wavelet-encodes a uniform volume (wavelet/threshold.h encode), as ``wavamr encode`` does.
+Wavelet-encodes a uniform volume, as ``wavamr encode`` does: the streaming encoder
+(wavelet/stream_encode.h, the same field as the dense one) reads the array in place, plane by
+plane, so it holds about 2 bytes a point beside it.
 
-:param array: numpy array (nz, ny, nx), (ny, nx) or (nx,), any real dtype; a C-ordered float64
-    array is read in place, others are converted once. Do not change it while encode runs.
+:param array: numpy array (nz, ny, nx), (ny, nx) or (nx,) of any real dtype and strides (no
+    copy is made). Do not change it while encode runs.
 :param eps: relative threshold, keep |d| > eps * ||u||, in (0, 1]. Default 1e-2.
 :param order: wavelet order 2, 4 or 6. Default 4.
 :param periodic: periodic axes: "xyz", "xz", "all", "none", True/False, or three bools (x, y, z). Default none.

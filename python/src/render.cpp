@@ -302,7 +302,6 @@ py::object render(const py::object& input, const py::object& size, const py::obj
     else throw InputError("render: expected a wavamr.Field or a numpy array");
     const bool isField = field != nullptr;
     const InputKind kind = isField ? field->loaded.kind : InputKind::Volume;
-    const std::string src = isField ? field->path : std::string();
     a.method = method.is_none() ? (kind == InputKind::Wabbit ? "amr" : isField ? "wavelet" : "uniform") : method.cast<std::string>();
     if (a.method != "wavelet" && a.method != "uniform" && a.method != "amr")
         throw InputError("--method: unknown method '" + a.method + "' (expected wavelet, uniform or amr)");
@@ -310,7 +309,6 @@ py::object render(const py::object& input, const py::object& size, const py::obj
         throw InputError("--method amr needs a wavelet field (*.wlt.h5 or WABBIT blocks) to complete into an AMR tree; this input is a uniform volume (use --method uniform, or encode it first)");
     if (a.method == "wavelet" && !isField)
         throw InputError("--method wavelet needs a wavelet field (*.wlt.h5 or WABBIT blocks); this input is a uniform volume (use --method uniform, or encode it first)");
-    (void)src;
 
     auto [img, j] = withoutGil([&](ProgressCallback stop) { return renderJob(field, std::move(volume), a, stop); });
     py::object image;
