@@ -2,6 +2,10 @@
 // bindings over the libraries, not over the command line. docs/python.md.
 #include <signal.h>
 
+#include <memory>
+
+#include <tbb/global_control.h>
+
 #include "bindings.h"
 #include "wavamr/error.h"
 #include "wavamr/io/atomic_file.h"
@@ -24,6 +28,18 @@ PYBIND11_MODULE(_wavamr, m) {
     ::sigaction(SIGINT, nullptr, &keep);
     wavamr::installTemporaryCleanup();
     ::sigaction(SIGINT, &keep, nullptr);
+
+    // One thread limit for the process, as --threads (results do not depend on it).
+    static std::unique_ptr<tbb::global_control> threads;
+    m.def("set_threads", [](int n) {
+        if (n < 0 || n > 4096) throw wavamr::InputError("--threads: must be in 0..4096");
+        threads.reset(n > 0 ? new tbb::global_control(tbb::global_control::max_allowed_parallelism, std::size_t(n)) : nullptr);
+    }, py::arg("threads"), R"doc(
+Limits the worker threads of every later call, as the CLI's ``--threads``: 0 (the default)
+uses all cores. Results are the same bytes whatever the count.)doc");
+    m.def("threads", [] { return int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)); },
+          "The worker threads calls may use now.");
+    m.add_object("_release_threads", py::capsule(+[] { threads.reset(); }));
 
     wavamr::python::bindField(m);
     wavamr::python::bindRender(m);

@@ -16,9 +16,10 @@ Errors: :class:`InputError` (a ValueError) for bad input, with the message that
 names the file and the problem; RuntimeError for failures while working.
 See docs/python.md.
 """
-from ._wavamr import Field, InputError, available_memory, encode, load, peak_rss, render
+from ._wavamr import Field, InputError, available_memory, encode, load, peak_rss, render, set_threads, threads
 
-__all__ = ["Field", "InputError", "encode", "load", "render", "to_yt", "available_memory", "peak_rss", "WavamrReader"]
+__all__ = ["Field", "InputError", "encode", "load", "render", "to_yt", "available_memory", "peak_rss", "set_threads", "threads",
+           "WavamrReader"]
 
 
 def to_yt(field, box_efficiency=0.7, max_box_size=0, field_name=None):

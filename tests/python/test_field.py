@@ -253,6 +253,25 @@ class Convert(TempDirTest):
                         self.assertEqual(figures[key], want[key], key)
                 self.assertEqual(set(want) - set(figures), set())
 
+    def test_same_bytes_at_one_and_two_threads(self):
+        u = smooth((17, 19, 21))
+        try:
+            outputs = {}
+            for n in (1, 2):
+                wavamr.set_threads(n)
+                self.assertEqual(wavamr.threads(), n)
+                f = wavamr.encode(u, eps=1e-3, order=6)
+                f.save(self.path("t%d.wlt.h5" % n))
+                f.convert(self.path("t%d.vtu" % n), cells="conforming")
+                f.convert(self.path("t%d.hdf5" % n))
+                outputs[n] = (f.decode(), wavamr.render(f, size=(24, 20)))
+        finally:
+            wavamr.set_threads(0)
+        for ext in (".wlt.h5", ".vtu", ".hdf5"):
+            self.assertTrue(same_file(self.path("t1" + ext), self.path("t2" + ext)), ext)
+        for a, b in zip(outputs[1], outputs[2]):
+            np.testing.assert_array_equal(a, b)
+
     def test_regions_and_raw_volumes_as_the_cli(self):
         u = smooth((17, 19, 21))
         np.save(self.path("u.npy"), u)
