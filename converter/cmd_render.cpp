@@ -46,7 +46,7 @@ struct RenderArgs {
     double scalingCutoff = 0, waveletCutoff = 0, screenSpacePixels = 1;
     int coarse = 64, coarseLevel = -1, maxLevel = -1, frames = 1;
     double orbit = 360;
-    bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false, noSkip = false;
+    bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false, noSkip = false, directSum = false, noCoarseSteps = false;
 };
 
 constexpr int kMaxSize = 16384;
@@ -152,6 +152,10 @@ void addRenderCommand(CLI::App& app) {
     cmd->add_flag("--screen-space", a->screenSpace, "wavelet: skip wavelets whose support projects below --screen-space-pixels pixels");
     cmd->add_option("--screen-space-pixels", a->screenSpacePixels, "wavelet: pixel threshold of --screen-space, in (0, 1e6] (default 1)")->check(finiteAbove(0, 1e6));
     cmd->add_flag("--plain-trilinear", a->plainTrilinear, "amr: trilinear from each leaf's own corners only (seams on faces shared with finer leaves), to measure what the hanging-node terms change");
+    cmd->add_flag("--direct-sum", a->directSum, "wavelet: sum every sample's scaling functions and wavelets directly instead of through the "
+                                                "per-thread cell cache (same values to round-off: to measure what the cache saves)");
+    cmd->add_flag("--no-coarse-steps", a->noCoarseSteps, "wavelet: blocks without wavelets above the coarse level take that level's step, not the step "
+                                                         "of the finest coarser level whose details reach them (main's sample positions before issue 13's second round)");
     cmd->add_option("--step", a->step, "Step length as a fraction of the local level's spacing, in [0.001, 100] "
                                        "(smaller steps cost time without changing the image) (default 0.5)")
         ->check(finiteIn(1e-3, 100));
@@ -240,6 +244,8 @@ void addRenderCommand(CLI::App& app) {
             wo.scalingCutoff = a->scalingCutoff;
             wo.waveletCutoff = a->waveletCutoff;
             wo.screenSpacePixels = a->screenSpace ? a->screenSpacePixels : 0.0;
+            wo.cellCache = !a->directSum;
+            wo.coarseSteps = !a->noCoarseSteps;
             wavelet = std::make_unique<WaveletSampler>(field, wo);
             lo = field.inputMin;
             hi = field.inputMax;
@@ -250,6 +256,8 @@ void addRenderCommand(CLI::App& app) {
             j["details"] = wavelet->detailCount();
             j["wavelet_nodes"] = wavelet->nodeCount();
             j["structure_bytes"] = wavelet->bytes();
+            j["cell_cache"] = wavelet->usesCellCache();
+            j["cell_cache_bytes_per_thread"] = wavelet->cellCacheWorkBytesPerThread();
             j["scaling_cutoff"] = a->scalingCutoff;
             j["wavelet_cutoff"] = a->waveletCutoff;
             j["screen_space_pixels"] = a->screenSpace ? a->screenSpacePixels : 0.0;

@@ -25,7 +25,6 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
     ++stats.rays;
     double T = 1.0, r = 0, g = 0, b = 0;
     double values[kBatch];
-    double ignored;
     const double fixedStep = opt.stepFactor * sampler.finestStep();
     double t = t0;
     bool stopped = false;
@@ -89,7 +88,7 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
                 if (a <= 0) continue;
                 const double alpha = 1.0 - std::exp(-a * d);
                 Rgb c;
-                tf.evaluate(values[i], c, ignored);
+                tf.color(values[i], c);
                 const double w = T * alpha;
                 r += w * c.r;
                 g += w * c.g;

@@ -208,6 +208,12 @@ void TransferLookup::evaluate(double v, Rgb& color, double& extinction) const {
     opacity_.eval(v, &extinction);
 }
 
+void TransferLookup::color(double v, Rgb& color) const {
+    double c[3];
+    color_.eval(v, c);
+    color = {c[0], c[1], c[2]};
+}
+
 double TransferLookup::extinction(double v) const {
     double a;
     opacity_.eval(v, &a);

@@ -1,6 +1,7 @@
 #include "wavamr/render/wavelet_sampler.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -253,18 +254,135 @@ WaveletSampler::WaveletSampler(const WaveletField& field, const WaveletSamplerOp
         nm_[a] = (nb_[a] + kMacro - 1) / kMacro;
         inverseBlock_[a] = 1.0 / blockSize_[a];
     }
+    buildStepLevels();
     macroMin_.assign(std::size_t(nm_[0]) * nm_[1] * nm_[2], J_ + 1);
     macroMax_.assign(macroMin_.size(), -1);
     for (int bz = 0; bz < nb_[2]; ++bz)
         for (int by = 0; by < nb_[1]; ++by)
             for (int bx = 0; bx < nb_[0]; ++bx) {
-                const int lev = blocks_[std::size_t(bx + nb_[0] * (by + std::int64_t(nb_[1]) * bz))].finestLevel;
+                const int lev = stepLevel_[std::size_t(bx + nb_[0] * (by + std::int64_t(nb_[1]) * bz))];
                 const std::size_t m = std::size_t(bx / kMacro + nm_[0] * (by / kMacro + std::int64_t(nm_[1]) * (bz / kMacro)));
                 macroMin_[m] = std::min(macroMin_[m], lev);
                 macroMax_[m] = std::max(macroMax_[m], lev);
             }
     buildBlockBounds();
+    // Cache cells: cubes of C = min(B, kCacheCell) fine cells per axis (B and
+    // C powers of two, so C divides B) tiling each block.
+    useCache_ = opt_.cellCache && opt_.scalingCutoff == 0 && opt_.waveletCutoff == 0;
+    cellPoints_ = 1;
+    for (int a = 0; a < 3; ++a) {
+        cellSize_[a] = std::min(blockSize_[a], kCacheCell);
+        cellsPerBlock_[a] = (blockSize_[a] + cellSize_[a] - 1) / cellSize_[a];
+        cellPoints_ *= cellSize_[a] + 1;
+        cellCount_[a] = nb_[a] * cellsPerBlock_[a];
+        inverseCell_[a] = 1.0 / cellSize_[a];
+    }
+    static std::atomic<std::uint64_t> nextSerial{1};
+    serial_ = nextSerial++;
     progress(100);
+}
+
+/// Per-thread direct-mapped cache of cell values (one per thread, reset when a
+/// thread meets another sampler). What it holds never changes a value: a miss
+/// recomputes the same numbers.
+/// Per-thread direct-mapped cache of cell values (one per thread, reset when a
+/// thread meets another sampler). What it holds never changes a value: a miss
+/// recomputes the same numbers.
+struct WaveletSampler::CellCache {
+    std::uint64_t serial = 0;
+    int points = 0, bits = 0;
+    std::vector<std::uint64_t> keys;  ///< global cell id * 64 + level; ~0: empty
+    std::vector<std::int32_t> terms;
+    std::vector<double> values;       ///< entries x points
+    void reset(std::uint64_t s, int p, int b) {
+        serial = s;
+        points = p;
+        bits = b;
+        const std::size_t entries = std::size_t(1) << b;
+        keys.assign(entries, ~std::uint64_t(0));
+        terms.assign(entries, 0);
+        values.assign(entries * std::size_t(p), 0.0);
+    }
+};
+
+namespace {
+/// Entries of the cell cache: a power of two, about 1 MB of values (the
+/// cells a tile's rays revisit stay in a core's L2), 256..4096.
+int cacheBits(int points) {
+    int bits = 8;
+    while (bits < 12 && (std::int64_t(1) << (bits + 1)) * points * 8 <= (1 << 20)) ++bits;
+    return bits;
+}
+}  // namespace
+
+std::int64_t WaveletSampler::cellCacheWorkBytesPerThread() const {
+    if (!useCache_) return 0;
+    // Entries, plus the fill scratch: per axis (C+1) candidate lists and the
+    // window weights, and the two partial-sum arrays (bounded by the window).
+    std::int64_t w = 0;
+    for (int a = 0; a < 3; ++a) w = std::max<std::int64_t>(w, maxCandidates_ + cellSize_[a] + 1);
+    const std::int64_t entries = (std::int64_t(1) << cacheBits(cellPoints_)) * (std::int64_t(cellPoints_) * 8 + 8 + 4);
+    const std::int64_t scratch = 3 * (kCacheCell + 1) * (w * 8 + 2 * maxCandidates_ * 12) + 3 * w * w * w * 8;
+    return entries + scratch;
+}
+
+void WaveletSampler::buildStepLevels() {
+    const GridHierarchy& g = field_.grid;
+    stepLevel_.resize(blocks_.size());
+    for (std::size_t b = 0; b < blocks_.size(); ++b) stepLevel_[b] = std::int8_t(blocks_[b].finestLevel);
+    if (!opt_.coarseSteps || L_ == 0) return;
+    // A block without wavelets above L holds the level-j* interpolant, j* the
+    // finest level <= L of a detail whose support reaches the block (0 if
+    // none): its steps follow level j*. Per level j <= L, on the level-j grid
+    // (at most the coarse grid's size): mark the details' points, dilate by
+    // their support's reach (R level-j spacings per axis, rounded up: a
+    // superset, so steps are never coarser than the field's level), and
+    // read the mark of the level-j cell that holds each block.
+    std::vector<std::int8_t> level(blocks_.size(), 0);
+    for (int j = 1; j <= L_; ++j) {
+        const std::int64_t t0 = field_.groupOffset[std::size_t(j * 8 + 1)], t1 = field_.groupOffset[std::size_t(j * 8 + 8)];
+        if (t0 == t1) continue;
+        int n[3], s[3], R[3];
+        for (int a = 0; a < 3; ++a) {
+            n[a] = g.count(a, j);
+            s[a] = g.stride(a, j);
+            R[a] = int(std::ceil(tables_[a][std::size_t(g.axisLevel(a, j))].radius / s[a]));
+        }
+        const std::size_t cells = std::size_t(n[0]) * n[1] * n[2];
+        std::vector<std::uint8_t> mark(cells, 0), next(cells, 0);
+        for (std::int64_t t = t0; t < t1; ++t) {
+            int x[3];
+            g.unlinear(std::int64_t(field_.index[std::size_t(t)]), x[0], x[1], x[2]);
+            mark[std::size_t(x[0] / s[0] + n[0] * (x[1] / s[1] + std::int64_t(n[1]) * (x[2] / s[2])))] = 1;
+        }
+        // Cell c (points c..c+1) meets a support [k - R, k + R] iff k in [c - R, c + 1 + R].
+        for (int a = 0; a < 3; ++a) {
+            const std::int64_t stride = a == 0 ? 1 : a == 1 ? n[0] : std::int64_t(n[0]) * n[1];
+            std::fill(next.begin(), next.end(), 0);
+            for (std::size_t i = 0; i < cells; ++i) {
+                if (!mark[i]) continue;
+                const int k = int((std::int64_t(i) / stride) % n[a]);
+                const std::int64_t rowBase = std::int64_t(i) - std::int64_t(k) * stride;
+                for (int c = k - R[a] - 1; c <= k + R[a]; ++c) {
+                    int cc = c;
+                    if (periodic_[a]) cc = mod(c, n[a]);
+                    else if (c < 0 || c >= n[a]) continue;
+                    next[std::size_t(rowBase + std::int64_t(cc) * stride)] = 1;
+                }
+            }
+            mark.swap(next);
+        }
+        for (int bz = 0; bz < nb_[2]; ++bz)
+            for (int by = 0; by < nb_[1]; ++by)
+                for (int bx = 0; bx < nb_[0]; ++bx) {
+                    const int c[3] = {std::min(bx * blockSize_[0] / s[0], n[0] - 1), std::min(by * blockSize_[1] / s[1], n[1] - 1),
+                                      std::min(bz * blockSize_[2] / s[2], n[2] - 1)};
+                    if (mark[std::size_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]))])
+                        level[std::size_t(bx + nb_[0] * (by + std::int64_t(nb_[1]) * bz))] = std::int8_t(j);
+                }
+    }
+    for (std::size_t b = 0; b < blocks_.size(); ++b)
+        if (blocks_[b].finestLevel == L_) stepLevel_[b] = level[b];
 }
 
 void WaveletSampler::buildBlockBounds() {
@@ -604,14 +722,215 @@ double WaveletSampler::evaluate(const double u[3], int jmax, double* scratch, in
     return sum;
 }
 
-double WaveletSampler::value(double x, double y, double z, SampleCounters* counters) const {
+void WaveletSampler::fillCell(std::int64_t b, const int origin[3], int jtop, double* out, std::int32_t& terms) const {
+    const GridHierarchy& g = field_.grid;
+    const int P[3] = {cellSize_[0] + 1, cellSize_[1] + 1, cellSize_[2] + 1};
+    // Level L: per axis the weights of the window of functions reaching the
+    // cell's points (candidates() at each point, zeros elsewhere), then the
+    // tensor sum x, then y, then z, in the order evaluate() sums (the added
+    // zero terms change nothing).
+    thread_local std::vector<double> cv, wt[3], G, X, Y;
+    thread_local std::vector<int> ck, kwin[3];
+    const std::size_t mc = std::size_t(maxCandidates_);
+    if (cv.size() < mc) {
+        cv.resize(mc);
+        ck.resize(mc);
+    }
+    int W[3];
+    for (int a = 0; a < 3; ++a) {
+        int kLo = 0, kHi = -1;
+        int kmin[kCacheCell + 1], n[kCacheCell + 1];
+        thread_local std::vector<double> vals[kCacheCell + 1];
+        for (int p = 0; p < P[a]; ++p) {
+            Candidates c;
+            c.kw = ck.data();
+            c.v = cv.data();
+            candidates(a, L_, double(origin[a] + p), 0.0, c);
+            kmin[p] = c.kmin;
+            n[p] = c.n;
+            vals[p].assign(c.v, c.v + c.n);
+            if (c.n > 0) {
+                if (kHi < kLo) {
+                    kLo = c.kmin;
+                    kHi = c.kmin + c.n - 1;
+                } else {
+                    kLo = std::min(kLo, c.kmin);
+                    kHi = std::max(kHi, c.kmin + c.n - 1);
+                }
+            }
+        }
+        W[a] = std::max(0, kHi - kLo + 1);
+        wt[a].assign(std::size_t(P[a]) * std::size_t(W[a]), 0.0);
+        kwin[a].resize(std::size_t(W[a]));
+        const int count = coarseCount_[a];
+        for (int k = 0; k < W[a]; ++k) kwin[a][std::size_t(k)] = periodic_[a] ? mod(kLo + k, count) : kLo + k;
+        for (int p = 0; p < P[a]; ++p)
+            for (int i = 0; i < n[p]; ++i) wt[a][std::size_t(p * W[a] + kmin[p] - kLo + i)] = vals[p][std::size_t(i)];
+    }
+    const int npts = P[0] * P[1] * P[2];
+    if (W[0] == 0 || W[1] == 0 || W[2] == 0) {
+        std::fill(out, out + npts, 0.0);
+    } else {
+        const std::int64_t cx = coarseCount_[0], cy = coarseCount_[1];
+        X.resize(std::size_t(W[2]) * W[1] * P[0]);
+        for (int kz = 0; kz < W[2]; ++kz)
+            for (int ky = 0; ky < W[1]; ++ky) {
+                const double* row = coarse_.data() + cx * (kwin[1][std::size_t(ky)] + cy * kwin[2][std::size_t(kz)]);
+                G.resize(std::size_t(W[0]));
+                for (int kx = 0; kx < W[0]; ++kx) G[std::size_t(kx)] = row[kwin[0][std::size_t(kx)]];
+                double* x = X.data() + std::size_t(kz * W[1] + ky) * P[0];
+                for (int px = 0; px < P[0]; ++px) {
+                    const double* w = wt[0].data() + std::size_t(px) * W[0];
+                    double sx = 0.0;
+                    for (int kx = 0; kx < W[0]; ++kx) sx += G[std::size_t(kx)] * w[kx];
+                    x[px] = sx;
+                }
+            }
+        Y.assign(std::size_t(W[2]) * P[1] * P[0], 0.0);
+        for (int kz = 0; kz < W[2]; ++kz)
+            for (int py = 0; py < P[1]; ++py) {
+                double* y = Y.data() + std::size_t(kz * P[1] + py) * P[0];
+                const double* w = wt[1].data() + std::size_t(py) * W[1];
+                for (int ky = 0; ky < W[1]; ++ky) {
+                    const double* x = X.data() + std::size_t(kz * W[1] + ky) * P[0];
+                    for (int px = 0; px < P[0]; ++px) y[px] += x[px] * w[ky];
+                }
+            }
+        std::fill(out, out + npts, 0.0);
+        for (int pz = 0; pz < P[2]; ++pz) {
+            const double* w = wt[2].data() + std::size_t(pz) * W[2];
+            for (int kz = 0; kz < W[2]; ++kz)
+                for (int py = 0; py < P[1]; ++py) {
+                    const double* y = Y.data() + std::size_t(kz * P[1] + py) * P[0];
+                    double* o = out + std::size_t(pz * P[1] + py) * P[0];
+                    for (int px = 0; px < P[0]; ++px) o[px] += y[px] * w[kz];
+                }
+        }
+    }
+    // Wavelets of the finer levels: each node's three 1-D factors at the
+    // cell's points (table entries: the points are fine points), added as a
+    // tensor product over their nonzero ranges.
+    terms = 0;
+    const int nfl = J_ - L_;
+    const std::int64_t* starts = levelStart_.data() + b * (nfl + 1);
+    for (int j = L_ + 1; j <= jtop; ++j) {
+        const std::int64_t n0 = starts[j - L_ - 1], n1 = starts[j - L_];
+        if (n0 == n1) continue;
+        const LevelTable* T[3];
+        for (int a = 0; a < 3; ++a) T[a] = &tables_[a][std::size_t(g.axisLevel(a, j))];
+        for (std::int64_t t = n0; t < n1; ++t) {
+            const WaveletNode& node = nodes_[std::size_t(t)];
+            double f[3][kCacheCell + 1];
+            int first[3], last[3];
+            bool empty = false;
+            for (int a = 0; a < 3 && !empty; ++a) {
+                const LevelTable& L = *T[a];
+                const int k = node.k[a];
+                const int kw = periodic_[a] ? mod(k, L.count) : k;
+                const int w = 2 * L.halfWidth + 1;
+                const double* row = L.values.data() + std::size_t(kw) * std::size_t(w) + std::size_t(L.halfWidth);
+                first[a] = P[a];
+                last[a] = -1;
+                for (int p = 0; p < P[a]; ++p) {
+                    const int oi = origin[a] + p - k * L.stride;
+                    const double v = (oi >= -L.halfWidth && oi < L.halfWidth) ? row[oi] : 0.0;
+                    f[a][p] = v;
+                    if (v != 0.0) {
+                        first[a] = std::min(first[a], p);
+                        last[a] = p;
+                    }
+                }
+                empty = last[a] < 0;
+            }
+            if (empty) continue;
+            ++terms;
+            const double d = node.coefficient;
+            for (int pz = first[2]; pz <= last[2]; ++pz)
+                for (int py = first[1]; py <= last[1]; ++py) {
+                    const double c = d * (f[1][py] * f[2][pz]);
+                    double* o = out + std::size_t(pz * P[1] + py) * P[0];
+                    for (int px = first[0]; px <= last[0]; ++px) o[px] += c * f[0][px];
+                }
+        }
+    }
+}
+
+double WaveletSampler::cachedSample(const double u[3], int jmax, CellCache& cache, CellCursor& cur, SampleCounters& sc) const {
+    // The cell along each axis: min(floor(u / C), cells - 1) over the whole
+    // axis (C divides the block size, so this is the cell inside blockOf()'s block).
+    int gc[3];
+    for (int a = 0; a < 3; ++a) gc[a] = std::min(int(u[a] * inverseCell_[a]), cellCount_[a] - 1);  // u >= 0
+    if (!(gc[0] == cur.gc[0] && gc[1] == cur.gc[1] && gc[2] == cur.gc[2] && jmax == cur.jmax)) {
+        int bi[3], origin[3];
+        for (int a = 0; a < 3; ++a) {
+            bi[a] = gc[a] / cellsPerBlock_[a];
+            origin[a] = gc[a] * cellSize_[a];
+            cur.gc[a] = gc[a];
+            cur.origin[a] = origin[a];
+        }
+        cur.jmax = jmax;
+        const std::int64_t b = bi[0] + nb_[0] * (bi[1] + std::int64_t(nb_[1]) * bi[2]);
+        const CoarseMeshNode& node = blocks_[std::size_t(b)];
+        const int jtop = std::min(jmax, int(node.finestLevel));
+        const std::uint64_t cell = std::uint64_t(gc[0] + std::int64_t(cellCount_[0]) * (gc[1] + std::int64_t(cellCount_[1]) * gc[2]));
+        const std::uint64_t key = cell * 64 + std::uint64_t(jtop);
+        const std::size_t slot = std::size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - cache.bits));
+        double* v = cache.values.data() + slot * std::size_t(cellPoints_);
+        cur.values = v;
+        if (cache.keys[slot] != key) {
+            fillCell(b, origin, jtop, v, cache.terms[slot]);
+            cache.keys[slot] = key;
+        }
+        const int nfl = J_ - L_;
+        const std::int64_t* starts = levelStart_.data() + b * (nfl + 1);
+        cur.terms = cache.terms[slot];
+        cur.visited = starts[std::max(jtop - L_, 0)] - starts[0];
+        cur.skipped = starts[int(node.finestLevel) - L_] - starts[std::max(jtop - L_, 0)];
+    }
+    sc.termsSummed += cur.terms;
+    sc.termsVisited += cur.visited;
+    sc.termsSkipped += cur.skipped;
+    // Trilinear in the sample's fine cell (i0, i1, i2) of the cell's points.
+    const int P0 = cellSize_[0] + 1, P1 = cellSize_[1] + 1;
+    int i[3];
+    double fr[3];
+    for (int a = 0; a < 3; ++a) {
+        const double l = u[a] - cur.origin[a];
+        i[a] = std::min(int(l), cellSize_[a] - 1);
+        fr[a] = l - i[a];
+    }
+    const double* c = cur.values + std::size_t((i[2] * P1 + i[1]) * P0 + i[0]);
+    const double* c1 = c + std::size_t(P0 * P1);
+    const double x00 = c[0] + fr[0] * (c[1] - c[0]), x10 = c[P0] + fr[0] * (c[P0 + 1] - c[P0]);
+    const double x01 = c1[0] + fr[0] * (c1[1] - c1[0]), x11 = c1[P0] + fr[0] * (c1[P0 + 1] - c1[P0]);
+    const double y0 = x00 + fr[1] * (x10 - x00), y1 = x01 + fr[1] * (x11 - x01);
+    return y0 + fr[2] * (y1 - y0);
+}
+
+WaveletSampler::CellCache& WaveletSampler::threadCache() const {
+    thread_local CellCache cache;
+    if (cache.serial != serial_ || cache.points != cellPoints_) cache.reset(serial_, cellPoints_, cacheBits(cellPoints_));
+    return cache;
+}
+
+double WaveletSampler::cachedValue(double x, double y, double z, int jmax) const {
+    CellCache& cache = threadCache();
+    const double u[3] = {std::clamp(x, 0.0, double(field_.grid.axis(0).size - 1)),
+                         std::clamp(y, 0.0, double(field_.grid.axis(1).size - 1)),
+                         std::clamp(z, 0.0, double(field_.grid.axis(2).size - 1))};
+    SampleCounters local;
+    CellCursor cur;
+    return cachedSample(u, jmax, cache, cur, local);
+}
+
+double WaveletSampler::value(double x, double y, double z, SampleCounters* counters, int jmax) const {
     std::vector<double> scratch(std::size_t(3 * maxCandidates_));
     std::vector<int> iscratch(std::size_t(3 * maxCandidates_));
     const double u[3] = {std::clamp(x, 0.0, double(field_.grid.axis(0).size - 1)),
                          std::clamp(y, 0.0, double(field_.grid.axis(1).size - 1)),
                          std::clamp(z, 0.0, double(field_.grid.axis(2).size - 1))};
     SampleCounters local;
-    const double v = evaluate(u, J_, scratch.data(), iscratch.data(), counters ? *counters : local);
+    const double v = evaluate(u, jmax < 0 ? J_ : std::min(jmax, J_), scratch.data(), iscratch.data(), counters ? *counters : local);
     if (counters) ++counters->samples;
     return v;
 }
@@ -628,7 +947,8 @@ Span WaveletSampler::span(const RayContext& ctx, double t) const {
     const std::size_t m = std::size_t(midx[0] + nm_[0] * (midx[1] + std::int64_t(nm_[1]) * midx[2]));
     const int allowed = allowedLevel(ctx.footprint(t));
     // A macro cell whose blocks all have the same finest level is one region.
-    const bool macro = macroMin_[m] == macroMax_[m] || macroMax_[m] <= L_ || allowed <= std::min(macroMin_[m], macroMax_[m]);
+    const bool macro = macroMin_[m] == macroMax_[m] || (!opt_.coarseSteps && macroMax_[m] <= L_) ||
+                       allowed <= std::min(macroMin_[m], macroMax_[m]);
     const int cells = macro ? kMacro : 1;
     double end = INFINITY;
     for (int a = 0; a < 3; ++a) {
@@ -640,7 +960,7 @@ Span WaveletSampler::span(const RayContext& ctx, double t) const {
         const double world = field_.origin[std::size_t(a)] + field_.spacing[std::size_t(a)] * double(face) * blockSize_[a];
         end = std::min(end, (world - r.origin[a]) / d);
     }
-    const int finest = macro ? macroMax_[m] : blocks_[std::size_t(bidx[0] + nb_[0] * (bidx[1] + std::int64_t(nb_[1]) * bidx[2]))].finestLevel;
+    const int finest = macro ? macroMax_[m] : stepLevel_[std::size_t(bidx[0] + nb_[0] * (bidx[1] + std::int64_t(nb_[1]) * bidx[2]))];
     const int level = std::min(finest, allowed);
     return {end, levelStep_[std::size_t(level)]};
 }
@@ -655,6 +975,21 @@ void WaveletSampler::sample(const RayContext& ctx, double t0, double dt, std::in
         iscratch.resize(std::size_t(3 * maxCandidates_));
     }
     const GridHierarchy& g = field_.grid;
+    if (useCache_) {
+        CellCache& cache = threadCache();
+        CellCursor cur;  // the cell of the previous sample: runs stay in a cell for a few samples
+        for (int i = 0; i < n; ++i) {
+            const double t = t0 + double(first + i) * dt;
+            const Vec3 p = ctx.ray.at(t);
+            double u[3];
+            for (int a = 0; a < 3; ++a)
+                u[a] = std::clamp((p[a] - field_.origin[std::size_t(a)]) / field_.spacing[std::size_t(a)], 0.0,
+                                  double(g.axis(a).size - 1));
+            values[i] = cachedSample(u, allowedLevel(ctx.footprint(t)), cache, cur, counters);
+        }
+        counters.samples += n;
+        return;
+    }
     for (int i = 0; i < n; ++i) {
         const double t = t0 + double(first + i) * dt;
         const Vec3 p = ctx.ray.at(t);

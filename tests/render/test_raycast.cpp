@@ -290,28 +290,39 @@ TEST(RayCast, AdaptiveStepsFollowTheLocalLevel) {
     EncodeOptions eo;
     eo.eps = 1e-3;
     const WaveletField field = encode(vol, eo);
-    WaveletSamplerOptions wo;
-    wo.coarseSize = 17;
-    const WaveletSampler ws(field, wo);
-    const int L = ws.coarseLevel();
-    ASSERT_LT(L, field.grid.maxLevel());
-    RayContext far, near;
-    far.ray = {{8.3, 8.1, -10}, {0, 0, 1}};   // through the empty corner
-    near.ray = {{48.2, 47.9, -10}, {0, 0, 1}}; // through the blob
-    const Span sf = ws.span(far, 10.5), sn = ws.span(near, 10 + 48);
-    EXPECT_DOUBLE_EQ(sf.step, field.grid.stride(0, L));
-    EXPECT_DOUBLE_EQ(sn.step, field.grid.stride(0, field.grid.maxLevel()));
-    // Far from the blob the region extends over several blocks (macro cells).
-    EXPECT_GT(sf.end - 10.5, field.grid.stride(2, L));
-    // Fewer samples than fixed fine steps, for the same image within a small error.
-    const TransferFunction tf = presetTransferFunction("hot", 0, 1, 0.5);
-    const Camera cam = cameraForBounds(ws.bounds(), {Projection::Perspective, 20, 20, 1, 30, 48, 48});
-    RenderOptions fixed;
-    fixed.adaptive = false;
-    RenderStats sa, sx;
-    const RadianceImage ia = renderImage(ws, cam, tf, RenderOptions{}, &sa), ix = renderImage(ws, cam, tf, fixed, &sx);
-    EXPECT_LT(double(sa.samples), 0.5 * double(sx.samples));
-    EXPECT_LT(radianceRmse(ia, ix), 2e-3);
+    for (bool coarseSteps : {false, true}) {
+        WaveletSamplerOptions wo;
+        wo.coarseSize = 17;
+        wo.coarseSteps = coarseSteps;
+        const WaveletSampler ws(field, wo);
+        const int L = ws.coarseLevel();
+        ASSERT_LT(L, field.grid.maxLevel());
+        RayContext far, near;
+        far.ray = {{8.3, 8.1, -10}, {0, 0, 1}};   // through the empty corner
+        near.ray = {{48.2, 47.9, -10}, {0, 0, 1}}; // through the blob
+        const Span sf = ws.span(far, 10.5), sn = ws.span(near, 10 + 48);
+        if (!coarseSteps) {
+            EXPECT_DOUBLE_EQ(sf.step, field.grid.stride(0, L));
+            // Far from the blob the region extends over several blocks (macro cells).
+            EXPECT_GT(sf.end - 10.5, field.grid.stride(2, L));
+        } else {
+            // The empty corner holds a coarser level's interpolant: that level's
+            // step, the stride of a level below L (a power of two).
+            EXPECT_GT(sf.step, field.grid.stride(0, L));
+            EXPECT_LE(sf.step, field.grid.stride(0, 0));
+            EXPECT_EQ(std::exp2(std::round(std::log2(sf.step))), sf.step);
+        }
+        EXPECT_DOUBLE_EQ(sn.step, field.grid.stride(0, field.grid.maxLevel()));
+        // Fewer samples than fixed fine steps, for the same image within a small error.
+        const TransferFunction tf = presetTransferFunction("hot", 0, 1, 0.5);
+        const Camera cam = cameraForBounds(ws.bounds(), {Projection::Perspective, 20, 20, 1, 30, 48, 48});
+        RenderOptions fixed;
+        fixed.adaptive = false;
+        RenderStats sa, sx;
+        const RadianceImage ia = renderImage(ws, cam, tf, RenderOptions{}, &sa), ix = renderImage(ws, cam, tf, fixed, &sx);
+        EXPECT_LT(double(sa.samples), 0.5 * double(sx.samples));
+        EXPECT_LT(radianceRmse(ia, ix), 2e-3) << coarseSteps;
+    }
 }
 
 // The same image, bit for bit, for 1 and 2 threads.

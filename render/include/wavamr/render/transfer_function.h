@@ -47,6 +47,8 @@ public:
     /// Colour and extinction at data value @p v.
     void evaluate(double v, Rgb& color, double& extinction) const;
     double extinction(double v) const;
+    /// Colour at data value @p v (evaluate() without the extinction).
+    void color(double v, Rgb& color) const;
     /// True when the extinction is 0 at every value of [@p lo, @p hi] (and a
     /// little beyond: the interval is widened by 1e-9 of its magnitude, so that
     /// a sample whose value is the bounded one up to round-off is covered too).

@@ -20,7 +20,8 @@
 /// cutoff of at most 1 leaves exactly the block's 8 corner coefficients.
 ///
 /// Step lengths: per block, the spacing of the finest level among its wavelet
-/// nodes (coarse spacing where there are none). Screen space: levels whose
+/// nodes; where there are none, of the finest level <= L whose details reach
+/// the block (options.coarseSteps; else level L's). Screen space: levels whose
 /// wavelet support is narrower than screenSpacePixels pixels at the sample are
 /// skipped, and the step follows the finest level kept.
 
@@ -48,6 +49,19 @@ struct WaveletSamplerOptions {
     /// Screen-space rule: skip the wavelets of levels whose support projects
     /// to fewer than this many pixels; 0: off. Default 0.
     double screenSpacePixels = 0.0;
+    /// Sample through the per-thread cell cache (exact mode only: ignored with
+    /// cutoffs): the field's values at the fine points of a cell of at most
+    /// kCacheCell^3 fine cells inside one block are summed once, separably, and
+    /// a sample is the trilinear interpolation of its cell's values. That is
+    /// the direct summation's value up to round-off, since every 1-D factor is
+    /// linear between fine points. false: every sample is summed directly
+    /// (the reference, value()). Default true.
+    bool cellCache = true;
+    /// Steps below the coarse level: a block without wavelets above L takes
+    /// the step of the finest level <= L whose details reach it (level 0's
+    /// where none do), as the AMR method's leaves do, instead of level L's.
+    /// Moves the sample positions (not the field). Default true.
+    bool coarseSteps = true;
     ProgressCallback progress;  ///< optional, while building
 };
 
@@ -88,9 +102,11 @@ public:
     void sample(const RayContext& ray, double t0, double dt, std::int64_t first, int n, double* values,
                 SampleCounters& counters) const override;
 
-    /// Field value at fine-grid coordinates (index units, 0..size-1 per axis),
-    /// with all levels (no screen-space rule). @param[in,out] counters optional.
-    double value(double x, double y, double z, SampleCounters* counters = nullptr) const;
+    /// Field value at fine-grid coordinates (index units, 0..size-1 per axis)
+    /// by direct summation (the reference), no screen-space rule.
+    /// @param[in,out] counters optional.
+    /// @param jmax finest level summed; negative (default): all levels.
+    double value(double x, double y, double z, SampleCounters* counters = nullptr, int jmax = -1) const;
 
     int coarseLevel() const { return L_; }
     std::array<int, 3> blockDims() const { return nb_; }
@@ -98,11 +114,31 @@ public:
     std::int64_t nodeCount() const { return std::int64_t(nodes_.size()); }
     std::int64_t detailCount() const { return details_; }  ///< details above level L
     const CoarseMeshNode& block(std::int64_t b) const { return blocks_[std::size_t(b)]; }
+    /// The level whose step block @p b takes (its finest wavelet level above
+    /// L; without those, see WaveletSamplerOptions::coarseSteps).
+    int blockStepLevel(std::int64_t b) const { return stepLevel_[std::size_t(b)]; }
     /// Wavelet nodes of block @p b on level j: [first, last).
     void levelRange(std::int64_t b, int j, std::int64_t& first, std::int64_t& last) const;
     const std::vector<WaveletNode>& nodes() const { return nodes_; }
     /// Bytes held by the coarse mesh, the wavelet nodes and the tables.
     std::int64_t bytes() const;
+    /// Fine cells per axis of a cache cell: min(block size, kCacheCell).
+    std::array<int, 3> cacheCellSize() const { return cellSize_; }
+    /// Whether sample() goes through the cell cache (options.cellCache, exact mode).
+    bool usesCellCache() const { return useCache_; }
+    /// Bytes of the per-thread cell cache that sample() allocates on a
+    /// thread's first call (256..kCacheEntries cells, about 1 MB, of (C+1)^3
+    /// values and their keys, plus the fill scratch); 0 without the cache.
+    /// Independent of the grid size: it follows the cache cell size only.
+    std::int64_t cellCacheWorkBytesPerThread() const;
+    /// Field value at fine-grid coordinates through the cell cache (as
+    /// sample() computes it), with levels up to @p jmax. For tests: equals
+    /// value() up to round-off. @pre usesCellCache().
+    double cachedValue(double x, double y, double z, int jmax) const;
+    /// Fine cells per axis of a cache cell at most (a power of two).
+    static constexpr int kCacheCell = 4;
+    /// Cells held per thread at most (direct-mapped; a power of two).
+    static constexpr int kCacheEntries = 4096;
     /// Bounds [lo, hi] of the sampled field over block @p b (any screen-space
     /// subset of its wavelets included): the level-L part within
     /// m +- r Lambda (m, r the mid-point and half-range of the coefficients whose
@@ -133,6 +169,21 @@ private:
     };
     void candidates(int a, int j, double u, double cutoff, Candidates& c) const;
     double evaluate(const double u[3], int jmax, double* scratch, int* iscratch, SampleCounters& c) const;
+    /// Values at the (C0+1)(C1+1)(C2+1) fine points of the cache cell with
+    /// fine origin @p origin in block @p b, levels up to @p jtop (x fastest);
+    /// @p terms: wavelet nodes that reach the cell.
+    void fillCell(std::int64_t b, const int origin[3], int jtop, double* out, std::int32_t& terms) const;
+    struct CellCache;
+    CellCache& threadCache() const;  ///< this thread's cache, reset if it held another sampler's cells
+    /// The cell of the previous sample of a run, its values and counts.
+    struct CellCursor {
+        int gc[3] = {-1, -1, -1};
+        int origin[3] = {0, 0, 0};
+        int jmax = -1;
+        const double* values = nullptr;
+        std::int64_t terms = 0, visited = 0, skipped = 0;
+    };
+    double cachedSample(const double u[3], int jmax, CellCache& cache, CellCursor& cur, SampleCounters& c) const;
     int allowedLevel(double footprint) const;
     std::int64_t blockOf(const double u[3]) const;
 
@@ -149,6 +200,8 @@ private:
     std::vector<CoarseMeshNode> blocks_;
     std::vector<std::array<double, 2>> blockBounds_;  ///< per block: lo, hi (empty: no bounds)
     void buildBlockBounds();
+    void buildStepLevels();
+    std::vector<std::int8_t> stepLevel_;    ///< per block: the level whose step it takes
     std::vector<std::int64_t> levelStart_;  ///< per block, J-L+1 offsets into nodes_
     std::vector<WaveletNode> nodes_;
     std::vector<double> levelStep_;         ///< world step of level j (index j)
@@ -162,6 +215,13 @@ private:
     std::array<double, 3> inverseBlock_{1, 1, 1};  ///< 1 / block size (fine cells)
     std::int64_t details_ = 0;
     int maxCandidates_ = 1;
+    bool useCache_ = false;
+    std::array<int, 3> cellSize_{1, 1, 1};       ///< fine cells per axis of a cache cell
+    std::array<int, 3> cellsPerBlock_{1, 1, 1};  ///< cache cells per block and axis
+    int cellPoints_ = 8;                          ///< values per cache cell
+    std::array<int, 3> cellCount_{1, 1, 1};      ///< cache cells per axis over the whole grid
+    std::array<double, 3> inverseCell_{1, 1, 1}; ///< 1 / cell size
+    std::uint64_t serial_ = 0;                    ///< identifies this sampler to the per-thread caches
     WorldBox bounds_;
     double finestStep_ = 1;
 };
