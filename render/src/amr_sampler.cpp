@@ -453,40 +453,27 @@ void AmrSampler::forEachHangingNode(const Leaf& L, Emit&& emit) const {
 }
 
 std::int64_t AmrSampler::locateCached(const double u[3], SampleCounters* counters) const {
-    // The last few leaves this thread found: span() walks ahead over a run of
-    // leaves before valueRegion() and sample() come back to its first ones.
-    constexpr int kEntries = 4;
     struct Cache {
         std::uint64_t owner = 0;
-        int next = 0;
-        std::int64_t leaf[kEntries] = {-1, -1, -1, -1};
-        double lo[kEntries][3], hi[kEntries][3];
+        std::int64_t leaf = -1;
+        double lo[3], hi[3];
     };
     thread_local Cache cache;
     if (cache.owner == id_) {
-        for (int e = 0, i = cache.next; e < kEntries; ++e) {
-            i = (i + kEntries - 1) % kEntries;  // newest first
-            if (cache.leaf[i] < 0) break;
-            bool in = true;
-            for (int a = 0; a < 3; ++a)
-                in &= u[a] >= cache.lo[i][a] &&
-                      (u[a] < cache.hi[i][a] || (u[a] == cache.hi[i][a] && cache.hi[i][a] == double(extent_[std::size_t(a)])));
-            if (in) return cache.leaf[i];
-        }
-    } else {
-        cache.owner = id_;
-        cache.next = 0;
-        for (auto& l : cache.leaf) l = -1;
+        bool in = true;
+        for (int a = 0; a < 3; ++a)
+            in &= u[a] >= cache.lo[a] &&
+                  (u[a] < cache.hi[a] || (u[a] == cache.hi[a] && cache.hi[a] == double(extent_[std::size_t(a)])));
+        if (in) return cache.leaf;
     }
     const std::int64_t t = locate(u, counters);
     const Leaf& L = leaves_[std::size_t(t)];
     const auto& s = stride_[L.level];
-    const int i = cache.next;
-    cache.next = (i + 1) % kEntries;
-    cache.leaf[i] = t;
+    cache.owner = id_;
+    cache.leaf = t;
     for (int a = 0; a < 3; ++a) {
-        cache.lo[i][a] = L.lo[a];
-        cache.hi[i][a] = double(L.lo[a]) + s[std::size_t(a)];
+        cache.lo[a] = L.lo[a];
+        cache.hi[a] = double(L.lo[a]) + s[std::size_t(a)];
     }
     return t;
 }

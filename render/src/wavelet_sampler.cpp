@@ -947,8 +947,9 @@ Span WaveletSampler::span(const RayContext& ctx, double t) const {
     const std::size_t m = std::size_t(midx[0] + nm_[0] * (midx[1] + std::int64_t(nm_[1]) * midx[2]));
     const int allowed = allowedLevel(ctx.footprint(t));
     // A macro cell whose blocks all have the same finest level is one region.
-    const bool macro = macroMin_[m] == macroMax_[m] || (!opt_.coarseSteps && macroMax_[m] <= L_) ||
-                       allowed <= std::min(macroMin_[m], macroMax_[m]);
+    // Also one where no block has wavelets above L: its finest step level
+    // throughout (below L with coarseSteps), so that coarse space costs one span.
+    const bool macro = macroMin_[m] == macroMax_[m] || macroMax_[m] <= L_ || allowed <= std::min(macroMin_[m], macroMax_[m]);
     const int cells = macro ? kMacro : 1;
     double end = INFINITY;
     for (int a = 0; a < 3; ++a) {

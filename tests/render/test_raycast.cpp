@@ -306,9 +306,12 @@ TEST(RayCast, AdaptiveStepsFollowTheLocalLevel) {
             // Far from the blob the region extends over several blocks (macro cells).
             EXPECT_GT(sf.end - 10.5, field.grid.stride(2, L));
         } else {
-            // The empty corner holds a coarser level's interpolant: that level's
-            // step, the stride of a level below L (a power of two).
-            EXPECT_GT(sf.step, field.grid.stride(0, L));
+            // The empty corner holds a coarser level's interpolant: its block
+            // takes a level below L; a span takes the finest step level of its
+            // macro cell (a stride between level 0's and level L's).
+            const int B = field.grid.stride(0, L);
+            EXPECT_LT(ws.blockStepLevel(8 / B + ws.blockDims()[0] * (8 / B)), L);
+            EXPECT_GE(sf.step, field.grid.stride(0, L));
             EXPECT_LE(sf.step, field.grid.stride(0, 0));
             EXPECT_EQ(std::exp2(std::round(std::log2(sf.step))), sf.step);
         }
