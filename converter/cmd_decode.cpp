@@ -1,4 +1,4 @@
-// wavamr decode FIELD.wlt.h5 -o OUT.npy [--level L] [--region X0,X1,Y0,Y1,Z0,Z1] [--dtype float32|float64]
+// wavamr decode FIELD.wlt.h5 -o OUT.npy [--level L] [--eps E] [--region X0,X1,Y0,Y1,Z0,Z1] [--dtype float32|float64]
 //               [--max-memory BYTES] [--plan]
 //
 // The whole finest grid goes through the dense inverse (the oracle); --level
@@ -23,6 +23,7 @@ struct DecodeArgs {
     Common common;
     std::string input, output, dtype = "float32", region, maxMemory;
     int level = -1;
+    double eps = 0.0;
     bool plan = false;
 };
 }  // namespace
@@ -35,6 +36,9 @@ void addDecodeCommand(CLI::App& app) {
     cmd->add_option("--level", a->level, "Decode onto the grid of this level, 0..30 (default: the finest)")->check(finiteIn(0, 30));
     cmd->add_option("--region", a->region, "Only the level's points of the smallest box of its grid that holds this box, "
                                            "X0,X1,Y0,Y1,Z0,Z1 in world coordinates (2-D: X0,X1,Y0,Y1); --json gives its origin");
+    cmd->add_option("--eps", a->eps, "Decode the field thresholded at this eps: of a version-3 file only the prefix it needs is read "
+                                     "(default: the file's own eps, all of it)")
+        ->check(finiteIn(0, 1e6));
     cmd->add_option("--dtype", a->dtype, "float32 or float64 (default float32)")->check(CLI::IsMember({"float32", "float64"}));
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) a decode predicted to need more, e.g. 2G (default: available memory)");
     cmd->add_flag("--plan", a->plan, "Print the shape, the result's bytes and the predicted peak (with --json) without decoding");
@@ -48,7 +52,10 @@ void addDecodeCommand(CLI::App& app) {
             checkOutputPath(a->output);
             refuseOverwrite(a->output, {a->input});
         }
-        const WaveletField f = readWaveletFile(a->input);
+        WaveletReadOptions ro;
+        ro.eps = a->eps;
+        WaveletReadStats read;
+        const WaveletField f = readWaveletFile(a->input, ro, &read);
         if (a->level > f.grid.maxLevel())
             throw InputError(fileMessage(a->input, "--level " + std::to_string(a->level) + " is past the finest level " +
                                                        std::to_string(f.grid.maxLevel())));
@@ -63,6 +70,9 @@ void addDecodeCommand(CLI::App& app) {
         plan.add("write", outBytes);
         nlohmann::json j;
         j["input"] = a->input;
+        j["eps"] = f.eps;
+        j["code_bytes_read"] = read.codeBytesRead;
+        j["code_bytes"] = read.codeBytes;
         j["shape"] = box.shape;
         j["level"] = box.level;
         j["points"] = box.count();

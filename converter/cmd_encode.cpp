@@ -1,5 +1,5 @@
 // wavamr encode INPUT -o FIELD.wlt.h5 [--order 4] [--eps E] [--norm max|l2] [--periodic AXES]
-//               [--max-memory BYTES] [--in-memory] [--check] [--quant THETA] [--format-version 1|2]
+//               [--max-memory BYTES] [--in-memory] [--check] [--quant THETA] [--zstd-level 9] [--format-version 1|2|3]
 //
 // A volume whose format stores z-planes one after another (.npy in C order,
 // .raw, FILE.h5:/dataset) is encoded out of core (encodeStream: the planes
@@ -29,8 +29,9 @@ namespace {
 struct EncodeArgs {
     Common common;
     std::string input, output, norm = "max", periodic = "none", dims, dtype, endian = "little", array, maxMemory;
-    int order = 4, levels = -1, formatVersion = 2;
+    int order = 4, levels = -1, formatVersion = 3;
     double eps = 1e-2, quant = 0.5;
+    int zstdLevel = 9, classStep = 3;
     bool check = false, inMemory = false;
 };
 
@@ -71,6 +72,8 @@ WaveletFileOptions fileOptions(const EncodeArgs& a, const WaveletField& f) {
     o.version = a.formatVersion;
     if (o.version >= 2) {
         o.quantisation = a.quant;
+        o.zstdLevel = a.zstdLevel;
+        o.classStepLog2 = a.classStep;
         o.float32Values = f.sourceType == "float32";
     }
     return o;
@@ -133,12 +136,18 @@ void addEncodeCommand(CLI::App& app) {
     cmd->add_flag("--check", a->check, "Also decode and report the max and RMS error against the input");
     cmd->add_option("--array", a->array, ".vti only: point-data array to read (default: the active scalars)");
     cmd->add_option("--max-memory", a->maxMemory, "Refuse (exit 2) an encode predicted to need more, e.g. 4G (default: available memory)");
-    cmd->add_option("--quant", a->quant, "Quantisation of the kept details (format 2): step 2*THETA*eps*||u||, each value off by at most "
+    cmd->add_option("--quant", a->quant, "Quantisation of the kept details (formats 2 and 3): step 2*THETA*eps*||u||, each value off by at most "
                                          "THETA*eps*||u||; 0 stores them unquantised (float32 for a float32 input) (default 0.5)")
         ->check(CLI::Range(0.0, 1e6));
-    cmd->add_option("--format-version", a->formatVersion, "Layout of the *.wlt.h5: 2 (coded details) or 1 (uint64 index + float64 value "
-                                                          "per detail, the layout before issue 16) (default 2)")
-        ->check(CLI::IsMember({1, 2}));
+    cmd->add_option("--zstd-level", a->zstdLevel, "zstd level of the coded streams (formats 2 and 3), 1..19 (default 9)")
+        ->check(CLI::Range(1, 19));
+    cmd->add_option("--class-step", a->classStep, "Format 3: magnitude classes 2^S apart, S in 1..8; the prefixes complete eps, "
+                                                  "2^S eps, 2^2S eps, ...; larger S: fewer prefixes, a smaller file (default 3)")
+        ->check(CLI::Range(1, 8));
+    cmd->add_option("--format-version", a->formatVersion, "Layout of the *.wlt.h5: 3 (coded details, progressive: a larger eps reads a "
+                                                          "prefix), 2 (coded, not progressive) or 1 (uint64 index + float64 value "
+                                                          "per detail, the layout before issue 16) (default 3)")
+        ->check(CLI::IsMember({1, 2, 3}));
     cmd->add_flag("--in-memory", a->inMemory, "Read the volume whole and encode it densely, even where it could be streamed by planes");
     addCommon(cmd, a->common);
     cmd->callback([a, orderOption]() {

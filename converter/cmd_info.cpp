@@ -1,5 +1,6 @@
 // wavamr info FILE [--json]
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "wavamr/io/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wabbit.h"
+#include "wavamr/io/error_bound.h"
 #include "wavamr/io/wavelet_file.h"
 
 namespace wavamr::cli {
@@ -46,6 +48,37 @@ void addInfoCommand(CLI::App& app) {
                 j["value_code_bytes"] = s.valueCodeBytes;
             }
             j["bits_per_value"] = double(fileBytes(a->input)) * 8.0 / double(std::max<std::int64_t>(f.grid.inputCount(), 1));
+            // The bytes each eps needs (version 3: a prefix of the file) and
+            // the proven bound on the max error of what that prefix holds.
+            const Amplification amp = amplification(f.grid);
+            j["amplification"] = {{"details", amp.details}, {"coarse", amp.coarse}, {"exact", amp.exact}};
+            nlohmann::json rows = nlohmann::json::array();
+            if (s.version >= 3) {
+                for (const WaveletFileSizes::Prefix& p : s.prefixes)
+                    rows.push_back({{"eps", p.eps},
+                                    {"bytes", s.headerBytes + p.codeBytes},
+                                    {"code_bytes", p.codeBytes},
+                                    {"details", p.details},
+                                    {"max_error_bound", maxErrorBound(amp, p.eps, f.normValue, s.quantStep)}});
+            } else {
+                rows.push_back({{"eps", f.eps},
+                                {"bytes", fileBytes(a->input)},
+                                {"code_bytes", s.indexCodeBytes + s.valueCodeBytes},
+                                {"details", s.details},
+                                {"max_error_bound", maxErrorBound(amp, f.eps, f.normValue, s.quantStep)}});
+            }
+            j["bytes_per_eps"] = rows;
+            if (!a->common.json) {
+                std::cout << "bytes per eps (a reader at eps >= E reads the first 'bytes'; bound = max |u - u_E| proven):\n";
+                std::cout << "  eps           bytes      details    max_error_bound\n";
+                for (const auto& r : rows) {
+                    char line[160];
+                    std::snprintf(line, sizeof line, "  %-12.6g  %-9lld  %-9lld  %.6g\n", r["eps"].get<double>(),
+                                  (long long)r["bytes"].get<std::int64_t>(), (long long)r["details"].get<std::int64_t>(),
+                                  r["max_error_bound"].get<double>());
+                    std::cout << line;
+                }
+            }
         } else if (isWabbitFile(a->input)) {
             const WabbitData w = readWabbit({a->input});
             j["kind"] = "wabbit";

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Rate against error, ours and ZFP's (issue 16): bits per value of the
-*.wlt.h5 (version 2, coded details; version 1 beside it) and of ZFP 1.0's
+*.wlt.h5 (version 3, coded and progressive; versions 2 and 1 beside it) and of ZFP 1.0's
 fixed-accuracy mode at the same maximum error, and at the same PSNR, on the
 shared volumes and the samples, at eps 1e-4..1e-1; encode and decode
 throughput (MB/s of float32 input) of both.
@@ -9,7 +9,12 @@ For each input and eps:
   ours   `wavamr encode IN --eps E --check --json` (max and RMS error of what the
          file holds: the quantised details), then the same without --check for
          the time, and `wavamr decode` for the decode time;
-  v1     the same with --format-version 1 (the layout before issue 16);
+  v2, v1 the same with --format-version 2 (coded, not progressive) and 1 (the
+         layout before issue 16);
+  prefix one version-3 file at the smallest eps, read at each larger eps
+         (`decode --eps E`: the prefix only): the bytes that read needs (from
+         `info --json`'s bytes_per_eps), its max error and C, against the
+         file `encode --eps E` writes;
   zfp    `zfp -f -3 X Y Z -a TOL` on the input as float32, TOL = our max error
          ("zfp_equal_max"; its own max error measured with numpy), and TOL
          searched (bisection on log TOL) for the largest whose PSNR is still
@@ -97,6 +102,31 @@ def ours(wavamr, path, extra, eps, out, tmp, version, quant, n):
             "wall_seconds_decode": d["wall_seconds"]}
 
 
+def prefix_run(wavamr, path, extra, eps_list, tmp, quant, ref, name):
+    """One version-3 file at the smallest eps, read at each eps of the list."""
+    out = os.path.join(tmp, "p.wlt.h5")
+    e0 = min(eps_list)
+    subprocess.run([wavamr, "encode", path, "-o", out, "--eps", repr(e0), "--quant", repr(quant)] + extra, check=True, capture_output=True)
+    info = json.loads(subprocess.run([wavamr, "info", out, "--json"], check=True, capture_output=True, text=True).stdout)
+    table = info["bytes_per_eps"]
+    norm = float(np.abs(ref).max())
+    res = {"field": name, "file_eps": e0, "file_bytes": info["bytes"], "bytes_per_eps": table, "reads": []}
+    for eps in sorted(eps_list):
+        back = os.path.join(tmp, "pb.npy")
+        d = timed([wavamr, "decode", out, "-o", back, "--eps", repr(eps), "--dtype", "float64", "--json"])
+        b = np.load(back)
+        err = float(np.abs(b - ref).max())
+        row = next(r for r in table if r["eps"] <= eps) if eps > e0 else table[-1]
+        direct = os.path.join(tmp, "pd.wlt.h5")
+        subprocess.run([wavamr, "encode", path, "-o", direct, "--eps", repr(eps), "--quant", repr(quant)] + extra, check=True, capture_output=True)
+        r = {"eps": eps, "prefix_eps": d["json"]["eps"], "bytes_needed": row["bytes"], "code_bytes_read": d["json"]["code_bytes_read"],
+             "max_error": err, "C": err / (eps * norm), "bound": row["max_error_bound"], "direct_bytes": os.path.getsize(direct)}
+        res["reads"].append(r)
+        print("%-40s prefix at eps %-6g (prefix eps %g): %8d bytes (direct encode %8d), C=%.2f, bound %.3g" % (
+            name, eps, r["prefix_eps"], r["bytes_needed"], r["direct_bytes"], r["C"], r["bound"]), flush=True)
+    return res
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -108,7 +138,7 @@ def main():
     a = ap.parse_args()
     wavamr = os.path.join(a.build, "converter", "wavamr")
     tmp = tempfile.mkdtemp(dir=a.tmp, prefix="wavamr_compress_")
-    rows = []
+    rows, prefixes = [], []
     try:
         for name, path, extra, arr in inputs(tmp, wavamr, a.quick):
             ref = arr.astype(np.float64)
@@ -119,9 +149,12 @@ def main():
             mb = arr.size * 4 / 1e6
             for eps in [float(e) for e in a.eps.split(",")]:
                 row = {"field": name, "dims": dims, "eps": eps, "range": rng}
-                o2 = ours(wavamr, path, extra, eps, os.path.join(tmp, "o.wlt.h5"), tmp, 2, a.quant, arr.size)
+                o2 = ours(wavamr, path, extra, eps, os.path.join(tmp, "o.wlt.h5"), tmp, 3, a.quant, arr.size)
+                ov2 = ours(wavamr, path, extra, eps, os.path.join(tmp, "o2.wlt.h5"), tmp, 2, a.quant, arr.size)
                 o1 = ours(wavamr, path, extra, eps, os.path.join(tmp, "o1.wlt.h5"), tmp, 1, 0.0, arr.size)
-                row["ours"], row["v1"] = o2, o1
+                row["ours"], row["v2"], row["v1"] = o2, ov2, o1
+                if "failed" not in ov2:
+                    ov2["encode_mb_s"] = mb / ov2["seconds_encode"]
                 if "failed" in o2:
                     rows.append(row)
                     continue
@@ -155,9 +188,10 @@ def main():
                     zm["bits_per_value"], row["zfp_over_ours_equal_max"],
                     "%.3f (x%.2f)" % (best["bits_per_value"], row["zfp_over_ours_equal_psnr"]) if best else "-"), flush=True)
                 rows.append(row)
+            prefixes.append(prefix_run(wavamr, path, extra, [float(e) for e in a.eps.split(",")], tmp, a.quant, ref, name))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    res = {"command": " ".join(sys.argv), "machine": machine(), "quant": a.quant, "rows": rows}
+    res = {"command": " ".join(sys.argv), "machine": machine(), "quant": a.quant, "rows": rows, "prefixes": prefixes}
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         json.dump(res, f, indent=1)

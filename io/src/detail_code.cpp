@@ -4,6 +4,7 @@
 #include <zstd.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -267,6 +268,130 @@ std::vector<std::uint8_t> decompress(const std::string& file, const std::string&
     if (in.pos != in.size) fail(std::to_string(in.size - in.pos) + " bytes after the zstd frame");
     if (filled != std::size_t(expected))
         fail("the frame holds " + std::to_string(filled) + " bytes, the file's counts say " + std::to_string(expected));
+    out.resize(filled);
+    return out;
+}
+
+
+int magnitudeClass(double a, double unit, int shift) {
+    if (!(a > unit)) return kClosureClass;
+    int c = std::max(0, std::min(kMaxClass, std::ilogb(a / unit) / shift));
+    // ilogb of a rounded quotient can be one off at a power of two: settle on
+    // the definition (the comparison the reader's bound is stated with).
+    while (c > 0 && !(a > std::ldexp(unit, shift * c))) --c;
+    while (c < kMaxClass && a > std::ldexp(unit, shift * (c + 1))) ++c;
+    return c;
+}
+
+std::int64_t classFloor(int c, double unit, double q, int shift) {
+    if (c < 0) return 0;
+    const double r = std::ldexp(unit, shift * c) / q;
+    if (!(r < 4503599627370496.0)) return 0;  // beyond 2^52: no floor (the coding then stores |k| as it is)
+    return std::max<std::int64_t>(0, std::llround(r) - 1);
+}
+
+std::vector<std::uint8_t> encodeClassValues(const std::vector<std::int64_t>& k, std::int64_t floor) {
+    std::vector<std::uint8_t> out;
+    out.reserve(k.size() + 16);
+    for (const std::int64_t v : k) {
+        const std::uint64_t m = std::uint64_t(v < 0 ? -v : v) - std::uint64_t(floor);
+        putVarint(out, (m << 1) | (v < 0 ? 1u : 0u));
+    }
+    return out;
+}
+
+std::vector<double> decodeClassValues(const std::string& file, const std::vector<std::uint8_t>& bytes, std::int64_t count,
+                                      std::int64_t floor, double q) {
+    auto fail = [&](const std::string& what) { throw InputError(fileMessage(file, "corrupt detail value stream: " + what)); };
+    const std::size_t n = std::size_t(count);
+    if (n > bytes.size()) fail("fewer bytes than values (each takes at least one)");
+    std::vector<double> v;
+    v.reserve(n);
+    std::size_t pos = 0;
+    for (std::size_t t = 0; t < n; ++t) {
+        std::uint64_t z;
+        if (!getVarint(bytes, pos, z)) fail("a value runs past the end of the stream");
+        const std::uint64_t m = z >> 1;
+        if (m >= (std::uint64_t(1) << 52) - std::uint64_t(floor)) fail("a quantised value past 2^52 steps");
+        const double a = double(m + std::uint64_t(floor)) * q;
+        v.push_back(z & 1 ? -a : a);
+    }
+    if (pos != bytes.size()) fail(std::to_string(bytes.size() - pos) + " bytes left after the last value");
+    return v;
+}
+
+std::vector<std::vector<std::uint8_t>> compressInParts(const std::vector<std::vector<std::uint8_t>>& inputs, int level) {
+    struct Ctx {
+        ZSTD_CCtx* p = ZSTD_createCCtx();
+        ~Ctx() { ZSTD_freeCCtx(p); }
+    } ctx;
+    if (!ctx.p) throw RuntimeError("zstd: cannot create a compression context");
+    std::size_t total = 0;
+    for (const auto& in : inputs) total += in.size();
+    ZSTD_CCtx_setParameter(ctx.p, ZSTD_c_compressionLevel, level);
+    ZSTD_CCtx_setParameter(ctx.p, ZSTD_c_checksumFlag, 1);
+    ZSTD_CCtx_setParameter(ctx.p, ZSTD_c_contentSizeFlag, 1);
+    ZSTD_CCtx_setPledgedSrcSize(ctx.p, total);
+    std::vector<std::vector<std::uint8_t>> parts(inputs.size());
+    std::vector<std::uint8_t> buf(ZSTD_CStreamOutSize());
+    for (std::size_t p = 0; p < inputs.size(); ++p) {
+        const ZSTD_EndDirective mode = p + 1 == inputs.size() ? ZSTD_e_end : ZSTD_e_flush;
+        ZSTD_inBuffer in{inputs[p].data(), inputs[p].size(), 0};
+        while (true) {
+            ZSTD_outBuffer o{buf.data(), buf.size(), 0};
+            const std::size_t r = ZSTD_compressStream2(ctx.p, &o, &in, mode);
+            if (ZSTD_isError(r)) throw RuntimeError(std::string("zstd compression failed: ") + ZSTD_getErrorName(r));
+            parts[p].insert(parts[p].end(), buf.data(), buf.data() + o.pos);
+            if (r == 0 && in.pos == in.size) break;  // this part flushed (or the frame ended)
+        }
+    }
+    return parts;
+}
+
+PartDecoder::PartDecoder(std::string file, std::string what, std::int64_t total)
+    : file_(std::move(file)), what_(std::move(what)), total_(total) {
+    ctx_ = ZSTD_createDCtx();
+    if (!ctx_) throw RuntimeError("zstd: cannot create a decompression context");
+}
+
+PartDecoder::~PartDecoder() { ZSTD_freeDCtx(static_cast<ZSTD_DCtx*>(ctx_)); }
+
+std::vector<std::uint8_t> PartDecoder::next(const std::uint8_t* part, std::size_t size, std::int64_t expected, bool last) {
+    auto fail = [&](const std::string& why) { throw InputError(fileMessage(file_, "corrupt " + what_ + ": " + why)); };
+    if (ended_) fail("data after the end of the zstd frame");
+    auto* ctx = static_cast<ZSTD_DCtx*>(ctx_);
+    if (first_ && size > 0) {  // the frame's header comes with its first bytes (an empty first part has none)
+        first_ = false;
+        const unsigned long long declared = ZSTD_getFrameContentSize(part, size);
+        if (declared == ZSTD_CONTENTSIZE_ERROR) fail("not a zstd frame");
+        if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != (unsigned long long)(total_))
+            fail("the frame holds " + std::to_string(declared) + " bytes, the segment table says " + std::to_string(total_));
+    }
+    std::vector<std::uint8_t> out;
+    // Grow with the data (at most 16 MiB ahead of what has arrived), one byte
+    // spare to see a part that holds more than it should.
+    const std::size_t step = std::size_t(1) << 24;
+    out.resize(std::min<std::size_t>(std::size_t(expected), step) + 1);
+    ZSTD_inBuffer in{part, size, 0};
+    std::size_t filled = 0;
+    while (true) {
+        ZSTD_outBuffer o{out.data() + filled, out.size() - filled, 0};
+        const std::size_t r = ZSTD_decompressStream(ctx, &o, &in);
+        if (ZSTD_isError(r)) fail(std::string("zstd: ") + ZSTD_getErrorName(r));
+        filled += o.pos;
+        if (filled > std::size_t(expected)) fail("a part holds more than the " + std::to_string(expected) + " bytes the file says");
+        if (r == 0) {
+            ended_ = true;
+            break;
+        }
+        if (in.pos == in.size && o.pos < o.size) break;  // this part is used up and its output flushed
+        if (filled == out.size()) out.resize(std::min<std::size_t>(std::size_t(expected), out.size() + step) + 1);
+    }
+    if (in.pos != in.size) fail(std::to_string(in.size - in.pos) + " bytes after the end of the zstd frame");
+    if (last && !ended_) fail("truncated zstd frame");
+    if (!last && ended_) fail("the zstd frame ends before its last part");
+    if (filled != std::size_t(expected))
+        fail("a part holds " + std::to_string(filled) + " bytes, the file says " + std::to_string(expected));
     out.resize(filled);
     return out;
 }

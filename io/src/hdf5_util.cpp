@@ -174,6 +174,9 @@ void writeAttr(hid_t obj, const char* name, const std::vector<int>& v) {
 void writeAttr(hid_t obj, const char* name, const std::vector<double>& v) {
     writeAttrRaw(obj, name, H5T_NATIVE_DOUBLE, v.data(), v.size(), false);
 }
+void writeAttr(hid_t obj, const char* name, const std::vector<std::int64_t>& v) {
+    writeAttrRaw(obj, name, H5T_NATIVE_INT64, v.data(), v.size(), false);
+}
 void writeAttr(hid_t obj, const char* name, const std::string& v) {
     Handle type(H5Tcopy(H5T_C_S1), Handle::DatatypeK);
     H5Tset_size(type.id(), v.empty() ? 1 : v.size());
@@ -252,6 +255,7 @@ std::vector<T> readVectorAttr(const std::string& file, hid_t obj, const char* na
 }
 template std::vector<int> readVectorAttr<int>(const std::string&, hid_t, const char*, std::size_t);
 template std::vector<double> readVectorAttr<double>(const std::string&, hid_t, const char*, std::size_t);
+template std::vector<std::int64_t> readVectorAttr<std::int64_t>(const std::string&, hid_t, const char*, std::size_t);
 
 template <class T>
 void writeDataset(hid_t loc, const char* name, const std::vector<T>& data, const std::vector<hsize_t>& shape) {

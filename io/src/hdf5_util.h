@@ -90,6 +90,7 @@ void writeAttr(hid_t obj, const char* name, double v);
 void writeAttr(hid_t obj, const char* name, const std::string& v);  ///< fixed-length string
 void writeAttr(hid_t obj, const char* name, const std::vector<int>& v);
 void writeAttr(hid_t obj, const char* name, const std::vector<double>& v);
+void writeAttr(hid_t obj, const char* name, const std::vector<std::int64_t>& v);
 
 template <class T> T readAttr(const std::string& file, hid_t obj, const char* name);
 std::string readStringAttr(const std::string& file, hid_t obj, const char* name);

@@ -2,7 +2,9 @@
 #include "wavamr/io/wavelet_file.h"
 
 #include <hdf5.h>
+#include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -20,7 +22,7 @@ namespace wavamr {
 
 namespace {
 constexpr const char* kFormat = "wavamr-wavelet";
-constexpr int kLatestVersion = 2;
+constexpr int kLatestVersion = 3;
 
 /// Largest |d|/q the quantised coding takes (the integers stay exact in a double).
 constexpr double kMaxQuantised = 4503599627370496.0;  // 2^52
@@ -40,13 +42,14 @@ code::ValueCoding valueCoding(const WaveletField& f, const WaveletFileOptions& o
 }
 
 void checkOptions(const std::string& path, const WaveletFileOptions& opt) {
-    if (opt.version != 1 && opt.version != 2)
-        throw InputError(fileMessage(path, "wavelet file version " + std::to_string(opt.version) + " cannot be written (1 or 2)"));
+    if (opt.version < 1 || opt.version > 3)
+        throw InputError(fileMessage(path, "wavelet file version " + std::to_string(opt.version) + " cannot be written (1, 2 or 3)"));
     if (!(opt.quantisation >= 0) || !std::isfinite(opt.quantisation))
         throw InputError(fileMessage(path, "the quantisation must be a finite number >= 0"));
     if (opt.version == 1 && (opt.quantisation > 0 || opt.float32Values))
         throw InputError(fileMessage(path, "version 1 stores float64 values only (no quantisation, no float32)"));
     if (opt.zstdLevel < 1 || opt.zstdLevel > 19) throw InputError(fileMessage(path, "the zstd level must be in 1..19"));
+    if (opt.classStepLog2 < 1 || opt.classStepLog2 > 8) throw InputError(fileMessage(path, "the class step must be 2^1..2^8"));
 }
 }  // namespace
 
@@ -134,6 +137,143 @@ WaveletField codedField(const WaveletField& field, const WaveletFileOptions& opt
     return f;
 }
 
+namespace {
+/// CRC-32 (zlib) of a segment's index stream, high 32 bits, and of its value stream, low.
+std::int64_t segmentChecksum(const std::vector<std::uint8_t>& index, const std::vector<std::uint8_t>& values) {
+    const std::uint64_t a = crc32_z(crc32_z(0L, Z_NULL, 0), index.data(), index.size());
+    const std::uint64_t b = crc32_z(crc32_z(0L, Z_NULL, 0), values.data(), values.size());
+    return std::int64_t((a << 32) | b);
+}
+
+/// One segment of a version-3 file before compression.
+struct Segment {
+    int cls = code::kCoarseClass;
+    double eps = 0;  ///< the eps that segments 0..this one complete
+    std::int64_t details = 0;
+    std::vector<std::uint8_t> index, values;
+};
+
+/// The kept details of @p f (stored values @p v: quantised integers as
+/// doubles, or the values) whose class is @p cls, as a field of their own.
+WaveletField classDetails(const WaveletField& f, const std::vector<int>& classOf, const std::vector<double>& v, int cls) {
+    WaveletField s;
+    s.grid = f.grid;
+    const int groups = (f.grid.maxLevel() + 1) * 8;
+    s.groupOffset.assign(std::size_t(groups + 1), 0);
+    for (int gi = 0; gi < groups; ++gi) {
+        for (std::int64_t t = f.groupOffset[std::size_t(gi)]; t < f.groupOffset[std::size_t(gi + 1)]; ++t)
+            if (classOf[std::size_t(t)] == cls) {
+                s.index.push_back(f.index[std::size_t(t)]);
+                s.value.push_back(v[std::size_t(t)]);
+            }
+        s.groupOffset[std::size_t(gi + 1)] = std::int64_t(s.index.size());
+    }
+    return s;
+}
+
+/// Version 3: the coarse values, then the magnitude classes from the top,
+/// then the closure points, each a segment; the index and value streams each
+/// one zstd frame flushed at every segment, the parts stored segment after
+/// segment in 'code' (index part, value part), so segments 0..s are a prefix.
+void writeProgressive(hid_t root, const WaveletField& f, const WaveletFileOptions& opt) {
+    double q = 0;
+    const code::ValueCoding c = valueCoding(f, opt, q);
+    const double unit = f.eps * f.normValue;
+    const bool ladder = unit > 0 && std::isfinite(unit);
+    const int shift = opt.classStepLog2;
+    const std::size_t n = f.value.size();
+    std::vector<int> classOf(n, code::kClosureClass);
+    std::vector<double> stored(f.value);  // quantised: the integers k
+    int top = -1;
+    for (std::size_t t = 0; t < n; ++t) {
+        // Class 0 (unit < |d| <= 2 unit) shares the last segment with the
+        // closure: a read at the file's own eps needs both, so apart they
+        // would be a prefix no eps asks for.
+        if (ladder) {
+            const int m = code::magnitudeClass(std::abs(f.value[t]), unit, shift);
+            classOf[t] = m == 0 ? code::kClosureClass : m;
+        }
+        if (c == code::ValueCoding::Quantised) {
+            stored[t] = double(std::llround(f.value[t] / q));
+            if (stored[t] == 0) classOf[t] = -3;  // rounds to 0: not stored (the reader closes the set again)
+        }
+        top = std::max(top, classOf[t]);
+    }
+    std::vector<Segment> segs;
+    {
+        Segment s;
+        s.values = code::encodeValues(f.coarse, f.coarse.size(), c, q);
+        // No index part: the coarse points are the level-0 grid.
+        segs.push_back(std::move(s));
+    }
+    for (int cls = top; cls >= code::kClosureClass; --cls) {
+        WaveletField d = classDetails(f, classOf, stored, cls);
+        if (d.index.empty() && cls != code::kClosureClass) continue;
+        Segment s;
+        s.cls = cls;
+        s.details = std::int64_t(d.index.size());
+        s.index = code::encodeIndices(d);
+        if (c == code::ValueCoding::Quantised) {
+            std::vector<std::int64_t> k(d.value.size());
+            for (std::size_t t = 0; t < k.size(); ++t) k[t] = std::int64_t(d.value[t]);
+            s.values = cls >= 0 ? code::encodeClassValues(k, code::classFloor(cls, unit, q, shift))
+                                : code::encodeValues(d.value, 0, c, 1.0);  // k as zigzag varints (step 1: k itself)
+        } else {
+            s.values = code::encodeValues(d.value, 0, c, q);
+        }
+        segs.push_back(std::move(s));
+    }
+    // What each prefix completes: every detail above the lower edge of the
+    // last class read is in, and nothing lies between that edge and the next
+    // class down's upper edge (empty classes have no segment).
+    for (std::size_t p = 0; p < segs.size(); ++p) {
+        // The next segment down holds class c (or, the last, classes <= 0):
+        // everything above 2^(c+1) eps ||u|| is in segments 0..p.
+        const int below = p + 1 < segs.size() && segs[p + 1].cls > 0 ? segs[p + 1].cls : 0;
+        segs[p].eps = segs[p].cls == code::kClosureClass || !ladder ? f.eps : std::ldexp(f.eps, shift * (below + 1));
+    }
+    std::vector<std::vector<std::uint8_t>> idxIn, valIn;
+    for (const Segment& s : segs) {
+        idxIn.push_back(s.index);
+        valIn.push_back(s.values);
+    }
+    const auto idxParts = code::compressInParts(idxIn, opt.zstdLevel);
+    const auto valParts = code::compressInParts(valIn, opt.zstdLevel);
+    std::vector<std::uint8_t> bytes;
+    std::vector<std::int64_t> cls, details, idxRaw, valRaw, idxCode, valCode, sums;
+    std::vector<double> eps;
+    std::int64_t totalDetails = 0;
+    for (std::size_t p = 0; p < segs.size(); ++p) {
+        bytes.insert(bytes.end(), idxParts[p].begin(), idxParts[p].end());
+        bytes.insert(bytes.end(), valParts[p].begin(), valParts[p].end());
+        cls.push_back(segs[p].cls);
+        eps.push_back(segs[p].eps);
+        details.push_back(segs[p].details);
+        totalDetails += segs[p].details;
+        idxRaw.push_back(std::int64_t(segs[p].index.size()));
+        valRaw.push_back(std::int64_t(segs[p].values.size()));
+        idxCode.push_back(std::int64_t(idxParts[p].size()));
+        valCode.push_back(std::int64_t(valParts[p].size()));
+        sums.push_back(segmentChecksum(segs[p].index, segs[p].values));
+    }
+    h5::writeAttr(root, "value_coding", std::string(code::valueCodingName(c)));
+    h5::writeAttr(root, "quant_step", q);
+    h5::writeAttr(root, "coarse_count", std::int64_t(f.coarse.size()));
+    h5::writeAttr(root, "detail_count", totalDetails);
+    h5::writeAttr(root, "kept_count", std::int64_t(f.index.size()));
+    h5::writeAttr(root, "segment_count", std::int64_t(segs.size()));
+    h5::writeAttr(root, "class_step_log2", shift);
+    // The segment table: small, beside the header (read with it); one
+    // attribute (each costs some 100 bytes of HDF5 headers), a row per segment.
+    std::vector<std::int64_t> table;
+    for (std::size_t p = 0; p < segs.size(); ++p)
+        for (const std::int64_t v : {cls[p], details[p], idxRaw[p], valRaw[p], idxCode[p], valCode[p], sums[p]}) table.push_back(v);
+    h5::writeAttr(root, "segment_table", table);
+    h5::writeAttr(root, "segment_eps", eps);
+    h5::writeDataset(root, "code", bytes, {hsize_t(bytes.size())});
+}
+}  // namespace
+
 void writeWaveletFile(const std::string& path, const WaveletField& f, const WaveletFileOptions& opt) {
     checkOptions(path, opt);
     AtomicOutput out(path);
@@ -169,6 +309,8 @@ void writeWaveletFile(const std::string& path, const WaveletField& f, const Wave
             h5::writeDataset(root, "group_offset", f.groupOffset, {hsize_t(f.groupOffset.size())});
             h5::writeDataset(root, "detail_index", f.index, {hsize_t(f.index.size())});
             h5::writeDataset(root, "detail_value", f.value, {hsize_t(f.value.size())});
+        } else if (opt.version == 3) {
+            writeProgressive(root, f, opt);
         } else {
             // One dataset, two zstd frames: the index stream, then the values
             // (coarse values first, then the details in the field's order).
@@ -278,7 +420,191 @@ void readCoded(const std::string& path, hid_t root, WaveletField& f) {
 }
 }  // namespace
 
-WaveletField readWaveletFile(const std::string& path) {
+namespace {
+/// Reads bytes [0, n) of the uint8 dataset 'code' (a hyperslab: HDF5 reads
+/// only those bytes of a contiguous dataset).
+std::vector<std::uint8_t> readCodePrefix(const std::string& path, hid_t root, std::int64_t n, std::int64_t stored) {
+    h5::Handle ds(H5Dopen2(root, "code", H5P_DEFAULT), h5::Handle::DatasetK);
+    if (!ds.valid()) throw InputError(fileMessage(path, "'code' is not a readable dataset"));
+    h5::checkDatasetStorage(path, ds.id(), "code", std::uint64_t(stored));
+    std::vector<std::uint8_t> out(static_cast<std::size_t>(n));
+    if (n == 0) return out;
+    h5::Handle fileSpace(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
+    const hsize_t start = 0, count = hsize_t(n);
+    if (H5Sselect_hyperslab(fileSpace.id(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0)
+        throw InputError(fileMessage(path, "cannot select the first " + std::to_string(n) + " bytes of 'code'"));
+    h5::Handle memSpace(H5Screate_simple(1, &count, nullptr), h5::Handle::DataspaceK);
+    if (H5Dread(ds.id(), H5T_NATIVE_UINT8, memSpace.id(), fileSpace.id(), H5P_DEFAULT, out.data()) < 0)
+        throw InputError(fileMessage(path, "cannot read the first " + std::to_string(n) + " bytes of 'code'"));
+    return out;
+}
+
+/// Columns of 'segment_table': class, details, index bytes, value bytes,
+/// index code bytes, value code bytes, checksum.
+constexpr std::size_t kTableColumns = 7;
+
+/// The segment table of a version-3 file, every entry checked against the
+/// grid, the counts and the others (nothing is allocated from it unchecked).
+struct SegmentTable {
+    std::vector<std::int64_t> cls, details, idxRaw, valRaw, idxCode, valCode, sums;
+    std::vector<double> eps;
+    std::size_t size() const { return cls.size(); }
+    /// Segments 0..result complete @p eps (all of them for eps <= the file's).
+    std::size_t lastFor(double eps, double fileEps) const {
+        if (!(eps > fileEps)) return size() - 1;
+        for (std::size_t p = 0; p < size(); ++p)
+            if (this->eps[p] <= eps) return p;
+        return size() - 1;
+    }
+};
+
+SegmentTable readSegmentTable(const std::string& path, hid_t root, const GridHierarchy& g, std::int64_t coarse, std::int64_t details,
+                              code::ValueCoding c, double fileEps) {
+    auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, "segment table: " + what)); };
+    const std::int64_t count = h5::readAttr<std::int64_t>(path, root, "segment_count");
+    if (count < 2 || count > code::kMaxClass + 3)
+        fail("segment_count " + std::to_string(count) + " is outside 2.." + std::to_string(code::kMaxClass + 3));
+    const std::size_t n = std::size_t(count);
+    SegmentTable t;
+    const std::vector<std::int64_t> table = h5::readVectorAttr<std::int64_t>(path, root, "segment_table", n * kTableColumns);
+    t.eps = h5::readVectorAttr<double>(path, root, "segment_eps", n);
+    for (std::vector<std::int64_t>* col : {&t.cls, &t.details, &t.idxRaw, &t.valRaw, &t.idxCode, &t.valCode, &t.sums}) col->resize(n);
+    for (std::size_t p = 0; p < n; ++p) {
+        const std::int64_t* row = table.data() + p * kTableColumns;
+        t.cls[p] = row[0];
+        t.details[p] = row[1];
+        t.idxRaw[p] = row[2];
+        t.valRaw[p] = row[3];
+        t.idxCode[p] = row[4];
+        t.valCode[p] = row[5];
+        t.sums[p] = row[6];
+    }
+    if (t.cls.front() != code::kCoarseClass || t.cls.back() != code::kClosureClass)
+        fail("the first segment must hold the coarse values (class -2), the last the closure (class -1)");
+    const std::int64_t counts = 7 * std::int64_t(g.maxLevel());
+    const std::int64_t w = c == code::ValueCoding::Float32 ? 4 : c == code::ValueCoding::Float64 ? 8 : 0;
+    std::int64_t sum = 0;
+    for (std::size_t p = 0; p < n; ++p) {
+        const std::string seg = "segment " + std::to_string(p) + ": ";
+        if (p > 0 && p + 1 < n && !(t.cls[p] >= 1 && t.cls[p] <= code::kMaxClass && (p == 1 || t.cls[p] < t.cls[p - 1])))
+            fail(seg + "classes must fall from the top, one segment each, in 1.." + std::to_string(code::kMaxClass));
+        if (!std::isfinite(t.eps[p]) || t.eps[p] < fileEps || (p > 0 && t.eps[p] > t.eps[p - 1]))
+            fail(seg + "eps " + std::to_string(t.eps[p]) + " is not a finite value falling to the file's eps");
+        const std::int64_t k = p == 0 ? 0 : t.details[p];
+        if (t.details[p] < 0 || (p == 0 && t.details[p] != 0) || k > details - sum)
+            fail(seg + "details " + std::to_string(t.details[p]) + " do not fit detail_count " + std::to_string(details));
+        sum += k;
+        if (p == 0 ? t.idxRaw[p] != 0 : (t.idxRaw[p] < k + counts || t.idxRaw[p] > 10 * (k + counts)))
+            fail(seg + "index_bytes " + std::to_string(t.idxRaw[p]) + " does not fit its " + std::to_string(k) +
+                 " points and group counts (1 to 10 bytes each)");
+        const std::int64_t values = p == 0 ? coarse : k;
+        if (w > 0 ? t.valRaw[p] != w * values : (t.valRaw[p] < values || t.valRaw[p] > 10 * values))
+            fail(seg + "value_bytes " + std::to_string(t.valRaw[p]) + " does not fit " + std::to_string(values) + " " +
+                 code::valueCodingName(c) + " values");
+        if (t.idxCode[p] < 0 || t.valCode[p] < 0 || t.idxCode[p] > (std::int64_t(1) << 40) || t.valCode[p] > (std::int64_t(1) << 40))
+            fail(seg + "negative or huge code bytes");
+    }
+    if (sum != details) fail("the segments hold " + std::to_string(sum) + " details, detail_count says " + std::to_string(details));
+    return t;
+}
+
+/// The coarse values and the kept details of a version-3 file, from the
+/// segments that complete @p wantEps (all of them for 0).
+void readProgressive(const std::string& path, hid_t root, WaveletField& f, double wantEps, WaveletReadStats* stats) {
+    auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, what)); };
+    const GridHierarchy& g = f.grid;
+    const std::int64_t coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
+    if (coarse != g.levelCount(0))
+        fail("coarse_count " + std::to_string(coarse) + " is not the level-0 grid's " + std::to_string(g.levelCount(0)) + " points");
+    const std::int64_t details = h5::readAttr<std::int64_t>(path, root, "detail_count");
+    const std::int64_t kept = h5::readAttr<std::int64_t>(path, root, "kept_count");
+    if (kept < 0 || kept > g.paddedCount() - coarse)
+        fail("kept_count " + std::to_string(kept) + " is outside 0.." + std::to_string(g.paddedCount() - coarse));
+    if (details < 0 || details > kept) fail("detail_count " + std::to_string(details) + " is outside 0.." + std::to_string(kept));
+    const code::ValueCoding c = code::parseValueCoding(path, h5::readStringAttr(path, root, "value_coding"));
+    const double q = h5::readAttr<double>(path, root, "quant_step");
+    if (c == code::ValueCoding::Quantised && !(q > 0 && std::isfinite(q))) fail("quantised values need a positive quant_step");
+    const SegmentTable t = readSegmentTable(path, root, g, coarse, details, c, f.eps);
+    const int shift = h5::readAttr<int>(path, root, "class_step_log2");
+    if (shift < 1 || shift > 8) fail("class_step_log2 " + std::to_string(shift) + " is outside 1..8");
+    const std::int64_t stored = datasetLength(path, root, "code");
+    std::int64_t total = 0;
+    for (std::size_t p = 0; p < t.size(); ++p) total += t.idxCode[p] + t.valCode[p];
+    if (total != stored)
+        fail("the segments' code bytes add up to " + std::to_string(total) + ", 'code' holds " + std::to_string(stored));
+    const std::size_t last = t.lastFor(wantEps, f.eps);
+    std::int64_t prefix = 0;
+    for (std::size_t p = 0; p <= last; ++p) prefix += t.idxCode[p] + t.valCode[p];
+    const std::vector<std::uint8_t> bytes = readCodePrefix(path, root, prefix, stored);
+    if (stats) {
+        stats->codeBytesRead = prefix;
+        stats->codeBytes = stored;
+        stats->segmentsRead = int(last + 1);
+        stats->segments = int(t.size());
+        stats->eps = t.eps[last];
+    }
+    std::int64_t idxTotal = 0, valTotal = 0;
+    for (std::size_t p = 0; p < t.size(); ++p) {
+        idxTotal += t.idxRaw[p];
+        valTotal += t.valRaw[p];
+    }
+    code::PartDecoder idx(path, "detail index stream", idxTotal), val(path, "value stream", valTotal);
+    const double unit = f.eps * f.normValue;
+    const int groups = (g.maxLevel() + 1) * 8;
+    std::vector<WaveletField> parts;
+    std::size_t at = 0;
+    for (std::size_t p = 0; p <= last; ++p) {
+        const bool end = p + 1 == t.size();
+        const std::vector<std::uint8_t> ib = idx.next(bytes.data() + at, std::size_t(t.idxCode[p]), t.idxRaw[p], end);
+        at += std::size_t(t.idxCode[p]);
+        const std::vector<std::uint8_t> vb = val.next(bytes.data() + at, std::size_t(t.valCode[p]), t.valRaw[p], end);
+        at += std::size_t(t.valCode[p]);
+        if (segmentChecksum(ib, vb) != t.sums[p]) fail("segment " + std::to_string(p) + " does not match its checksum (a damaged file)");
+        if (p == 0) {
+            f.coarse = code::decodeValues(path, vb, coarse, std::size_t(coarse), c, q);
+            continue;
+        }
+        WaveletField d;
+        d.grid = g;
+        code::decodeIndices(path, t.details[p], ib, d);
+        if (c == code::ValueCoding::Quantised && t.cls[p] >= 0)
+            d.value = code::decodeClassValues(path, vb, t.details[p], code::classFloor(int(t.cls[p]), unit, q, shift), q);
+        else
+            d.value = code::decodeValues(path, vb, t.details[p], 0, c, q);
+        parts.push_back(std::move(d));
+    }
+    // Merge the segments group by group into the field's order.
+    f.index.clear();
+    f.value.clear();
+    f.groupOffset.assign(std::size_t(groups + 1), 0);
+    std::vector<std::pair<std::uint64_t, double>> group;
+    for (int gi = 0; gi < groups; ++gi) {
+        group.clear();
+        for (const WaveletField& d : parts)
+            for (std::int64_t u = d.groupOffset[std::size_t(gi)]; u < d.groupOffset[std::size_t(gi + 1)]; ++u)
+                group.emplace_back(d.index[std::size_t(u)], d.value[std::size_t(u)]);
+        std::sort(group.begin(), group.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (std::size_t u = 0; u < group.size(); ++u) {
+            if (u > 0 && group[u].first == group[u - 1].first) fail("a kept point is stored in two segments");
+            f.index.push_back(group[u].first);
+            f.value.push_back(group[u].second);
+        }
+        f.groupOffset[std::size_t(gi + 1)] = std::int64_t(f.index.size());
+    }
+    // Details left out (rounded to 0, or in segments not read) come back as 0
+    // where the stencils of those read need them.
+    closeWithZeros(f);
+    f.eps = t.eps[last];
+    if (std::int64_t(f.index.size()) > kept)
+        fail("the closure of the stored details holds " + std::to_string(f.index.size()) + " points, kept_count says at most " +
+             std::to_string(kept));
+}
+}  // namespace
+
+WaveletField readWaveletFile(const std::string& path) { return readWaveletFile(path, WaveletReadOptions{}); }
+
+WaveletField readWaveletFile(const std::string& path, const WaveletReadOptions& opt, WaveletReadStats* stats) {
+    if (!(opt.eps >= 0) || !std::isfinite(opt.eps)) throw InputError(fileMessage(path, "the eps to read at must be a finite number >= 0"));
     h5::Silence quiet;
     h5::File file = h5::File::openChecked(path);
     const hid_t root = file.id();
@@ -286,7 +612,7 @@ WaveletField readWaveletFile(const std::string& path) {
         throw InputError(fileMessage(path, "an HDF5 file, but not a wavamr wavelet file (no format = \"wavamr-wavelet\")"));
     const int version = h5::readAttr<int>(path, root, "version");
     if (version < 1 || version > kLatestVersion)
-        throw InputError(fileMessage(path, "wavelet file version " + std::to_string(version) + " is not supported (expected 1 or 2)"));
+        throw InputError(fileMessage(path, "wavelet file version " + std::to_string(version) + " is not supported (expected 1, 2 or 3)"));
     const auto dims = h5::readVectorAttr<int>(path, root, "dims", 3);
     const auto padded = h5::readVectorAttr<int>(path, root, "padded_dims", 3);
     const auto periodic = h5::readVectorAttr<int>(path, root, "periodic", 3);
@@ -339,8 +665,15 @@ WaveletField readWaveletFile(const std::string& path) {
         f.groupOffset = h5::readDataset<std::int64_t>(path, root, "group_offset", nullptr, &groupShape);
         f.index = h5::readDataset<std::uint64_t>(path, root, "detail_index", nullptr, &detailShape);
         f.value = h5::readDataset<double>(path, root, "detail_value", nullptr, &detailShape);
-    } else {
+    } else if (version == 2) {
         readCoded(path, root, f);
+    } else {
+        readProgressive(path, root, f, opt.eps, stats);
+    }
+    if (stats && version < 3) {
+        stats->codeBytes = stats->codeBytesRead = version == 2 ? datasetLength(path, root, "code") : 0;
+        stats->segments = stats->segmentsRead = 1;
+        stats->eps = f.eps;
     }
     f.validate(path);
     return f;
@@ -366,8 +699,36 @@ WaveletFileSizes waveletFileSizes(const std::string& path) {
         s.quantStep = h5::readAttr<double>(path, root, "quant_step");
         s.indexCodeBytes = h5::readAttr<std::int64_t>(path, root, "index_code_bytes");
         s.valueCodeBytes = datasetLength(path, root, "code") - s.indexCodeBytes;
+        s.headerBytes = std::int64_t(std::filesystem::file_size(path)) - s.indexCodeBytes - s.valueCodeBytes;
+    } else if (s.version == 3) {
+        s.coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
+        s.details = h5::readAttr<std::int64_t>(path, root, "kept_count");
+        if (s.coarse < 0 || s.details < 0) throw InputError(fileMessage(path, "negative coarse_count or detail_count"));
+        s.valueCoding = h5::readStringAttr(path, root, "value_coding");
+        s.quantStep = h5::readAttr<double>(path, root, "quant_step");
+        const std::int64_t count = h5::readAttr<std::int64_t>(path, root, "segment_count");
+        if (count < 2 || count > code::kMaxClass + 3) throw InputError(fileMessage(path, "segment_count out of range"));
+        const std::size_t n = std::size_t(count);
+        const auto eps = h5::readVectorAttr<double>(path, root, "segment_eps", n);
+        const auto table = h5::readVectorAttr<std::int64_t>(path, root, "segment_table", n * kTableColumns);
+        std::vector<std::int64_t> details(n), idx(n), val(n);
+        for (std::size_t t = 0; t < n; ++t) {
+            details[t] = table[t * kTableColumns + 1];
+            idx[t] = table[t * kTableColumns + 4];
+            val[t] = table[t * kTableColumns + 5];
+        }
+        WaveletFileSizes::Prefix p;
+        for (std::size_t t = 0; t < n; ++t) {
+            p.eps = eps[t];
+            p.details += details[t];
+            p.codeBytes += idx[t] + val[t];
+            s.indexCodeBytes += idx[t];
+            s.valueCodeBytes += val[t];
+            s.prefixes.push_back(p);
+        }
+        s.headerBytes = std::int64_t(std::filesystem::file_size(path)) - p.codeBytes;
     } else {
-        throw InputError(fileMessage(path, "wavelet file version " + std::to_string(s.version) + " is not supported (expected 1 or 2)"));
+        throw InputError(fileMessage(path, "wavelet file version " + std::to_string(s.version) + " is not supported (expected 1, 2 or 3)"));
     }
     return s;
 }

@@ -133,7 +133,10 @@ LoadedField loadAllLevels(const std::string& path, const LoadOptions& o) {
     }
     if (out.kind == InputKind::Wavelet) {
         stage(o.log, true);
-        out.field = readWaveletFile(path);
+        // A version-3 file read at a larger eps: only the prefix that eps needs.
+        WaveletReadOptions ro;
+        ro.eps = o.eps;
+        out.field = readWaveletFile(path, ro);
         stage(o.log, false, "read");
         if (o.eps > 0 && o.eps < out.field.eps)
             std::cerr << "wavamr: warning: --eps " << o.eps << " is below the file's own eps " << out.field.eps

@@ -71,8 +71,10 @@ void expectSameField(const WaveletField& g, const WaveletField& f) {
     EXPECT_EQ(g.spacing, f.spacing);
 }
 
+// Version 2 (this file's layout; version 3 has test_progressive.cpp).
 WaveletFileOptions quantised(double theta) {
     WaveletFileOptions o;
+    o.version = 2;
     o.quantisation = theta;
     return o;
 }
@@ -90,7 +92,9 @@ TEST(WaveletCoding, LosslessVersion2EqualsVersion1AndTheField) {
                 WaveletFileOptions o1;
                 o1.version = 1;
                 writeWaveletFile(v1, f, o1);
-                writeWaveletFile(v2, f);  // default: version 2, values exact
+                WaveletFileOptions o2;
+                o2.version = 2;
+                writeWaveletFile(v2, f, o2);  // values exact
                 EXPECT_EQ(waveletFileSizes(v1).version, 1);
                 EXPECT_EQ(waveletFileSizes(v2).version, 2);
                 EXPECT_EQ(waveletFileSizes(v2).details, f.detailCount());
@@ -99,7 +103,7 @@ TEST(WaveletCoding, LosslessVersion2EqualsVersion1AndTheField) {
                 expectSameField(b, f);
                 EXPECT_LT(fs::file_size(v2), fs::file_size(v1)) << f.grid.describe();
                 // float32 values: each rounded to nearest, nothing else changes.
-                WaveletFileOptions o32;
+                WaveletFileOptions o32 = o2;
                 o32.float32Values = true;
                 writeWaveletFile(v2, f, o32);
                 const WaveletField c = readWaveletFile(v2);
@@ -231,7 +235,7 @@ TEST(WaveletCoding, RejectsBadOptions) {
     const WaveletField f = encodeFeature({17, 17, 1}, 4, false, 1e-2);
     const std::string out = (dir / "x.wlt.h5").string();
     WaveletFileOptions o;
-    o.version = 3;
+    o.version = 4;
     EXPECT_THROW(writeWaveletFile(out, f, o), InputError);
     o.version = 1;
     o.quantisation = 1;
