@@ -5,9 +5,13 @@
 # into wavamr_io_h5mpi; wavelet and amr hold no HDF5.
 set(_io ${PROJECT_SOURCE_DIR}/io/src)
 add_library(wavamr_io_h5mpi STATIC
-  ${_io}/hdf5_util.cpp ${_io}/wabbit.cpp ${_io}/wabbit_tree.cpp ${_io}/atomic_file.cpp ${_io}/vtkhdf_writer.cpp ${_io}/vtu_piece.cpp ${_io}/vtk_compression.cpp ${_io}/input_checks.cpp)
+  ${_io}/hdf5_util.cpp ${_io}/wabbit.cpp ${_io}/wabbit_tree.cpp ${_io}/atomic_file.cpp ${_io}/vtkhdf_writer.cpp ${_io}/vtu_piece.cpp ${_io}/vtk_compression.cpp ${_io}/input_checks.cpp
+  ${_io}/chombo_writer.cpp ${_io}/wabbit_export.cpp ${_io}/decoded_grid.cpp
+  ${_io}/wavelet_file.cpp ${_io}/detail_code.cpp)
 target_include_directories(wavamr_io_h5mpi PUBLIC ${PROJECT_SOURCE_DIR}/io/include)
+pkg_check_modules(WAVAMR_MPI_ZSTD REQUIRED IMPORTED_TARGET libzstd)  # wavelet files' detail codes
+target_link_libraries(wavamr_io_h5mpi PRIVATE PkgConfig::WAVAMR_MPI_ZSTD)
 target_link_libraries(wavamr_io_h5mpi PUBLIC wavamr::amr wavamr::wavelet PkgConfig::WAVAMR_HDF5_MPI MPI::MPI_CXX)
 
 add_executable(wavamr-mpi src/main.cpp)
-target_link_libraries(wavamr-mpi PRIVATE wavamr_io_h5mpi CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(wavamr-mpi PRIVATE wavamr_io_h5mpi wavamr::tetra CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

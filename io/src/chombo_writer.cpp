@@ -150,7 +150,100 @@ void writeLevelData(const std::string& path, hid_t group, std::size_t level, con
     ds.closeChecked("the data of Chombo level " + std::to_string(level));
 }
 
-void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNesting, const ChomboFill* fill, std::int64_t batch) {
+/// A contiguous dataset of @p n values of @p type that writer 0 writes whole
+/// (collectively: the others select nothing), for the small per-level lists
+/// (boxes, offsets, Processors) of a shared file.
+void writeSharedList(hid_t group, const char* name, hid_t type, const void* data, hsize_t n, const ChomboShare& share, const std::string& path) {
+    h5::Handle space(H5Screate_simple(1, &n, nullptr), h5::Handle::DataspaceK);
+    h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), h5::Handle::PlistK);
+    H5Pset_obj_track_times(dcpl.id(), 0);
+    h5::Handle ds(H5Dcreate2(group, name, type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT), h5::Handle::DatasetK);
+    if (!ds.valid()) throw RuntimeError(fileMessage(path, std::string("cannot create ") + name + h5::causeSuffix()));
+    if (n == 0) return;
+    h5::Handle file(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
+    h5::Handle mem(H5Screate_simple(1, &n, nullptr), h5::Handle::DataspaceK);
+    if (share.writer != 0) {
+        H5Sselect_none(file.id());
+        H5Sselect_none(mem.id());
+    }
+    if (H5Dwrite(ds.id(), type, mem.id(), file.id(), hid_t(share.dxpl), data) < 0)
+        throw RuntimeError(fileMessage(path, std::string("cannot write ") + name + h5::causeSuffix()));
+    ds.closeChecked(name);
+}
+
+/// The level's data in a shared file: each writer's boxes in batches of about
+/// @p batch values, as many collective writes on every writer (the most any
+/// writer needs: each one's batches are known from share.owner).
+void writeSharedLevelData(const std::string& path, hid_t group, std::size_t level, const ChomboLevel& L, int D, bool nodeCentred, int nc,
+                          const ChomboFill& fill, std::int64_t batch, const ChomboShare& share) {
+    const std::vector<int>& owner = share.owner[level];
+    std::vector<std::int64_t> offset(L.boxes.size() + 1, 0);
+    for (std::size_t b = 0; b < L.boxes.size(); ++b) offset[b + 1] = offset[b] + chomboBoxValues(L.boxes[b], D, nodeCentred) * nc;
+    const hsize_t n = hsize_t(offset.back());
+    h5::Handle space(H5Screate_simple(1, &n, nullptr), h5::Handle::DataspaceK);
+    h5::Handle plist(H5Pcreate(H5P_DATASET_CREATE), h5::Handle::PlistK);
+    H5Pset_obj_track_times(plist.id(), 0);
+    H5Pset_alloc_time(plist.id(), H5D_ALLOC_TIME_EARLY);
+    h5::Handle ds(H5Dcreate2(group, "data:datatype=0", H5T_NATIVE_DOUBLE, space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT), h5::Handle::DatasetK);
+    if (!ds.valid()) throw RuntimeError(fileMessage(path, "cannot create the data of Chombo level " + std::to_string(level) + h5::causeSuffix()));
+    // Batches per writer: runs of its boxes in file order, cut after batch values.
+    const std::int64_t step = std::max<std::int64_t>(1, batch);
+    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> batches(std::size_t(share.writers));  // [first box, end box) of mine
+    for (int w = 0; w < share.writers; ++w) {
+        std::int64_t in = 0;
+        std::size_t first = L.boxes.size();
+        for (std::size_t b = 0; b <= L.boxes.size(); ++b) {
+            const bool mine = b < L.boxes.size() && owner[b] == w;
+            if (mine && first == L.boxes.size()) first = b;
+            if (mine) in += offset[b + 1] - offset[b];
+            if (first < L.boxes.size() && (b == L.boxes.size() || in >= step)) {
+                batches[std::size_t(w)].push_back({first, mine ? b + 1 : b});
+                first = L.boxes.size();
+                in = 0;
+            }
+        }
+    }
+    std::size_t calls = 0;
+    for (const auto& b : batches) calls = std::max(calls, b.size());
+    const auto& mine = batches[std::size_t(share.writer)];
+    std::vector<double> buf;
+    for (std::size_t c = 0; c < calls; ++c) {
+        h5::Handle file(H5Dget_space(ds.id()), h5::Handle::DataspaceK);
+        H5Sselect_none(file.id());
+        hsize_t count = 0;
+        if (c < mine.size()) {
+            // The batch's boxes of this writer: runs of consecutive owned boxes
+            // are one hyperslab each, filled one after another into buf.
+            const auto [first, end] = mine[c];
+            std::int64_t values = 0;
+            for (std::size_t b = first; b < end; ++b)
+                if (owner[b] == share.writer) values += offset[b + 1] - offset[b];
+            buf.resize(std::size_t(values));
+            std::size_t b = first;
+            while (b < end) {
+                if (owner[b] != share.writer) {
+                    ++b;
+                    continue;
+                }
+                std::size_t e = b;
+                while (e < end && owner[e] == share.writer) ++e;
+                fill(level, b, e, buf.data() + count);
+                const hsize_t start = hsize_t(offset[b]), len = hsize_t(offset[e] - offset[b]);
+                H5Sselect_hyperslab(file.id(), H5S_SELECT_OR, &start, nullptr, &len, nullptr);
+                count += len;
+                b = e;
+            }
+        }
+        const hsize_t memCount = std::max<hsize_t>(count, 1);
+        h5::Handle mem(H5Screate_simple(1, &memCount, nullptr), h5::Handle::DataspaceK);
+        if (count == 0) H5Sselect_none(mem.id());
+        if (H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mem.id(), file.id(), hid_t(share.dxpl), count ? buf.data() : nullptr) < 0)
+            throw RuntimeError(fileMessage(path, "cannot write the data of Chombo level " + std::to_string(level) + h5::causeSuffix()));
+    }
+    ds.closeChecked("the data of Chombo level " + std::to_string(level));
+}
+
+void checkChombo(const std::string& path, const ChomboFile& f, bool checkNesting, const ChomboFill* fill) {
     const int D = f.spaceDim;
     if (D != 2 && D != 3) throw InputError(fileMessage(path, "Chombo output needs a 2-D or 3-D field"));
     if (f.levels.empty() || f.components.empty()) throw InputError(fileMessage(path, "Chombo output needs at least one level and one component"));
@@ -171,9 +264,13 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
                 if (!nestedIn(b, f.levels[l - 1].boxes, f.refRatio, D))
                     throw InputError(fileMessage(path, "Chombo level " + std::to_string(l) + " is not properly nested in level " + std::to_string(l - 1)));
     }
+}
 
-    AtomicOutput out(path);
-    h5::writeFile(out.tempPath(), path, [&](const hid_t root) {
+/// The file's groups, attributes and datasets in @p root; @p share: a shared file (writeChomboShared).
+void writeChomboBody(hid_t root, const std::string& path, const ChomboFile& f, const ChomboFill* fill, std::int64_t batch, const ChomboShare* share) {
+    const int D = f.spaceDim;
+    const int nc = int(f.components.size());
+    {
         h5::writeAttr(root, "num_levels", int(f.levels.size()));
         h5::writeAttr(root, "num_components", nc);
         h5::writeAttr(root, "iteration", f.iteration);
@@ -208,6 +305,14 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
                 const auto v = boxInts(b, D);
                 boxes.insert(boxes.end(), v.begin(), v.end());
             }
+            if (share) {
+                writeSharedList(g.id(), "boxes", boxType.id(), boxes.data(), L.boxes.size(), *share, path);
+                writeSharedLevelData(path, g.id(), l, L, D, f.nodeCentred, nc, *fill, batch, *share);
+                std::vector<std::int64_t> offsets(1, 0);
+                for (const IndexBox& b : L.boxes) offsets.push_back(offsets.back() + chomboBoxValues(b, D, f.nodeCentred) * nc);
+                writeSharedList(g.id(), "data:offsets=0", H5T_NATIVE_INT64, offsets.data(), offsets.size(), *share, path);
+                writeSharedList(g.id(), "Processors", H5T_NATIVE_INT, share->owner[l].data(), share->owner[l].size(), *share, path);
+            } else {
             {
                 const hsize_t n = L.boxes.size();
                 h5::Handle space(H5Screate_simple(1, &n, nullptr), h5::Handle::DataspaceK);
@@ -223,6 +328,7 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
             for (const IndexBox& b : L.boxes) offsets.push_back(offsets.back() + chomboBoxValues(b, D, f.nodeCentred) * nc);
             h5::writeDataset(g.id(), "data:offsets=0", offsets, {hsize_t(offsets.size())});
             h5::writeDataset(g.id(), "Processors", std::vector<int>(L.boxes.size(), 0), {hsize_t(L.boxes.size())});
+            }
             h5::Handle da = makeGroup(g.id(), "data_attributes");
             const std::vector<int> zeros(std::size_t(D), 0);
             writeCompoundAttr(da.id(), "outputGhost", ivType, zeros);
@@ -230,7 +336,13 @@ void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNes
             h5::writeAttr(da.id(), "comps", nc);
             h5::writeAttr(da.id(), "objectType", std::string("FArrayBox"));
         }
-    });
+    }
+}
+
+void writeChomboImpl(const std::string& path, const ChomboFile& f, bool checkNesting, const ChomboFill* fill, std::int64_t batch) {
+    checkChombo(path, f, checkNesting, fill);
+    AtomicOutput out(path);
+    h5::writeFile(out.tempPath(), path, [&](const hid_t root) { writeChomboBody(root, path, f, fill, batch, nullptr); });
     out.commit();
 }
 
@@ -240,6 +352,18 @@ void writeChombo(const std::string& path, const ChomboFile& f, bool checkNesting
 
 void writeChombo(const std::string& path, const ChomboFile& f, const ChomboFill& fill, bool checkNesting, std::int64_t batchValues) {
     writeChomboImpl(path, f, checkNesting, &fill, batchValues);
+}
+
+void writeChomboShared(std::int64_t root, const std::string& path, const ChomboFile& f, const ChomboFill& fill, const ChomboShare& share,
+                       bool checkNesting, std::int64_t batchValues) {
+    checkChombo(path, f, checkNesting, &fill);
+    if (share.owner.size() != f.levels.size()) throw RuntimeError(fileMessage(path, "internal error: box owners for another number of levels"));
+    for (std::size_t l = 0; l < f.levels.size(); ++l) {
+        if (share.owner[l].size() != f.levels[l].boxes.size()) throw RuntimeError(fileMessage(path, "internal error: box owners for other boxes"));
+        for (const int w : share.owner[l])
+            if (w < 0 || w >= share.writers) throw RuntimeError(fileMessage(path, "internal error: a box without a writer"));
+    }
+    writeChomboBody(hid_t(root), path, f, &fill, batchValues, &share);
 }
 
 std::int64_t chomboStreamWorkBytes(std::int64_t batchValues, std::int64_t largestLevelValues) {

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <tuple>
 
 #include <tbb/task_arena.h>
@@ -192,6 +193,11 @@ class BoxValues {
 public:
     BoxValues(const WabbitData& d, const Plan& plan, int component, bool nodeCentred)
         : d_(d), g_(plan.grid), plan_(plan), src_(d, plan.grid, component), node_(nodeCentred), component_(component) {}
+    /// Over the blocks' places in @p d with the values of some (BlockSource's
+    /// slot and record: a share of the blocks, or the dry run that lists them).
+    BoxValues(const WabbitData& d, const Plan& plan, bool nodeCentred, const std::vector<double>& values, const std::vector<int>* slot,
+              std::atomic<std::uint8_t>* record)
+        : d_(d), g_(plan.grid), plan_(plan), src_(d, plan.grid, values, slot, record), node_(nodeCentred), component_(0) {}
 
     /// Values of box @p n of level @p b, Fortran order (x fastest), to @p out.
     void fill(std::size_t b, std::size_t n, double* out) const {
@@ -223,8 +229,6 @@ public:
         const int s = blk.stride;
         const double nan = std::nan("");
         std::vector<double> A(std::size_t(e[0]) * e[1] * e[2], nan);
-        const std::vector<double>& data = d_.values[std::size_t(component())];
-        const std::int64_t base = std::int64_t(blockId) * d_.nodesPerBlock();
         for (int z = 0; z < e[2]; ++z)
             for (int y = 0; y < e[1]; ++y)
                 for (int x = 0; x < e[0]; ++x) {
@@ -233,7 +237,7 @@ public:
                     for (int a = 0; a < D; ++a) interior &= l[a] > 0 && l[a] < nn[a] - 1;
                     double& v = A[std::size_t(x + std::int64_t(e[0]) * (y + std::int64_t(e[1]) * z))];
                     if (interior) {  // no other block has an interior node
-                        v = data[std::size_t(base + l[0] + std::int64_t(nn[0]) * (l[1] + std::int64_t(nn[1]) * l[2]))];
+                        v = src_.nodeValue({blockId, l[0] + std::int64_t(nn[0]) * (l[1] + std::int64_t(nn[1]) * l[2])});
                         continue;
                     }
                     const std::array<int, 3> p = {blk.lower[0] + l[0] * s, blk.lower[1] + l[1] * s, blk.lower[2] + l[2] * s};
@@ -347,8 +351,6 @@ public:
     }
 
 private:
-    int component() const { return component_; }
-
     /// The field's value at fine point p: a node's own value, else the
     /// prediction from the level below (recursively). False outside the domain
     /// or where a stencil point has no value.
@@ -425,8 +427,25 @@ struct Prepared {
     ChomboExportFigures figures;
 };
 
-Prepared prepare(const WabbitData& d, const std::string& path, const ChomboExportOptions& options, int component) {
-    if (component < 0 || component >= int(d.values.size())) throw InputError(fileMessage(d.path, "no component " + std::to_string(component)));
+/// The largest |value| of component @p component's block nodes (the scale wabbitField gives).
+double maxAbsValue(const WabbitData& d, int component) {
+    const std::vector<double>& data = d.values[std::size_t(component)];
+    const std::int64_t chunks = std::max<std::int64_t>(1, std::int64_t(data.size()) >> 20);
+    std::vector<double> part(std::size_t(chunks), 0.0);
+    parallelFor(0, chunks, [&](std::int64_t c) {
+        const std::size_t step = data.size() / std::size_t(chunks);
+        const std::size_t lo = std::size_t(c) * step, hi = c + 1 == chunks ? data.size() : lo + step;
+        double m = 0;
+        for (std::size_t i = lo; i < hi; ++i) m = std::max(m, std::abs(data[i]));
+        part[std::size_t(c)] = m;
+    });
+    return *std::max_element(part.begin(), part.end());
+}
+
+/// The file without data for the blocks' places in @p d (values not read),
+/// named @p fieldName, with @p normValue in its wavamr_norm note.
+Prepared prepareLayout(const WabbitData& d, const std::string& path, const ChomboExportOptions& options, const std::string& fieldName,
+                       double normValue) {
     Prepared out;
     out.plan = requirePlan(d, path);
     const Plan& plan = out.plan;
@@ -434,7 +453,7 @@ Prepared prepare(const WabbitData& d, const std::string& path, const ChomboExpor
     const int D = d.dim, R = plan.R;
     ChomboFile& cf = out.file;
     cf.spaceDim = D;
-    cf.components = {d.fieldNames[std::size_t(component)]};
+    cf.components = {fieldName};
     cf.nodeCentred = options.nodeCentred;
     cf.time = d.time;
     cf.iteration = d.iteration;
@@ -464,18 +483,6 @@ Prepared prepare(const WabbitData& d, const std::string& path, const ChomboExpor
     const std::string embedding = detail::embeddingNote(g, R);
     fig.embedded = embedding != "none";
 
-    // Scale as wabbitField gives it: the largest |value| of the blocks' nodes.
-    const std::vector<double>& data = d.values[std::size_t(component)];
-    const std::int64_t chunks = std::max<std::int64_t>(1, std::int64_t(data.size()) >> 20);
-    std::vector<double> part(std::size_t(chunks), 0.0);
-    parallelFor(0, chunks, [&](std::int64_t c) {
-        const std::size_t step = data.size() / std::size_t(chunks);
-        const std::size_t lo = std::size_t(c) * step, hi = c + 1 == chunks ? data.size() : lo + step;
-        double m = 0;
-        for (std::size_t i = lo; i < hi; ++i) m = std::max(m, std::abs(data[i]));
-        part[std::size_t(c)] = m;
-    });
-    const double normValue = *std::max_element(part.begin(), part.end());
     cf.notes = {{"wavamr_axes", D == 3 ? "xyz" : "xy"},
                 {"wavamr_origin", detail::triple(std::array<double, 3>{0, 0, 0}, " ")},
                 {"wavamr_spacing", detail::triple(plan.spacing, " ")},
@@ -488,6 +495,11 @@ Prepared prepare(const WabbitData& d, const std::string& path, const ChomboExpor
                 {"wavamr_norm", std::string(normName(NormKind::Max)) + " " + detail::number(normValue)},
                 {"wavamr_source", "wabbit blocks"}};
     return out;
+}
+
+Prepared prepare(const WabbitData& d, const std::string& path, const ChomboExportOptions& options, int component) {
+    if (component < 0 || component >= int(d.values.size())) throw InputError(fileMessage(d.path, "no component " + std::to_string(component)));
+    return prepareLayout(d, path, options, d.fieldNames[std::size_t(component)], maxAbsValue(d, component));
 }
 
 /// Fills boxes [first, end) of level @p level, in parallel, one after another to @p out.
@@ -532,6 +544,112 @@ ChomboExportFigures exportWabbitChombo(const WabbitData& d, const std::string& p
     ChomboExportFigures fig = p.figures;
     fig.bytes = fileBytes(path);
     return fig;
+}
+
+// ---- A share of the boxes (wavamr-mpi) -------------------------------------------
+
+struct WabbitChomboParts::Impl {
+    WabbitData layout;  ///< the blocks' places; values: one empty component (makePlan's check)
+    Prepared prepared;
+    std::vector<std::vector<int>> boxBlocks;
+    bool node = false;
+    std::unique_ptr<BoxValues> values;
+};
+
+WabbitChomboParts::WabbitChomboParts(const WabbitData& layout, const std::string& path, const ChomboExportOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+    impl_->layout = layout;
+    impl_->layout.values.assign(1, {});
+    impl_->node = options.nodeCentred;
+    if (layout.fieldNames.empty()) throw InputError(fileMessage(layout.path, "no field in the file"));
+    impl_->prepared = prepareLayout(impl_->layout, path, options, layout.fieldNames.front(), 0.0);
+    for (const LevelPlan& L : impl_->prepared.plan.levels) impl_->boxBlocks.push_back(L.block);
+}
+
+WabbitChomboParts::~WabbitChomboParts() = default;
+
+void WabbitChomboParts::setNorm(double norm) {
+    for (auto& [key, text] : impl_->prepared.file.notes)
+        if (key == "wavamr_norm") text = std::string(normName(NormKind::Max)) + " " + detail::number(norm);
+}
+
+std::vector<std::vector<int>> WabbitChomboParts::boxWriters(const std::vector<int>& blockWriter) const {
+    const Impl& m = *impl_;
+    const int D = m.layout.dim;
+    std::map<std::array<int, 3>, int> atCorner;  // fine lower corner -> block
+    for (std::size_t b = 0; b < m.layout.blocks.size(); ++b) {
+        std::array<int, 3> c = m.layout.blocks[b].lower;
+        for (int a = D; a < 3; ++a) c[std::size_t(a)] = 0;
+        atCorner[c] = int(b);
+    }
+    std::vector<std::vector<int>> owner;
+    for (const LevelPlan& L : m.prepared.plan.levels) {
+        std::vector<int> w(L.boxes.size(), 0);
+        for (std::size_t n = 0; n < L.boxes.size(); ++n) {
+            int b = L.block[n];
+            if (b < 0) {
+                std::array<int, 3> c{0, 0, 0};
+                for (int a = 0; a < D; ++a) c[std::size_t(a)] = L.boxes[n].lo[std::size_t(a)] * L.stride;
+                const auto it = atCorner.find(c);
+                if (it == atCorner.end()) throw std::logic_error("internal error: no block at a refined tile's corner");
+                b = it->second;
+            }
+            w[n] = blockWriter[std::size_t(b)];
+        }
+        owner.push_back(std::move(w));
+    }
+    return owner;
+}
+
+const ChomboFile& WabbitChomboParts::file() const { return impl_->prepared.file; }
+const ChomboExportFigures& WabbitChomboParts::figures() const { return impl_->prepared.figures; }
+const std::vector<std::vector<int>>& WabbitChomboParts::boxBlocks() const { return impl_->boxBlocks; }
+
+std::vector<std::size_t> WabbitChomboParts::blocksRead(const std::vector<std::vector<int>>& owner, int writer) const {
+    const Impl& m = *impl_;
+    const std::size_t nb = m.layout.blocks.size();
+    std::unique_ptr<std::atomic<std::uint8_t>[]> touched(new std::atomic<std::uint8_t>[nb]);
+    for (std::size_t b = 0; b < nb; ++b) touched[b].store(0, std::memory_order_relaxed);
+    const std::vector<double> none;
+    const BoxValues dry(m.layout, m.prepared.plan, m.node, none, nullptr, touched.get());
+    const int D = m.layout.dim;
+    for (std::size_t l = 0; l < m.prepared.plan.levels.size(); ++l) {
+        const LevelPlan& L = m.prepared.plan.levels[l];
+        std::vector<std::size_t> mine;
+        for (std::size_t n = 0; n < L.boxes.size(); ++n)
+            if (owner[l][n] == writer) mine.push_back(n);
+        parallelFor(0, std::int64_t(mine.size()), [&](std::int64_t q) {
+            const std::size_t n = mine[std::size_t(q)];
+            std::vector<double> out(std::size_t(chomboBoxValues(L.boxes[n], D, m.node)));
+            dry.fill(l, n, out.data());
+        });
+    }
+    std::vector<std::size_t> read;
+    for (std::size_t b = 0; b < nb; ++b)
+        if (touched[b].load(std::memory_order_relaxed)) read.push_back(b);
+    return read;
+}
+
+void WabbitChomboParts::setValues(const std::vector<double>& values, const std::vector<int>& slot) {
+    impl_->values = std::make_unique<BoxValues>(impl_->layout, impl_->prepared.plan, impl_->node, values, &slot, nullptr);
+}
+
+void WabbitChomboParts::fill(std::size_t level, std::size_t first, std::size_t end, double* out) const {
+    if (!impl_->values) throw std::logic_error("WabbitChomboParts::fill before setValues");
+    fillBoxes(*impl_->values, impl_->prepared.plan, impl_->layout.dim, impl_->node, level, first, end, out);
+}
+
+std::int64_t WabbitChomboParts::workBytes(std::size_t blocksHeld) const {
+    const Impl& m = *impl_;
+    const WabbitData& d = m.layout;
+    std::int64_t boxes = 0;
+    for (const auto& b : m.boxBlocks) boxes += std::int64_t(b.size());
+    // The layout's copy and block hash, the plan and the file's boxes (as
+    // wabbitChomboWorkBytes), the dry run's flags, the held blocks' values,
+    // a block array with its halo per thread.
+    const std::int64_t perThread = 8 * std::int64_t(d.bs[0] + 1 + 2 * kHalo) * (d.bs[1] + 1 + 2 * kHalo) * (d.dim > 2 ? d.bs[2] + 1 + 2 * kHalo : 1);
+    return std::int64_t(sizeof(WabbitBlock) + 24 + 1 + 4) * std::int64_t(d.blocks.size()) + boxes * (2 * std::int64_t(sizeof(IndexBox)) + 8) +
+           8 * std::int64_t(blocksHeld) * d.nodesPerBlock() + perThread * std::int64_t(tbb::this_task_arena::max_concurrency());
 }
 
 // ---- VTK HyperTreeGrid ---------------------------------------------------------

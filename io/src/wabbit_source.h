@@ -5,9 +5,12 @@
 // and the exports straight from the blocks (wabbit_chombo.cpp), which must sum
 // the same doubles in the same order.
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "wabbit_detail.h"
@@ -26,7 +29,17 @@ struct NodeRef {
 class BlockSource {
 public:
     BlockSource(const WabbitData& d, const GridHierarchy& g, int component)
-        : d_(d), g_(g), data_(d.values[std::size_t(component)]), index_(d) {
+        : BlockSource(d, g, d.values[std::size_t(component)], nullptr, nullptr) {}
+
+    /// Over the blocks of @p d (their places; values not needed), with the
+    /// values of some of them: block b's nodes at data[slot[b] * nodes per
+    /// block ...] (slot null: slot[b] = b). A block with slot -1 has no values
+    /// here: reading one is an internal error (a halo too small). With
+    /// @p record set, nodeValue() only marks record[b] = 1 and returns 0 (the
+    /// dry run that finds which blocks a computation reads).
+    BlockSource(const WabbitData& d, const GridHierarchy& g, const std::vector<double>& data, const std::vector<int>* slot,
+                std::atomic<std::uint8_t>* record)
+        : d_(d), g_(g), data_(data), slot_(slot), record_(record), index_(d) {
         for (int a = 0; a < 3; ++a) n_[a] = a < d.dim ? d.bs[std::size_t(a)] + 1 : 1;
         npb_ = d.nodesPerBlock();
     }
@@ -34,7 +47,15 @@ public:
     const GridHierarchy& grid() const { return g_; }
     const WabbitData& data() const { return d_; }
     int nodes(int a) const { return n_[a]; }
-    double nodeValue(const NodeRef& r) const { return data_[std::size_t(std::int64_t(r.block) * npb_ + r.local)]; }
+    double nodeValue(const NodeRef& r) const {
+        if (record_) {
+            record_[r.block].store(1, std::memory_order_relaxed);
+            return 0.0;
+        }
+        const std::int64_t b = slot_ ? (*slot_)[std::size_t(r.block)] : r.block;
+        if (b < 0) throw std::logic_error("internal error: the values of block " + std::to_string(r.block) + " are not here (halo too small)");
+        return data_[std::size_t(b * npb_ + r.local)];
+    }
 
     /// The block whose node p is (the dense lay-out's last write), or block -1.
     /// @param p fine coordinates, periodic axes wrapped into [0, paddedSize).
@@ -115,6 +136,8 @@ private:
     const WabbitData& d_;
     const GridHierarchy& g_;
     const std::vector<double>& data_;
+    const std::vector<int>* slot_ = nullptr;
+    std::atomic<std::uint8_t>* record_ = nullptr;
     detail::BlockLocator index_;
     int n_[3] = {1, 1, 1};
     std::int64_t npb_ = 1;

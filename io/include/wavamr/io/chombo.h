@@ -59,6 +59,31 @@ using ChomboFill = std::function<void(std::size_t level, std::size_t first, std:
 void writeChombo(const std::string& path, const ChomboFile& file, const ChomboFill& fill, bool checkNesting = true,
                  std::int64_t batchValues = std::int64_t(1) << 22);
 
+/// One writer's part of a Chombo file written by several (MPI ranks through
+/// the parallel HDF5, wavamr-mpi, docs/mpi.md): who writes which box, and the
+/// transfer property list of the collective writes.
+struct ChomboShare {
+    int writer = 0;                        ///< this writer's number (the MPI rank)
+    int writers = 1;                       ///< how many write (every one calls writeChomboShared)
+    /// Per level, per box in the file's order: the writer of its values
+    /// (also stored as the level's Processors dataset).
+    std::vector<std::vector<int>> owner;
+    std::int64_t dxpl = 0;                  ///< hid_t of the collective data transfer list (H5FD_MPIO_COLLECTIVE)
+};
+
+/// Writes @p file into @p root, an HDF5 file open by every writer of
+/// @p share (MPI-IO driver): every writer calls it with the same @p file
+/// (data empty) and @p share and creates the same groups, attributes and
+/// datasets; writer w fills and writes only the boxes it owns, at their
+/// offsets, with collective transfers (every writer makes the same number of
+/// write calls, known from @p share without communication). The datasets are
+/// contiguous (parallel HDF5 writes no filtered data independently), so the
+/// file holds the same boxes and values as writeChombo() but not its bytes.
+/// @p fill is called on runs of consecutive boxes that this writer owns.
+/// @throws InputError as writeChombo(); RuntimeError if HDF5 fails.
+void writeChomboShared(std::int64_t root, const std::string& path, const ChomboFile& file, const ChomboFill& fill, const ChomboShare& share,
+                       bool checkNesting = true, std::int64_t batchValues = std::int64_t(1) << 22);
+
 /// Bytes writeChombo(path, file, fill, ..., batchValues) holds beside @p file:
 /// the batch and its carry (no more than the largest level's values,
 /// @p largestLevelValues, and a box), and HDF5's chunk cache and compression buffers.

@@ -19,7 +19,9 @@
 /// the peak is about the values read, 8 (Bs+1)^3 B bytes, plus tens of MB.
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "wavamr/io/chombo_export.h"
 #include "wavamr/io/htg.h"
@@ -57,6 +59,60 @@ ChomboFile buildWabbitChombo(const WabbitData& data, const ChomboExportOptions& 
 ///         empty; RuntimeError if the progress callback asks to stop.
 ChomboExportFigures exportWabbitChombo(const WabbitData& data, const std::string& path, const ChomboExportOptions& options = {},
                                        int component = 0);
+
+/// exportWabbitChombo() split among writers (wavamr-mpi, docs/mpi.md): the
+/// file's levels and boxes from the blocks' places alone, the blocks whose
+/// values one writer's boxes read (its halo included), and those boxes'
+/// values from these blocks only. The values are exportWabbitChombo()'s, the
+/// same doubles (the same code sums them in the same order).
+class WabbitChomboParts {
+public:
+    /// @param layout every block of the file, placed (wabbitLayout: values not needed)
+    /// @param path the output, named in messages
+    /// @param options nodeCentred is used
+    /// @throws InputError naming @p path when wabbitChomboUnsupported(layout) is not empty.
+    WabbitChomboParts(const WabbitData& layout, const std::string& path, const ChomboExportOptions& options = {});
+    ~WabbitChomboParts();
+    WabbitChomboParts(const WabbitChomboParts&) = delete;
+    WabbitChomboParts& operator=(const WabbitChomboParts&) = delete;
+
+    /// The file's structure: levels, boxes, notes (ChomboLevel::data empty).
+    const ChomboFile& file() const;
+    /// Levels and boxes as exportWabbitChombo() reports them (bytes 0).
+    const ChomboExportFigures& figures() const;
+    /// Sets the file's wavamr_norm note: @p norm, the largest |value| of all
+    /// blocks' nodes (under MPI the maximum over the ranks' shares). Default 0.
+    void setNorm(double norm);
+    /// The writer of each box (per level, in the file's order) when block b's
+    /// writer is blockWriter[b]: a block's box goes with the block, a refined
+    /// tile with the block at its lower corner (its first descendant in
+    /// Morton order, so a curve partition keeps a tile with most of its blocks).
+    std::vector<std::vector<int>> boxWriters(const std::vector<int>& blockWriter) const;
+    /// Per level, per box in the file's order: the block it is (index into
+    /// layout.blocks), or -1 for a tile that finer blocks refine.
+    const std::vector<std::vector<int>>& boxBlocks() const;
+    /// The blocks (ascending layout indices) whose values fill() reads for the
+    /// boxes with owner[level][box] == @p writer: found by a dry run of the
+    /// fill that reads no values, so exactly the blocks the real one needs.
+    /// Costs about as much as filling those boxes.
+    std::vector<std::size_t> blocksRead(const std::vector<std::vector<int>>& owner, int writer) const;
+    /// Gives the values fill() reads: @p values holds block b's nodes (one
+    /// component, WabbitData::values' layout) at slot[b] * nodesPerBlock, slot
+    /// -1 for blocks not held. Both must outlive the fills.
+    void setValues(const std::vector<double>& values, const std::vector<int>& slot);
+    /// Writes the values of boxes [first, end) of @p level to @p out (ChomboFill).
+    /// @pre setValues() was called with every block blocksRead() lists for these boxes.
+    /// @throws std::logic_error if a block read has no slot (a halo too small).
+    void fill(std::size_t level, std::size_t first, std::size_t end, double* out) const;
+    /// Bytes this object and its fills hold while @p blocksHeld blocks' values
+    /// are given: the layout's copy and block hash, the boxes, the dry run's
+    /// flags (one byte a block), the values, a block array per thread.
+    std::int64_t workBytes(std::size_t blocksHeld) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 // ---- OpenVDB ------------------------------------------------------------------
 // Levels mode only (VdbMode::Levels): grid n = J - t holds, as active voxels,
