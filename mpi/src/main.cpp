@@ -333,6 +333,7 @@ int convert(const Args& a) {
     VtkHdfWriteOptions wo;
     double tRead = 0, tMesh = 0, tWrite = 0;
     long long bytesRead = 0, bytesWritten = 0, fieldBytes = 0, units = 0, unitsAll = 0, haloLeaves = 0;
+    double stage[4] = {0, 0, 0, 0};  // the mesh stage's parts: tree, nodes, values, cells
     bool wavelet = false;
 
     int status = together([&] {
@@ -381,7 +382,13 @@ int convert(const Args& a) {
         if (status) return status;
         status = together([&] {
             const auto t = Clock::now();
+            auto lap = Clock::now();
+            auto split = [&](double& into) {
+                into = since(lap);
+                lap = Clock::now();
+            };
             const AmrTree all = completeByBisection(field);
+            split(stage[0]);
             const std::vector<std::size_t> mine = mpi::shareOf(mpi::leafCurveOrder(all), rank, ranks);
             units = (long long)mine.size();
             unitsAll = (long long)croppedLeaves(all).size();
@@ -389,23 +396,34 @@ int convert(const Args& a) {
                 // The leaves' faces are split by the corners of the leaves
                 // around them: the tree keeps those (every rank holds the whole
                 // tree, so nothing is exchanged) and only the share is meshed.
-                const std::vector<std::size_t> context = mpi::withNeighbours(all, mine);
+                std::vector<std::size_t> context;  // leaves dropped by cropping put no node anywhere: left out
+                {
+                    std::vector<std::uint8_t> shown(std::size_t(all.leafCount()), 0);
+                    for (const std::int64_t t : croppedLeaves(all)) shown[std::size_t(t)] = 1;
+                    for (const std::size_t t : mpi::withNeighbours(all, mine))
+                        if (shown[t]) context.push_back(t);
+                }
                 haloLeaves = (long long)(context.size() - mine.size());
                 tree = mpi::leafSubset(all, context);
                 ConformingOptions co;
                 for (std::size_t q = 0, m = 0; q < context.size(); ++q)
                     if (m < mine.size() && context[q] == mine[m]) co.leaves.push_back(std::int64_t(q)), ++m;
                 const AmrNodes nodes = amrNodes(tree);
+                split(stage[1]);
                 std::vector<double> values = nodeValues(nodes, field);
+                split(stage[2]);
                 mesh = buildConformingMesh(tree, nodes, std::move(values), field, co);
             } else {
                 tree = mpi::leafSubset(all, mine);
                 const AmrNodes nodes = amrNodes(tree);
+                split(stage[1]);
                 std::vector<double> values = nodeValues(nodes, field);
+                split(stage[2]);
                 MeshOptions mo;
                 mo.cells = a.cells == "voxel" ? LeafCells::Box : LeafCells::SixTetra;
                 mesh = buildCellMesh(tree, nodes, std::move(values), field, mo);
             }
+            split(stage[3]);
             tMesh = since(t);
         });
         if (status) return status;
@@ -428,13 +446,22 @@ int convert(const Args& a) {
             shell.grid = wabbitGrid(data);
             shell.name = data.fieldNames.front();
             for (int ax = 0; ax < data.dim; ++ax) shell.spacing[std::size_t(ax)] = data.domain[std::size_t(ax)] / data.fineCells[std::size_t(ax)];
+            auto lap = Clock::now();
+            auto split = [&](double& into) {
+                into = since(lap);
+                lap = Clock::now();
+            };
             tree = wabbitTree(data, shell.grid);
+            split(stage[0]);
             const AmrNodes nodes = amrNodes(tree);
+            split(stage[1]);
             std::vector<double> values = wabbitNodeValues(data, nodes);
             data = WabbitData();  // the blocks' values are now the nodes'
+            split(stage[2]);
             MeshOptions mo;
             mo.cells = a.cells == "voxel" ? LeafCells::Box : LeafCells::SixTetra;
             mesh = buildCellMesh(tree, nodes, std::move(values), shell, mo);
+            split(stage[3]);
         } else {
             mesh.fieldName = layout.fieldNames.front();
         }
@@ -528,6 +555,7 @@ int convert(const Args& a) {
     const auto sec = gather(seconds), read = gather(tRead), build = gather(tMesh), write = gather(tWrite);
     const auto peak = gather(peakRss()), inBytes = gather(bytesRead), outBytes = gather(bytesWritten);
     const auto blocks = gather(units), kept = gather(fieldBytes), context = gather(haloLeaves);
+    const auto sTree = gather(stage[0]), sNodes = gather(stage[1]), sValues = gather(stage[2]), sCells = gather(stage[3]);
     const char* unit = wavelet ? "leaves" : "blocks";
     if (rank == 0 && a.json) {
         long long peakMax = 0, peakSum = 0, cellSum = 0, pieceBytes = 0;
@@ -547,6 +575,8 @@ int convert(const Args& a) {
                                {"seconds", sec[std::size_t(r)]}, {"seconds_read", read[std::size_t(r)]}, {"seconds_mesh", build[std::size_t(r)]},
                                {"seconds_write", write[std::size_t(r)]}, {"bytes_read", inBytes[std::size_t(r)]},
                                {"bytes_written", outBytes[std::size_t(r)]}, {"peak_rss_bytes", peak[std::size_t(r)]}, {"halo_bytes", 0}});
+            perRank.back()["seconds_mesh_parts"] = {{"tree", sTree[std::size_t(r)]}, {"nodes", sNodes[std::size_t(r)]},
+                                                    {"values", sValues[std::size_t(r)]}, {"cells", sCells[std::size_t(r)]}};
             if (wavelet) {
                 perRank.back()["field_bytes"] = kept[std::size_t(r)];  // the whole coefficient list, on every rank
                 perRank.back()["halo_leaves"] = context[std::size_t(r)];  // neighbours' leaves kept for a conforming mesh (from the tree, not exchanged)

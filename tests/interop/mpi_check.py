@@ -14,8 +14,9 @@ usage: mpi_check.py WAVAMR WAVAMR_MPI WORKDIR
   for cell; P > 1 the same (position, value, level) node set and the same cells
   as sets of node positions, the partition counts in the file, VTK 9.1's reader.
 - *.wlt.h5 input (padded 37x29x31 of orders 4 with a periodic axis and 6, a
-  2-D field of order 2), voxel and tetra, P = 1, 2, 3: the same comparison with
-  the serial .vtu; the leaf shares add up and differ by at most one.
+  2-D field of order 2), voxel, tetra and (orders 2, 4) conforming, P = 1, 2,
+  3: the same comparison with the serial .vtu; the leaf shares add up and
+  differ by at most one; conforming keeps neighbours' leaves (halo_leaves).
 - The --json figures: per-rank blocks add up to the file's, shares differ by at
   most one block, peak RSS and bytes per rank present.
 - A corrupt input exits 2 on every rank (each rank's status recorded by a shell
@@ -153,7 +154,8 @@ def main():
         if r.returncode != 0:
             fail("wavamr encode: " + r.stderr)
         triples = {}
-        for cells in ("voxel", "tetra"):
+        # conforming: each rank meshes its leaves inside the context of their neighbours
+        for cells in ("voxel", "tetra") + (("conforming",) if order != "6" else ()):
             vtu = "%s_%s.vtu" % (name, cells)
             r = run([wavamr, "convert", name, "-o", vtu, "--cells", cells, "--json"])
             if r.returncode != 0:
@@ -170,6 +172,8 @@ def main():
                     fail("leaf shares %s of %d (serial %s)" % (shares, j["leaves"], leaves))
                 if any(p["field_bytes"] <= 0 for p in j["per_rank"]):
                     fail("field_bytes missing: %s" % j["per_rank"])
+                if (cells == "conforming" and P > 1) != any(p["halo_leaves"] > 0 for p in j["per_rank"]) or j["halo_bytes"] != 0:
+                    fail("halo figures of %s with %d ranks: %s" % (cells, P, j["per_rank"]))
                 triples.setdefault(P, []).extend([out, vtu, "zlib"])
         for P, t in triples.items():
             r = run(["/usr/bin/python3", os.path.join(HERE, "vtkhdf_compare.py"), "--parts", str(P)] + t)
@@ -191,7 +195,13 @@ def main():
         fail("a file was left behind")
     r = run(MPIRUN + ["-np", "2", wmpi, "convert", "w3.h5", "-o", "x.vtkhdf", "--cells", "conforming"])
     if r.returncode != 2 or r.stderr.count("wavamr-mpi:") != 1 or "conforming" not in r.stderr:
-        fail("--cells conforming should be refused once with status 2: %d %s" % (r.returncode, r.stderr))
+        fail("--cells conforming of WABBIT blocks should be refused once with status 2: %d %s" % (r.returncode, r.stderr))
+    r = run(MPIRUN + ["-np", "2", wmpi, "convert", "v2_o2.wlt.h5", "-o", "x.vtkhdf", "--cells", "delaunay"])
+    if r.returncode != 2 or r.stderr.count("wavamr-mpi:") != 1 or "delaunay" not in r.stderr:
+        fail("--cells delaunay should be refused once with status 2: %d %s" % (r.returncode, r.stderr))
+    r = run(MPIRUN + ["-np", "2", wmpi, "convert", "v2_o2.wlt.h5", "-o", "x.hdf5"])
+    if r.returncode != 2 or r.stderr.count("wavamr-mpi:") != 1 or os.path.exists("x.hdf5"):
+        fail("Chombo of a wavelet file should be refused once with status 2: %d %s" % (r.returncode, r.stderr))
     print("mpi_check: OK")
 
 
