@@ -207,7 +207,7 @@ int convertChombo(const Args& a, const wavamr::WabbitData& layout, Clock::time_p
     std::vector<std::size_t> own, read;
     WabbitData data;
     std::vector<int> slot;
-    double tRead = 0, tMesh = 0, tWrite = 0;
+    double tRead = 0, tMesh = 0, tWrite = 0, tPlan = 0;
     long long bytesRead = 0, haloBytes = 0, bytesWritten = 0, boxes = 0;
     int status = together([&] {
         const auto t = Clock::now();
@@ -220,6 +220,7 @@ int convertChombo(const Args& a, const wavamr::WabbitData& layout, Clock::time_p
             for (std::size_t b : mpi::shareOf(order, r, ranks)) blockWriter[b] = r;
         owner = parts->boxWriters(blockWriter);
         own = mpi::shareOf(order, rank, ranks);
+        tPlan = since(t);
         read = parts->blocksRead(owner, rank);
         tMesh = since(t);
     });
@@ -285,6 +286,7 @@ int convertChombo(const Args& a, const wavamr::WabbitData& layout, Clock::time_p
     const auto sec = gather(seconds), rd = gather(tRead), build = gather(tMesh), write = gather(tWrite);
     const auto peak = gather(peakRss()), inBytes = gather(bytesRead), outBytes = gather(bytesWritten), halo = gather(haloBytes);
     const auto blocks = gather((long long)own.size()), held = gather((long long)read.size()), nboxes = gather(boxes);
+    const auto plan = gather(tPlan);
     if (rank == 0 && a.json) {
         long long peakMax = 0, peakSum = 0, haloSum = 0, boxSum = 0;
         double secMax = 0, secSum = 0;
@@ -297,7 +299,8 @@ int convertChombo(const Args& a, const wavamr::WabbitData& layout, Clock::time_p
             haloSum += halo[r];
             boxSum += nboxes[r];
             perRank.push_back({{"rank", r}, {"blocks", blocks[r]}, {"blocks_held", held[r]}, {"boxes", nboxes[r]}, {"seconds", sec[r]},
-                               {"seconds_read", rd[r]}, {"seconds_mesh", build[r]}, {"seconds_write", write[r]}, {"bytes_read", inBytes[r]},
+                               {"seconds_read", rd[r]}, {"seconds_mesh", build[r]}, {"seconds_plan", plan[r]}, {"seconds_write", write[r]},
+                               {"bytes_read", inBytes[r]},
                                {"bytes_written", outBytes[r]}, {"peak_rss_bytes", peak[r]}, {"halo_bytes", halo[r]}});
         }
         const json j = {{"input", a.input},
