@@ -78,7 +78,7 @@ constexpr int kMaxThreads = 4096;
 /// would reject the file it wrote otherwise.
 void requireRepresentable(const WaveletField& f, const std::string& input);
 
-/// Refuses (InputError, exit 2) an output that is one of the inputs; see io/atomic_file.h.
+/// Refuses (InputError, exit 2) an output that is one of the inputs; see wavamr/atomic_file.h.
 void refuseOverwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option = "-o");
 
 /// "xyz", "xz", "all", "none" -> per-axis flags; an axis named twice is refused. @throws InputError.

@@ -10,7 +10,7 @@
 
 #include "bindings.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/wavelet_file.h"
 #include "wavamr/parallel.h"
 #include "wavamr/pipeline/convert.h"

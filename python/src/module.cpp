@@ -8,7 +8,7 @@
 
 #include "bindings.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 
 PYBIND11_MODULE(_wavamr, m) {
     namespace py = pybind11;
@@ -21,7 +21,7 @@ PYBIND11_MODULE(_wavamr, m) {
     m.attr("InputError").attr("__doc__") = "Bad input or options: the message names the file (where there is one) and the problem. A ValueError.";
 
     // Temporaries of atomic writes are removed on SIGTERM, SIGHUP and SIGQUIT
-    // (io/atomic_file.h); SIGINT stays Python's (KeyboardInterrupt), which the
+    // (wavamr/atomic_file.h); SIGINT stays Python's (KeyboardInterrupt), which the
     // long calls check for (bindings.h Interrupt) and which unwinds them, so
     // their temporaries go too.
     struct sigaction keep {};

@@ -16,7 +16,7 @@
 #include "wavamr/amr/nodes.h"
 #include "wavamr/amr/restrict.h"
 #include "wavamr/error.h"
-#include "wavamr/io/atomic_file.h"
+#include "wavamr/atomic_file.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/pipeline/decode.h"
 #include "wavamr/render/amr_sampler.h"

@@ -1,4 +1,4 @@
-// io/atomic_file.h: outputs complete or absent (docs/reliability.md).
+// wavamr/atomic_file.h (core): outputs complete or absent (docs/reliability.md).
 // Failed writes are simulated in a forked child under a file-size limit
 // (RLIMIT_FSIZE, SIGXFSZ ignored): its writes past the limit fail with EFBIG.
 #include <gtest/gtest.h>
