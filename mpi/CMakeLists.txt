@@ -10,7 +10,7 @@ add_library(wavamr_io_h5mpi STATIC
   ${_io}/wavelet_file.cpp ${_io}/detail_code.cpp ${_io}/error_bound.cpp)
 target_include_directories(wavamr_io_h5mpi PUBLIC ${PROJECT_SOURCE_DIR}/io/include)
 pkg_check_modules(WAVAMR_MPI_ZSTD REQUIRED IMPORTED_TARGET libzstd)  # wavelet files' detail codes
-target_link_libraries(wavamr_io_h5mpi PRIVATE PkgConfig::WAVAMR_MPI_ZSTD)
+target_link_libraries(wavamr_io_h5mpi PRIVATE PkgConfig::WAVAMR_MPI_ZSTD ZLIB::ZLIB)  # zlib: CRC-32 of the v3 segments
 target_link_libraries(wavamr_io_h5mpi PUBLIC wavamr::amr wavamr::wavelet wavamr::core PkgConfig::WAVAMR_HDF5_MPI MPI::MPI_CXX)
 
 add_executable(wavamr-mpi src/main.cpp)
