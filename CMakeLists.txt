@@ -15,7 +15,9 @@ option(WAVAMR_USE_CGAL "Build the CGAL Delaunay tetrahedralisation backend" ON)
 # wavamr-mpi (MPI + parallel HDF5, docs/mpi.md): AUTO builds it when both are
 # found, ON requires them, OFF never builds it. The serial build is unchanged.
 set(WAVAMR_WITH_MPI AUTO CACHE STRING "Build wavamr-mpi: AUTO, ON or OFF")
-option(WAVAMR_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; ASan+UBSan on every module; tests off)" OFF)
+option(WAVAMR_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; ASan+UBSan on every module, tests too)" OFF)
+# ThreadSanitizer on every module (scripts/sanitize tsan; clang). Not with WAVAMR_FUZZ.
+option(WAVAMR_TSAN "Build with ThreadSanitizer (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(WAVAMR_FUZZ)
@@ -25,7 +27,15 @@ if(WAVAMR_FUZZ)
   # Coverage instrumentation for libFuzzer in our own code; sanitizer reports abort.
   add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
-  set(WAVAMR_BUILD_TESTS OFF)
+  # The test executables are built in the same folder by scripts/sanitize asan
+  # (the sanitized libraries are shared with the fuzz targets).
+  set(WAVAMR_BUILD_BENCHMARKS OFF)
+elseif(WAVAMR_TSAN)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WAVAMR_TSAN needs clang (configure with -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=thread)
   set(WAVAMR_BUILD_BENCHMARKS OFF)
 endif()
 

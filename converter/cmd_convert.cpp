@@ -117,7 +117,7 @@ nlohmann::json convertOne(const std::shared_ptr<ConvertArgs>& a) {
         co.maxMemory = a->maxMemory.empty() ? availableMemoryBytes() : parseByteSize(a->maxMemory);
 
         Progress bar(a->common, "convert");
-        co.progress = [&bar](double pct) { bar.update(pct); };
+        co.progress = [&bar](double pct) { return bar.update(pct); };  // true (a stop) ends every stage
 
         // WABBIT to Chombo or OpenVDB levels without re-adaptation: straight
         // from the blocks (pipeline/convert.h), else through the field below.

@@ -1,4 +1,5 @@
-// VTK XML image data (.vti): inline ascii/binary and appended raw/base64 payloads.
+// VTK XML image data (.vti), read by our own strict reader (io/src/vti_reader.cpp,
+// no VTK): inline ascii/base64, appended raw/base64, none/zlib/LZ4/LZMA, UInt32/UInt64 headers.
 #include "fuzz_util.h"
 #include "wavamr/io/volume.h"
 

@@ -74,7 +74,9 @@ put("nrrd", "detached.bin", b"\x01" + nrrd_header(head, "int16", extra="line ski
 put("nrrd", "one_d.bin", b"\x00NRRD0005\ntype: double\ndimension: 1\nsizes: 6\nendian: little\nencoding: raw\n\n" +
     np.arange(6, dtype="<f8").tobytes())
 
-# .vti (VTK's writer): ascii, inline binary, appended raw / base64, zlib.
+# .vti (VTK's writer; read by our own reader, io/src/vti_reader.cpp): ascii,
+# inline binary, appended raw / base64; none, zlib, LZ4, LZMA; UInt32 and
+# UInt64 headers; small blocks (several a array, a partial last one).
 import vtk  # noqa: E402
 from vtk.util import numpy_support  # noqa: E402
 
@@ -99,16 +101,21 @@ def image(a, vtype):
     return img
 
 
-def vti_bytes(img, mode, compress, encode=False):
+def vti_bytes(img, mode, compress, encode=False, header="UInt32", block=0):
     w = vtk.vtkXMLImageDataWriter()
     w.SetInputData(img)
     w.WriteToOutputStringOn()
     {"ascii": w.SetDataModeToAscii, "binary": w.SetDataModeToBinary, "appended": w.SetDataModeToAppended}[mode]()
     w.SetEncodeAppendedData(1 if encode else 0)
-    if compress:
+    if compress is True or compress == "ZLib":
         w.SetCompressorTypeToZLib()
+    elif compress:
+        getattr(w, "SetCompressorTypeTo" + compress)()
     else:
         w.SetCompressorTypeToNone()
+    getattr(w, "SetHeaderTypeTo" + header)()
+    if block:
+        w.SetBlockSize(block)
     w.Write()
     return writer_output(w)
 
@@ -119,6 +126,11 @@ for mode in ("ascii", "binary", "appended"):
             continue
         put("vti", "%s_%s.vti" % (mode, "z" if compress else "n"), vti_bytes(image(head, "int16"), mode, compress))
 put("vti", "appended_b64.vti", vti_bytes(image(iron, "float64"), "appended", False, encode=True))
+small = head[:3, :5, :7]
+for comp in ("LZ4", "LZMA", "ZLib"):
+    for mode, enc in (("binary", False), ("appended", False), ("appended", True)):
+        put("vti", "%s%s_%s_u64.vti" % (mode, "_b64" if enc else "", comp),
+            vti_bytes(image(small, "float32"), mode, comp, encode=enc, header="UInt64", block=64))
 
 # Legacy .vtk and XML .vtu unstructured grids (first byte even = .vtk, odd = .vtu).
 pts = vtk.vtkPoints()

@@ -2,9 +2,12 @@
 # headers are costly to compile).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# LZ4 and LZMA decode the blocks of compressed .vti files (our own reader, io/src/vti_reader.cpp).
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)
 wavamr_module(io wavamr::wavelet wavamr::amr ${HDF5_C_LIBRARIES} ZLIB::ZLIB ${VTK_LIBRARIES} OpenVDB::openvdb nlohmann_json::nlohmann_json)
 # zstd codes the details of wavelet files version 2 (private: only io/src uses it).
-target_link_libraries(wavamr_io PRIVATE PkgConfig::ZSTD)
+target_link_libraries(wavamr_io PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 PkgConfig::LZMA)
 target_include_directories(wavamr_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(wavamr_io PRIVATE ${HDF5_C_DEFINITIONS})
 vtk_module_autoinit(TARGETS wavamr_io MODULES ${VTK_LIBRARIES})

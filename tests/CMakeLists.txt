@@ -31,9 +31,21 @@ endforeach()
 # The fuzz targets (fuzz/, scripts/fuzz) as one ctest, label "fuzz": builds
 # them with clang-14 in build-fuzz/ (ASan+UBSan), replays the corpus and runs
 # each target 20 s. Registered when clang++-14 is there; `ctest -LE fuzz` skips it.
+# The sanitizer runs (scripts/sanitize), label "sanitize": sanitize_asan builds
+# the GoogleTest executables and the wavamr tool in the same ASan+UBSan folder
+# as the fuzz targets and runs the whole suite there (not these tests
+# themselves); sanitize_tsan builds the modules with threaded code (wavelet,
+# amr, render: parallelFor over TBB) with ThreadSanitizer in tsan-build/ and
+# runs their unit tests. Not registered inside a sanitized build.
 find_program(WAVAMR_CLANGXX14 clang++-14)
-if(WAVAMR_CLANGXX14)
+if(WAVAMR_CLANGXX14 AND NOT WAVAMR_FUZZ AND NOT WAVAMR_TSAN)
   add_test(NAME fuzz_readers COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz)
-  set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1800
+  set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1800 RESOURCE_LOCK wavamr_fuzz_build
     ENVIRONMENT "WAVAMR_FUZZ_SECONDS=20;WAVAMR_FUZZ_BUILD=${PROJECT_BINARY_DIR}/fuzz-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
+  add_test(NAME sanitize_asan COMMAND ${PROJECT_SOURCE_DIR}/scripts/sanitize asan)
+  set_tests_properties(sanitize_asan PROPERTIES LABELS sanitize TIMEOUT 3600 RESOURCE_LOCK wavamr_fuzz_build
+    ENVIRONMENT "WAVAMR_SANITIZE_BUILD=${PROJECT_BINARY_DIR}/fuzz-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
+  add_test(NAME sanitize_tsan COMMAND ${PROJECT_SOURCE_DIR}/scripts/sanitize tsan)
+  set_tests_properties(sanitize_tsan PROPERTIES LABELS sanitize TIMEOUT 3600
+    ENVIRONMENT "WAVAMR_SANITIZE_BUILD=${PROJECT_BINARY_DIR}/tsan-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
 endif()

@@ -218,9 +218,9 @@ HtgExportFigures exportHtg(const WaveletField& field, const AmrTree& tree, const
         const int err = errno;
         if (ok != 1 || writer->GetErrorCode() != 0) out.fail(vtkWriteFailure(writer->GetErrorCode(), err, messages.firstError()));
     }
+    report(100);  // before the rename: a stop asked now still leaves nothing
     out.commit();
     fig.bytes = fileBytes(path);
-    report(100);
     return fig;
 }
 

@@ -278,9 +278,12 @@ VdbExportFigures exportVdb(const WaveletField& field, const AmrTree& tree, const
     checkOutputPath(path);
     VdbExportFigures fig;
     std::vector<VdbGrid> grids;
+    // The grids take 0..90 % of the progress, the write the rest.
+    VdbExportOptions build = options;
+    if (options.progress) build.progress = [&options](double p) { return options.progress(0.9 * p); };
     try {
-        if (options.mode == VdbMode::Single) grids.push_back(vdbResampledGrid(field, options, &fig.activeThreshold, &fig.lattice));
-        else grids = vdbLevelGrids(field, tree, options);
+        if (options.mode == VdbMode::Single) grids.push_back(vdbResampledGrid(field, build, &fig.activeThreshold, &fig.lattice));
+        else grids = vdbLevelGrids(field, tree, build);
     } catch (const InputError& e) {
         throw InputError(fileMessage(path, e.what()));
     }
@@ -295,6 +298,7 @@ VdbExportFigures exportVdb(const WaveletField& field, const AmrTree& tree, const
     }
     VdbOptions vo;
     vo.blosc = options.blosc;
+    vo.progress = options.progress;
     writeVdb(path, grids, vo);
     fig.bytes = fileBytes(path);
     return fig;

@@ -59,6 +59,7 @@ void writeGrids(const std::string& path, const openvdb::GridPtrVec& out, const V
     os.close();
     if (!failure.empty()) tmp.fail(failure);
     if (streamFailed || !os) throw RuntimeError(writeFailureMessage(path, err));  // tmp's destructor removes the temporary
+    reportProgress(options.progress, 100.0);  // a stop asked now still leaves nothing
     tmp.commit();
 }
 

@@ -1,4 +1,5 @@
 // The VTK writers live alone in this file: VTK headers are slow to compile.
+#include <vtkAlgorithm.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -21,6 +22,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <vector>
 
 #include "wavamr/error.h"
@@ -36,6 +38,38 @@ bool isVtkMeshPath(const std::string& path) {
 }
 
 namespace {
+
+/// VTK's legacy writer, writing through a file buffer owned here. VTK's own
+/// CloseVTKFile deletes its ofstream without looking at the last flush, so a
+/// disk that filled while the last buffered bytes (up to the buffer's 8 KiB)
+/// went out was not noticed; this buffer is closed by closeChecked, which
+/// reports that flush.
+class CheckedLegacyWriter : public vtkUnstructuredGridWriter {
+public:
+    static CheckedLegacyWriter* New() {
+        auto* w = new CheckedLegacyWriter;
+        w->InitializeObjectBase();
+        return w;
+    }
+    vtkTypeMacro(CheckedLegacyWriter, vtkUnstructuredGridWriter);
+    /// Flushes and closes the file. @return false (errno set by the failed
+    /// write(2) or close(2)) when that fails or the file was never opened.
+    bool closeChecked() {
+        if (!buf_.is_open()) return false;
+        errno = 0;
+        return buf_.close() != nullptr;
+    }
+protected:
+    ostream* OpenVTKFile() override {
+        if (!GetFileName() || !buf_.open(GetFileName(), std::ios::out | std::ios::binary | std::ios::trunc)) {
+            SetErrorCode(vtkErrorCode::CannotOpenFileError);
+            return nullptr;
+        }
+        return new std::ostream(&buf_);  // VTK deletes the stream, not the buffer
+    }
+private:
+    std::filebuf buf_;
+};
 
 /// Wraps a buffer we own in a VTK array without copying (save = 1: VTK never frees it).
 template <class VtkArray, class T>
@@ -150,9 +184,21 @@ protected:
     }
 };
 
-void progressCallback(vtkObject*, unsigned long, void* clientData, void* callData) {
-    const auto* cb = static_cast<const ProgressCallback*>(clientData);
-    if (*cb) (*cb)(100.0 * *static_cast<double*>(callData));
+/// The writer's progress events and the caller's answer: a stop aborts the
+/// writer (VTK's AbortExecute), and writeVtkMesh then throws "interrupted"
+/// (an exception must not cross VTK's frames).
+struct ProgressState {
+    const ProgressCallback* callback = nullptr;
+    bool stop = false;
+};
+
+void progressCallback(vtkObject* caller, unsigned long, void* clientData, void* callData) {
+    auto* s = static_cast<ProgressState*>(clientData);
+    if (s->stop || !*s->callback) return;
+    if ((*s->callback)(100.0 * *static_cast<double*>(callData))) {
+        s->stop = true;
+        if (auto* alg = vtkAlgorithm::SafeDownCast(caller)) alg->SetAbortExecute(1);
+    }
 }
 
 void checkMesh(const std::string& path, const CellMesh& m) {
@@ -176,7 +222,9 @@ void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteO
 
     vtkNew<vtkCallbackCommand> progress;
     progress->SetCallback(progressCallback);
-    progress->SetClientData(const_cast<ProgressCallback*>(&options.progress));
+    ProgressState state;
+    state.callback = &options.progress;
+    progress->SetClientData(&state);
 
     int ok = 0;
     unsigned long error = 0;
@@ -206,7 +254,7 @@ void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteO
         err = errno;
         error = w->GetErrorCode();
     } else {
-        vtkNew<vtkUnstructuredGridWriter> w;
+        vtkNew<CheckedLegacyWriter> w;
         w->SetFileName(out.tempPath().c_str());
         w->SetInputData(grid);
         w->SetFileTypeToBinary();
@@ -218,7 +266,12 @@ void writeVtkMesh(const std::string& path, const CellMesh& mesh, const VtkWriteO
         ok = w->Write();
         err = errno;
         error = w->GetErrorCode();
+        if (ok && error == vtkErrorCode::NoError && !w->closeChecked()) {
+            err = errno;
+            error = vtkErrorCode::OutOfDiskSpaceError;  // the last flush failed (the cause in errno)
+        }
     }
+    if (state.stop) throw RuntimeError("interrupted");  // out removes the temporary
     if (!ok || error != vtkErrorCode::NoError) out.fail(vtkWriteFailure(error, err, messages.firstError()));
     out.commit();
 }

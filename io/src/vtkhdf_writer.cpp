@@ -74,7 +74,7 @@ struct Writer {
     void advance(std::int64_t rows) {
         doneRows += rows;
         if (options.progress && totalRows > 0 && options.progress(100.0 * double(doneRows) / double(totalRows)))
-            throw RuntimeError(fileMessage(path, "stopped while writing"));
+            throw RuntimeError(fileMessage(path, "interrupted (stopped while writing)"));
     }
 
     h5::Handle group(hid_t loc, const char* name) const {

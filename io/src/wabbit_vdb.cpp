@@ -190,12 +190,12 @@ VdbExportFigures exportWabbitVdb(const WabbitData& d, const std::string& path, c
     const std::vector<VdbGridSource> sources = levelSources(d, plan, src, component);
     VdbOptions vo;
     vo.blosc = options.blosc;
+    vo.progress = options.progress;  // 100 before the file takes its name
     const std::vector<std::int64_t> active = writeVdb(path, sources, vo);
     VdbExportFigures fig;
     for (std::size_t i = 0; i < sources.size(); ++i)
         fig.grids.push_back({sources[i].name, plan.R + int(i), sources[i].voxelSize, active[i]});
     fig.bytes = fileBytes(path);
-    report(100);
     return fig;
 }
 

@@ -50,8 +50,10 @@ struct ConvertJob {
     /// Stage timing and peak memory: seconds_<stage> and peak_rss_bytes_<stage>.
     StageLog log;
     /// pct of the stage mapped to [lo, hi] of the whole command.
-    void progress(double lo, double hi, double pct) const {
-        if (args.progress) args.progress(lo + (hi - lo) * pct / 100.0);
+    /// @return true when the caller's callback asks to stop (the stage then
+    ///         throws "interrupted", through reportProgress or its callback).
+    bool progress(double lo, double hi, double pct) const {
+        return args.progress && args.progress(lo + (hi - lo) * pct / 100.0);
     }
 };
 
@@ -214,7 +216,7 @@ void writeVtkFormat(ConvertJob& job) {
 
     job.log.begin();
     NodeValueOptions vo;
-    vo.progress = [&](double p) { job.progress(30, 55, p); return false; };
+    vo.progress = [&](double p) { return job.progress(30, 55, p); };
     // WABBIT blocks give their nodes' values as the solver wrote them; any
     // other field (or a re-thresholded one) is inverse-transformed there.
     std::vector<double> values = job.wabbit ? wabbitNodeValues(*job.wabbit, job.nodes) : nodeValues(job.nodes, job.field, vo);
@@ -222,19 +224,19 @@ void writeVtkFormat(ConvertJob& job) {
     job.log.end("values");
 
     job.log.begin();
-    CellMesh mesh = kind.build(job, std::move(values), [&](double p) { job.progress(55, 65, p); return false; });
+    CellMesh mesh = kind.build(job, std::move(values), [&](double p) { return job.progress(55, 65, p); });
     job.log.end("mesh");
     job.figures["mesh_bytes"] = mesh.bytes();
 
     job.log.begin();
     if (vtkhdf) {
-        ho.progress = [&](double p) { job.progress(65, 100, p); return false; };
+        ho.progress = [&](double p) { return job.progress(65, 100, p); };
         writeVtkHdfMesh(a.output, mesh, ho);
     } else {
         VtkWriteOptions wo;
         wo.compression = parseVtkCompression(a.compression);
         wo.compressionLevel = a.compressionLevel;
-        wo.progress = [&](double p) { job.progress(65, 100, p); return false; };
+        wo.progress = [&](double p) { return job.progress(65, 100, p); };
         writeVtkMesh(a.output, mesh, wo);
     }
     job.log.end("write");
@@ -260,7 +262,7 @@ void checkExportMemory(ConvertJob& job, const char* format, std::int64_t workByt
 }
 
 ProgressCallback stageProgress(ConvertJob& job, double lo, double hi) {
-    return [&job, lo, hi](double p) { job.progress(lo, hi, p); return false; };
+    return [&job, lo, hi](double p) { return job.progress(lo, hi, p); };
 }
 
 /// The figures of a Chombo export (--json): levels, centering, efficiency target, values.
@@ -320,7 +322,7 @@ void writeVdbFormat(ConvertJob& job) {
     o.resolution = a.vdbResolution;
     o.activeThreshold = a.vdbThreshold;
     checkExportMemory(job, "OpenVDB", vdbExportWorkBytes(job.field, job.tree, o));
-    o.progress = stageProgress(job, 30, 90);
+    o.progress = stageProgress(job, 30, 100);
     job.log.begin();
     const VdbExportFigures f = exportVdb(job.field, job.tree, a.output, o);
     job.log.end("write");
@@ -365,9 +367,8 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     const std::string format = outputFormatName(a.output, a.format);
     const bool chombo = format == "chombo", htg = format == "htg";
     const char* stageName = chombo ? "export (Chombo from the blocks)" : htg ? "export (HyperTreeGrid from the blocks)" : "export (OpenVDB from the blocks)";
-    auto progress = [&a](double p) {
-        if (a.progress) a.progress(p);
-    };
+    // true asks to stop: the exporters then throw "interrupted".
+    auto progress = [&a](double p) { return a.progress && a.progress(p); };
     StageLog log(&figures);
     const WabbitShape shape = wabbitShape(a.input);
     {
@@ -381,7 +382,7 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     WabbitData w = readWabbit({a.input});
     if (const std::string warn = sharedNodeWarning(w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
     log.end("read");
-    progress(10);
+    reportProgress(a.progress, 10);
     if (const std::string why = chombo ? wabbitChomboUnsupported(w) : htg ? wabbitHtgUnsupported(w) : wabbitVdbUnsupported(w); !why.empty()) {
         if (a.via == "blocks") throw InputError(fileMessage(a.input, "--via blocks: " + why + "; use --via field"));
         figures["via_blocks_refused"] = why;
@@ -389,10 +390,7 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     }
     ChomboExportOptions co;
     co.nodeCentred = a.centering == "node";
-    co.progress = [&progress](double p) {
-        progress(10 + 0.9 * p);
-        return false;
-    };
+    co.progress = [&progress](double p) { return progress(10 + 0.9 * p); };
     VdbExportOptions vo;
     vo.progress = co.progress;
     MemoryPlan plan;
@@ -448,7 +446,7 @@ nlohmann::json convertField(LoadedField loaded, const ConvertOptions& a, nlohman
     if (job.tree.corner.empty()) {
         job.log.begin();
         CompleteOptions co;
-        co.progress = [&](double p) { job.progress(15, 25, p); return false; };
+        co.progress = [&](double p) { return job.progress(15, 25, p); };
         job.tree = completeByBisection(job.field, co);
         job.log.end("complete");
     }
@@ -494,7 +492,7 @@ nlohmann::json convertField(LoadedField loaded, const ConvertOptions& a, nlohman
     job.log.begin();
     job.nodes = amrNodes(job.tree);
     job.log.end("nodes");
-    job.progress(25, 30, 100);
+    reportProgress(stageProgress(job, 25, 30), 100);
 
     // Figures of the completion (the cropped tree, as meshes emit it).
     const GridHierarchy& g = job.field.grid;

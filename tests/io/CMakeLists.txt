@@ -1,3 +1,5 @@
 wavamr_add_test(test_io wavamr::io)
 # The command-line checks (exit status, no partial output) run the tool.
 add_dependencies(test_io wavamr)
+# VTK's .vti reader is the oracle of our own (vti_vtk_oracle.cpp), in the tests only.
+target_link_libraries(test_io PRIVATE VTK::IOXML VTK::CommonDataModel)

@@ -15,6 +15,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <csignal>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "wavamr/amr/complete.h"
 #include "wavamr/amr/evaluate.h"
@@ -154,4 +158,48 @@ TEST_F(VtkMeshTest, RefusesBadPathsAndBrokenMeshesWithoutLeavingFiles) {
     EXPECT_TRUE(isVtkMeshPath("a/B.VTU"));
     EXPECT_FALSE(isVtkMeshPath("a.vtp"));
     EXPECT_THROW(parseVtkCompression("gzip"), InputError);
+}
+
+// The legacy writer's last buffered bytes (VTK flushed them when it deleted its
+// stream, unchecked): a file-size limit 100 bytes short of the file makes only
+// that last flush fail; the write must fail, naming the file and the cause,
+// and leave nothing (RLIMIT_FSIZE with SIGXFSZ ignored: EFBIG, as a full disk).
+TEST(VtkMeshWriter, LegacyLastFlushFailureIsAnError) {
+    const fs::path dir = fs::temp_directory_path() / ("wavamr_vtkflush_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const CellMesh m = sampleMesh(LeafCells::Box);
+    const std::string path = (dir / "m.vtk").string();
+    writeVtkMesh(path, m);
+    const auto size = fs::file_size(path);
+    ASSERT_GT(size, 20000u);
+    fs::remove(path);
+    for (const std::uintmax_t limit : {size - 100, size - 1, size / 2}) {
+        const pid_t pid = ::fork();
+        if (pid == 0) {
+            const rlimit lim{rlim_t(limit), rlim_t(limit)};
+            ::setrlimit(RLIMIT_FSIZE, &lim);
+            ::signal(SIGXFSZ, SIG_IGN);
+            int rc = 3;
+            try {
+                writeVtkMesh(path, m);
+            } catch (const RuntimeError& e) {
+                const std::string msg = e.what();
+                rc = msg.find(path) != std::string::npos && msg.find("File too large") != std::string::npos ? 0 : 4;
+                if (rc) std::fprintf(stderr, "message: %s\n", msg.c_str());
+            } catch (...) {
+                rc = 5;
+            }
+            ::_exit(rc);
+        }
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "limit " << limit << " of " << size << ": status " << status;
+        EXPECT_FALSE(fs::exists(path));
+        EXPECT_TRUE(fs::is_empty(dir)) << "a temporary was left";
+    }
+    // Without the limit the same write succeeds, to the same size.
+    writeVtkMesh(path, m);
+    EXPECT_EQ(fs::file_size(path), size);
+    fs::remove_all(dir);
 }

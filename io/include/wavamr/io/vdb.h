@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "wavamr/parallel.h"
+
 namespace wavamr {
 
 /// One grid: a uniform transform (voxel size, world position of voxel (0,0,0))
@@ -27,6 +29,10 @@ struct VdbGrid {
 /// Options of writeVdb().
 struct VdbOptions {
     bool blosc = true;  ///< Blosc compression (else zip). Default true.
+    /// Called with 100 once the grids are written and checked, before the
+    /// file takes its name: returning true stops (RuntimeError
+    /// "interrupted", no file left). Default none.
+    ProgressCallback progress;
 };
 
 /// Writes the grids (class fog volume) atomically.

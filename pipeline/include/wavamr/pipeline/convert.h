@@ -38,8 +38,10 @@ struct ConvertOptions {
     /// Refuse (InputError) a conversion predicted to need more resident bytes. Default: none (0).
     long long maxMemory = 0;
     /// Progress in percent of the whole command (the load took 0..15; this
-    /// reports 15..100). Default none.
-    std::function<void(double percent)> progress;
+    /// reports 15..100). Returning true asks to stop: every stage (tree,
+    /// nodes, values, mesh, writers and exporters) then throws RuntimeError
+    /// "interrupted" and leaves no output. Default none.
+    ProgressCallback progress;
 };
 
 /// The output format that @p path and the --format name @p format select.
