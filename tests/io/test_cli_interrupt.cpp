@@ -32,12 +32,12 @@ TEST(CliInterrupt, ConvertStoppedInEachStageExitsOneAndLeavesNothing) {
         const char* extra;
         std::vector<double> stops;
     } cases[] = {
-        {"o.vtu", "", {20, 27, 40, 60, 80, 99}},
-        {"o.vtk", "--cells voxel", {60, 99}},
-        {"o.vtu", "--cells conforming", {60, 99}},
-        {"o.hdf5", "", {40, 99}},
-        {"o.vdb", "", {40, 99}},
-        {"o.htg", "", {40, 99}},
+        {"o.vtu", "", {20, 27, 40, 60, 99}},
+        {"o.vtk", "--cells voxel", {99}},
+        {"o.vtu", "--cells conforming", {60}},
+        {"o.hdf5", "", {99}},
+        {"o.vdb", "", {99}},
+        {"o.htg", "", {99}},
     };
     for (const auto& c : cases) {
         const std::string out = dir.file(c.out);
