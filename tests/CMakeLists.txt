@@ -7,6 +7,14 @@ if(NOT EXISTS ${_shared} AND EXISTS ${PROJECT_SOURCE_DIR}/../../shared/data)
   set(_shared ${PROJECT_SOURCE_DIR}/../../shared/data)  # a worktree one level deeper
 endif()
 set(WAVAMR_SHARED_DATA ${_shared} CACHE PATH "Folder of the shared sample data")
+# The tool's path: $<TARGET_FILE:wavamr> makes every test depend on the tool;
+# the ThreadSanitizer build (scripts/sanitize tsan) builds only the threaded
+# modules' tests, without the tool, so it names the path instead.
+if(WAVAMR_TSAN)
+  set(WAVAMR_TOOL_PATH ${PROJECT_BINARY_DIR}/converter/wavamr)
+else()
+  set(WAVAMR_TOOL_PATH $<TARGET_FILE:wavamr>)
+endif()
 function(wavamr_add_test name)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(${name} ${_srcs})
@@ -17,10 +25,10 @@ function(wavamr_add_test name)
   # (CMake 3.25), so tests fall back to these when a variable is unset.
   target_compile_definitions(${name} PRIVATE
     WAVAMR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    WAVAMR_TEST_BINARY="$<TARGET_FILE:wavamr>"
+    WAVAMR_TEST_BINARY="${WAVAMR_TOOL_PATH}"
     WAVAMR_TEST_SHARED_DATA="${WAVAMR_SHARED_DATA}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES ENVIRONMENT "WAVAMR_SOURCE_DIR=${PROJECT_SOURCE_DIR};WAVAMR_BINARY=$<TARGET_FILE:wavamr>;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
+    PROPERTIES ENVIRONMENT "WAVAMR_SOURCE_DIR=${PROJECT_SOURCE_DIR};WAVAMR_BINARY=${WAVAMR_TOOL_PATH};WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
 endfunction()
 foreach(module wavelet samples amr tetra io render converter)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

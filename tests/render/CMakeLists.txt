@@ -2,8 +2,10 @@ wavamr_add_test(test_render wavamr::render wavamr::io)
 # The CLI tests need the executable. The shared wavamr_add_test passes its
 # environment as a list that gtest_discover_tests splits (only the first
 # variable arrives), so the path is also compiled in.
-target_compile_definitions(test_render PRIVATE WAVAMR_BINARY_PATH="$<TARGET_FILE:wavamr>")
-add_dependencies(test_render wavamr)
+target_compile_definitions(test_render PRIVATE WAVAMR_BINARY_PATH="${WAVAMR_TOOL_PATH}")
+if(NOT WAVAMR_TSAN)  # the ThreadSanitizer build runs test_render without the tool (tests/CMakeLists.txt)
+  add_dependencies(test_render wavamr)
+endif()
 
 # Interop checks against independent implementations in Debian's Python
 # (numpy/scipy for the image metrics, VTK for the camera).
