@@ -7,6 +7,14 @@ if(NOT EXISTS ${_shared} AND EXISTS ${PROJECT_SOURCE_DIR}/../../shared/data)
   set(_shared ${PROJECT_SOURCE_DIR}/../../shared/data)  # a worktree one level deeper
 endif()
 set(WAVAMR_SHARED_DATA ${_shared} CACHE PATH "Folder of the shared sample data")
+# The tool's path: $<TARGET_FILE:wavamr> makes every test depend on the tool;
+# the ThreadSanitizer build (scripts/sanitize tsan) builds only the threaded
+# modules' tests, without the tool, so it names the path instead.
+if(WAVAMR_TSAN)
+  set(WAVAMR_TOOL_PATH ${PROJECT_BINARY_DIR}/converter/wavamr)
+else()
+  set(WAVAMR_TOOL_PATH $<TARGET_FILE:wavamr>)
+endif()
 function(wavamr_add_test name)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(${name} ${_srcs})
@@ -17,10 +25,10 @@ function(wavamr_add_test name)
   # (CMake 3.25), so tests fall back to these when a variable is unset.
   target_compile_definitions(${name} PRIVATE
     WAVAMR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    WAVAMR_TEST_BINARY="$<TARGET_FILE:wavamr>"
+    WAVAMR_TEST_BINARY="${WAVAMR_TOOL_PATH}"
     WAVAMR_TEST_SHARED_DATA="${WAVAMR_SHARED_DATA}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES ENVIRONMENT "WAVAMR_SOURCE_DIR=${PROJECT_SOURCE_DIR};WAVAMR_BINARY=$<TARGET_FILE:wavamr>;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
+    PROPERTIES ENVIRONMENT "WAVAMR_SOURCE_DIR=${PROJECT_SOURCE_DIR};WAVAMR_BINARY=${WAVAMR_TOOL_PATH};WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
 endfunction()
 foreach(module wavelet samples amr tetra io render converter)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
@@ -35,11 +43,29 @@ endif()
 # The fuzz targets (fuzz/, scripts/fuzz) as one ctest, label "fuzz": builds
 # them with clang-14 in build-fuzz/ (ASan+UBSan), replays the corpus and runs
 # each target 20 s. Registered when clang++-14 is there; `ctest -LE fuzz` skips it.
+# The sanitizer runs (scripts/sanitize), label "sanitize": sanitize_asan builds
+# the GoogleTest executables and the wavamr tool in the same ASan+UBSan folder
+# as the fuzz targets and runs the whole suite there (not these tests
+# themselves); sanitize_tsan builds the modules with threaded code (wavelet,
+# amr, render: parallelFor over TBB) with ThreadSanitizer in tsan-build/ and
+# runs their unit tests. Not registered inside a sanitized build, and only with
+# -DWAVAMR_SANITIZE_TESTS=ON: each rebuilds the whole project with clang (over
+# 30 minutes on the 2-core CI machine, against CI's wish of well under 30 for
+# everything), so CI does not run them yet (docs/reliability.md).
+option(WAVAMR_SANITIZE_TESTS "Register the ctests sanitize_asan and sanitize_tsan (each rebuilds the project with clang)" OFF)
 find_program(WAVAMR_CLANGXX14 clang++-14)
-if(WAVAMR_CLANGXX14)
+if(WAVAMR_CLANGXX14 AND NOT WAVAMR_FUZZ AND NOT WAVAMR_TSAN)
   add_test(NAME fuzz_readers COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz)
-  set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1800
+  set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1800 RESOURCE_LOCK wavamr_fuzz_build
     ENVIRONMENT "WAVAMR_FUZZ_SECONDS=20;WAVAMR_FUZZ_BUILD=${PROJECT_BINARY_DIR}/fuzz-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
+endif()
+if(WAVAMR_CLANGXX14 AND WAVAMR_SANITIZE_TESTS AND NOT WAVAMR_FUZZ AND NOT WAVAMR_TSAN)
+  add_test(NAME sanitize_asan COMMAND ${PROJECT_SOURCE_DIR}/scripts/sanitize asan)
+  set_tests_properties(sanitize_asan PROPERTIES LABELS sanitize TIMEOUT 3600 RESOURCE_LOCK wavamr_fuzz_build
+    ENVIRONMENT "WAVAMR_SANITIZE_BUILD=${PROJECT_BINARY_DIR}/fuzz-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
+  add_test(NAME sanitize_tsan COMMAND ${PROJECT_SOURCE_DIR}/scripts/sanitize tsan)
+  set_tests_properties(sanitize_tsan PROPERTIES LABELS sanitize TIMEOUT 3600
+    ENVIRONMENT "WAVAMR_SANITIZE_BUILD=${PROJECT_BINARY_DIR}/tsan-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
 endif()
 
 # The installed CMake package (docs/library.md): install, relocate, build the

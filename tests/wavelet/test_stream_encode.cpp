@@ -161,7 +161,8 @@ TEST(StreamEncode, RefusesWhatEncodeRefuses) {
     }
     int calls = 0;
     opt.progress = [&](double) { return ++calls > 3; };
-    VolumePlanes stop(testVolume({17, 17, 17}));
+    const Volume small = testVolume({17, 17, 17});  // VolumePlanes keeps a reference: the volume must outlive it
+    VolumePlanes stop(small);
     EXPECT_THROW(encodeStream(stop, opt), RuntimeError);
 }
 

@@ -61,7 +61,9 @@ public:
 class VolumePlanes : public PlaneSource {
 public:
     /// @param volume [in] kept by reference: it must outlive this object.
+    /// @param volume read plane by plane; kept by reference, so it must outlive this source.
     explicit VolumePlanes(const Volume& volume);
+    explicit VolumePlanes(Volume&&) = delete;  ///< a temporary would dangle
     const Volume& header() const override { return header_; }
     void readPlane(int z, double* out) override;
 
