@@ -27,3 +27,21 @@ function(wavamr_module name)
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
+
+# wavamr_module_part(NAME FOLDER PUBLIC_DEPS...): a library target wavamr_NAME
+# (alias and export name wavamr::NAME) from FOLDER/*.cpp of the current module,
+# sharing the module's public headers (include/) and private ones (src/): a
+# part of a module that needs a library the rest does not (io_vtk, io_vdb).
+function(wavamr_module_part name folder)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(wavamr_${name} ${_srcs})
+  target_include_directories(wavamr_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(wavamr_${name} PUBLIC ${ARGN})
+  set_target_properties(wavamr_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME wavamr_${name})
+  add_library(wavamr::${name} ALIAS wavamr_${name})
+  install(TARGETS wavamr_${name} EXPORT wavamrTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()

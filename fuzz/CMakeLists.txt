@@ -4,7 +4,7 @@ set(WAVAMR_FUZZ_TARGETS npy raw nrrd vti vtk_mesh wavelet_file wabbit png transf
 add_custom_target(fuzz_all)
 foreach(t ${WAVAMR_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
-  target_link_libraries(fuzz_${t} PRIVATE wavamr::io wavamr::render)
+  target_link_libraries(fuzz_${t} PRIVATE wavamr::io wavamr::io_vtk wavamr::render)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzz_all fuzz_${t})
 endforeach()

@@ -1,17 +1,27 @@
-# File formats. No public header of io includes VTK, HDF5, OpenVDB or zstd,
-# so they are linked PRIVATE: a consumer of wavamr::io compiles against
-# wavamr's headers only (with a static build, the libraries still come on its
-# link line, found by wavamrConfig.cmake). VTK, HDF5 and OpenVDB backends each
-# live in their own source file (their headers are costly to compile).
+# File formats, in three targets so that a program takes only the libraries it
+# needs (docs/library.md). No public header of io includes a header of VTK,
+# HDF5, OpenVDB, zstd, LZ4 or LZMA, so they are linked PRIVATE.
+#  - wavamr::io (src/): every reader (volumes, *.wlt.h5, WABBIT), the wavelet
+#    file, Chombo HDF5, VTKHDF, .pvtu pieces, WABBIT HyperTreeGrid: HDF5,
+#    zlib, zstd, LZ4, LZMA; no VTK, no OpenVDB.
+#  - wavamr::io_vtk (vtk/): the .vtu/.vtk writer, the field HyperTreeGrid
+#    writer and the .vtu/.vtk mesh reader of `check`: VTK.
+#  - wavamr::io_vdb (vdb/): the OpenVDB writers and exports: OpenVDB.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 # LZ4 and LZMA decode the blocks of compressed .vti files (our own reader, io/src/vti_reader.cpp).
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)
 wavamr_module(io wavamr::wavelet wavamr::amr)
-target_link_libraries(wavamr_io PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB ${VTK_LIBRARIES} OpenVDB::openvdb nlohmann_json::nlohmann_json
+target_link_libraries(wavamr_io PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json
   # zstd codes the details of wavelet files version 2 and 3.
   PkgConfig::ZSTD PkgConfig::LZ4 PkgConfig::LZMA)
 target_include_directories(wavamr_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(wavamr_io PRIVATE ${HDF5_C_DEFINITIONS})
-vtk_module_autoinit(TARGETS wavamr_io MODULES ${VTK_LIBRARIES})
+
+wavamr_module_part(io_vtk vtk wavamr::io)
+target_link_libraries(wavamr_io_vtk PRIVATE ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
+vtk_module_autoinit(TARGETS wavamr_io_vtk MODULES ${VTK_LIBRARIES})
+
+wavamr_module_part(io_vdb vdb wavamr::io)
+target_link_libraries(wavamr_io_vdb PRIVATE OpenVDB::openvdb)

@@ -1,4 +1,4 @@
-wavamr_add_test(test_converter wavamr::io wavamr::pipeline wavamr::amr)
+wavamr_add_test(test_converter wavamr::io wavamr::io_vtk wavamr::io_vdb wavamr::pipeline wavamr::amr)
 add_dependencies(test_converter wavamr)
 # wavamr report end to end: formats, renderers, stability sections, target
 # PSNR, failing children, and the page in headless Chromium.

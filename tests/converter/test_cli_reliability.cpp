@@ -112,7 +112,7 @@ TEST_P(FullDisk, EveryOutputFormatFailsCleanly) {
         {"convert '" + p("shell.h5") + "' -o '" + p("b.hdf5") + "' --via blocks", p("b.hdf5")},
         {"convert '" + p("shell.h5") + "' -o '" + p("b.vdb") + "' --via blocks", p("b.vdb")},
         {"convert '" + p("shell.h5") + "' -o '" + p("b.htg") + "' --via blocks", p("b.htg")},
-        {"render '" + f + "' -o '" + p("r.png") + "' --size 96x96", p("r.png")},
+        {"render '" + f + "' -o '" + p("r.png") + "' --size 128x128", p("r.png")},
     };
     for (std::size_t k = std::size_t(GetParam()); k < cases.size(); k += 2) {
         const Case& c = cases[k];

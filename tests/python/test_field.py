@@ -116,28 +116,38 @@ class NoCopies(unittest.TestCase):
 
 class Gil(unittest.TestCase):
     def test_encode_releases_the_gil(self):
-        u = smooth((96, 96, 96))
+        # A Python thread spins while encode runs. With the GIL held through
+        # each call it would run only between calls (at most a switch interval,
+        # 5 ms, per call); with the GIL released it runs all along, at a good
+        # share of its rate alone (measured first, same thread, same loop).
+        u = smooth((160, 160, 160))
         ticks = [0]
         stop = threading.Event()
+        go = threading.Event()
 
         def spin():
+            go.wait()
             while not stop.is_set():
                 ticks[0] += 1
 
         t = threading.Thread(target=spin)
         t.start()
-        time.sleep(0.05)
+        go.set()
+        time.sleep(0.2)
+        rate = ticks[0] / 0.2  # ticks a second, alone (roughly)
         before = ticks[0]
         t0 = time.perf_counter()
-        wavamr.encode(u, eps=1e-3, order=6)
+        calls = 0
+        while time.perf_counter() - t0 < 0.5 or calls == 0:  # however fast one encode is
+            wavamr.encode(u, eps=1e-3, order=6)
+            calls += 1
         seconds = time.perf_counter() - t0
         during = ticks[0] - before
         stop.set()
         t.join()
-        # The thread runs Python all through the call: with the GIL held it would
-        # get at most a switch interval's worth of ticks.
-        self.assertGreater(seconds, 0.05)
-        self.assertGreater(during, 20000)
+        held_at_most = rate * 0.005 * calls  # what switch intervals alone would give
+        self.assertGreater(during, 3 * held_at_most, (during, rate, seconds, calls))
+        self.assertGreater(during, 0.15 * rate * seconds, (during, rate, seconds, calls))
 
 
 class Imports(unittest.TestCase):

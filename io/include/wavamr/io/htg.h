@@ -1,5 +1,6 @@
 #pragma once
 /// @file htg.h
+/// Defined in the target wavamr::io_vtk (links VTK).
 /// A wavelet field and its AMR tree as a VTK HyperTreeGrid, written with VTK's
 /// XML writer (`.htg`; docs/formats.md, "VTK HyperTreeGrid").
 ///

@@ -1,5 +1,6 @@
 #pragma once
 /// @file vdb.h
+/// Defined in the target wavamr::io_vdb (links OpenVDB).
 /// OpenVDB output: FloatGrids of active voxels. Format-level writer; the
 /// converter decides which voxels (AMR levels, or a resampled grid).
 

@@ -1,5 +1,6 @@
 #pragma once
 /// @file vdb_export.h
+/// Defined in the target wavamr::io_vdb (links OpenVDB).
 /// A wavelet field as OpenVDB FloatGrids (docs/formats.md, "OpenVDB").
 ///
 /// Levels (default): one fog-volume grid per tree level from

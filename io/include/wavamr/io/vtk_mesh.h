@@ -1,5 +1,6 @@
 #pragma once
 /// @file vtk_mesh.h
+/// Defined in the target wavamr::io_vtk (links VTK); parseVtkCompression and vtkCompressionName of vtk_mesh.h are in wavamr::io.
 /// Writes a CellMesh (amr/mesh.h) as a VTK unstructured grid with VTK's own
 /// writers: XML `.vtu` (binary, appended, raw, 64-bit block headers, zlib by
 /// default) or legacy `.vtk` (binary). The mesh's arrays are handed to VTK

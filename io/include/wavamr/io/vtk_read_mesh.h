@@ -1,5 +1,6 @@
 #pragma once
 /// @file vtk_read_mesh.h
+/// Defined in the target wavamr::io_vtk (links VTK).
 /// Reads a VTK unstructured grid (XML .vtu or legacy .vtk, recognised by
 /// content) into a CellMesh (amr/mesh.h), for `wavamr check` and the tests.
 /// The mesh must hold one cell type among those CellMesh knows (VTK_LINE,

@@ -122,6 +122,9 @@ private:
 // whose blocks lie on levels >= Chombo's level 0 can be written (2:1 grading
 // is not needed).
 
+// The four OpenVDB functions below are defined in the target wavamr::io_vdb
+// (io/vdb/wabbit_vdb.cpp, links OpenVDB); the rest of this header in wavamr::io.
+
 /// Why exportWabbitVdb() cannot write @p data ("" when it can): holes (a
 /// pruned tree), blocks coarser than isotropicLevel, non-cubic cells.
 std::string wabbitVdbUnsupported(const WabbitData& data);

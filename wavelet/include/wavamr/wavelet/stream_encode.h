@@ -61,7 +61,6 @@ public:
 class VolumePlanes : public PlaneSource {
 public:
     /// @param volume [in] kept by reference: it must outlive this object.
-    /// @param volume read plane by plane; kept by reference, so it must outlive this source.
     explicit VolumePlanes(const Volume& volume);
     explicit VolumePlanes(Volume&&) = delete;  ///< a temporary would dangle
     const Volume& header() const override { return header_; }

@@ -1,7 +1,5 @@
 #include "vtk_messages.h"
 
-#include <hdf5.h>
-#include <openvdb/openvdb.h>
 #include <vtkLogger.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
@@ -73,7 +71,7 @@ VtkMessages::~VtkMessages() {
 
 std::string VtkMessages::firstError() const { return gist(s_->window->firstError); }
 
-void quietLibraryMessages() {
+void quietVtkMessages() {
     static std::once_flag once;
     std::call_once(once, [] {
         // A window that drops everything: a scope that wants the text
@@ -81,8 +79,6 @@ void quietLibraryMessages() {
         vtkSmartPointer<CollectingWindow> silent = vtkSmartPointer<CollectingWindow>::New();
         vtkOutputWindow::SetInstance(silent);
         vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
-        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-        openvdb::logging::setLevel(openvdb::logging::Level::Fatal);
     });
 }
 

@@ -9,10 +9,17 @@
 
 #include "wavamr/error.h"
 #include "wavamr/atomic_file.h"
+#include "wavamr/io/quiet.h"
 #include "wavamr/io/vdb.h"
 #include "wavamr/parallel.h"
 
 namespace wavamr {
+
+void quietOpenVdbMessages() {
+    static std::once_flag once;
+    std::call_once(once, [] { openvdb::logging::setLevel(openvdb::logging::Level::Fatal); });
+}
+
 
 namespace {
 

@@ -1,0 +1,11 @@
+#include "wavamr/io/quiet.h"
+
+namespace wavamr {
+
+void quietLibraryMessages() {
+    quietVtkMessages();
+    quietHdf5Messages();
+    quietOpenVdbMessages();
+}
+
+}  // namespace wavamr
