@@ -366,22 +366,40 @@ bool isWaveletFile(const std::string& path) {
 }
 
 namespace {
+/// The counts and value coding that versions 2 and 3 share, checked against
+/// the grid: coarse_count the level-0 points, kept_count within the padded
+/// grid, detail_count within kept_count, a positive quant_step where quantised.
+struct CodedHeader {
+    std::int64_t coarse = 0, details = 0, kept = 0;
+    code::ValueCoding coding{};
+    double quantStep = 0;
+};
+CodedHeader readCodedHeader(const std::string& path, hid_t root, const GridHierarchy& g) {
+    auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, what)); };
+    CodedHeader h;
+    h.coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
+    if (h.coarse != g.levelCount(0))
+        fail("coarse_count " + std::to_string(h.coarse) + " is not the level-0 grid's " + std::to_string(g.levelCount(0)) + " points");
+    h.details = h5::readAttr<std::int64_t>(path, root, "detail_count");
+    h.kept = h5::readAttr<std::int64_t>(path, root, "kept_count");
+    if (h.kept < 0 || h.kept > g.paddedCount() - h.coarse)
+        fail("kept_count " + std::to_string(h.kept) + " is outside 0.." + std::to_string(g.paddedCount() - h.coarse));
+    if (h.details < 0 || h.details > h.kept) fail("detail_count " + std::to_string(h.details) + " is outside 0.." + std::to_string(h.kept));
+    h.coding = code::parseValueCoding(path, h5::readStringAttr(path, root, "value_coding"));
+    h.quantStep = h5::readAttr<double>(path, root, "quant_step");
+    if (h.coding == code::ValueCoding::Quantised && !(h.quantStep > 0 && std::isfinite(h.quantStep))) fail("quantised values need a positive quant_step");
+    return h;
+}
+
 /// The coarse values and kept details of a version-2 file, every size checked
 /// before anything of that size is allocated.
 void readCoded(const std::string& path, hid_t root, WaveletField& f) {
     auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, what)); };
     const GridHierarchy& g = f.grid;
-    const std::int64_t coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
-    if (coarse != g.levelCount(0))
-        fail("coarse_count " + std::to_string(coarse) + " is not the level-0 grid's " + std::to_string(g.levelCount(0)) + " points");
-    const std::int64_t details = h5::readAttr<std::int64_t>(path, root, "detail_count");
-    const std::int64_t kept = h5::readAttr<std::int64_t>(path, root, "kept_count");
-    if (kept < 0 || kept > g.paddedCount() - coarse)
-        fail("kept_count " + std::to_string(kept) + " is outside 0.." + std::to_string(g.paddedCount() - coarse));
-    if (details < 0 || details > kept) fail("detail_count " + std::to_string(details) + " is outside 0.." + std::to_string(kept));
-    const code::ValueCoding c = code::parseValueCoding(path, h5::readStringAttr(path, root, "value_coding"));
-    const double q = h5::readAttr<double>(path, root, "quant_step");
-    if (c == code::ValueCoding::Quantised && !(q > 0 && std::isfinite(q))) fail("quantised values need a positive quant_step");
+    const CodedHeader h = readCodedHeader(path, root, g);
+    const std::int64_t coarse = h.coarse, details = h.details, kept = h.kept;
+    const code::ValueCoding c = h.coding;
+    const double q = h.quantStep;
     const std::int64_t indexBytes = h5::readAttr<std::int64_t>(path, root, "index_bytes");
     const std::int64_t valueBytes = h5::readAttr<std::int64_t>(path, root, "value_bytes");
     const std::int64_t indexFrameBytes = h5::readAttr<std::int64_t>(path, root, "index_code_bytes");
@@ -513,17 +531,10 @@ SegmentTable readSegmentTable(const std::string& path, hid_t root, const GridHie
 void readProgressive(const std::string& path, hid_t root, WaveletField& f, double wantEps, WaveletReadStats* stats) {
     auto fail = [&](const std::string& what) { throw InputError(fileMessage(path, what)); };
     const GridHierarchy& g = f.grid;
-    const std::int64_t coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
-    if (coarse != g.levelCount(0))
-        fail("coarse_count " + std::to_string(coarse) + " is not the level-0 grid's " + std::to_string(g.levelCount(0)) + " points");
-    const std::int64_t details = h5::readAttr<std::int64_t>(path, root, "detail_count");
-    const std::int64_t kept = h5::readAttr<std::int64_t>(path, root, "kept_count");
-    if (kept < 0 || kept > g.paddedCount() - coarse)
-        fail("kept_count " + std::to_string(kept) + " is outside 0.." + std::to_string(g.paddedCount() - coarse));
-    if (details < 0 || details > kept) fail("detail_count " + std::to_string(details) + " is outside 0.." + std::to_string(kept));
-    const code::ValueCoding c = code::parseValueCoding(path, h5::readStringAttr(path, root, "value_coding"));
-    const double q = h5::readAttr<double>(path, root, "quant_step");
-    if (c == code::ValueCoding::Quantised && !(q > 0 && std::isfinite(q))) fail("quantised values need a positive quant_step");
+    const CodedHeader h = readCodedHeader(path, root, g);
+    const std::int64_t coarse = h.coarse, details = h.details, kept = h.kept;
+    const code::ValueCoding c = h.coding;
+    const double q = h.quantStep;
     const SegmentTable t = readSegmentTable(path, root, g, coarse, details, c, f.eps);
     const int shift = h5::readAttr<int>(path, root, "class_step_log2");
     if (shift < 1 || shift > 8) fail("class_step_log2 " + std::to_string(shift) + " is outside 1..8");
