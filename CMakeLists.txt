@@ -18,6 +18,17 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 option(WAVAMR_BUILD_BENCHMARKS "Build the benchmarks in bench/" OFF)
 option(WAVAMR_USE_CGAL "Build the CGAL Delaunay tetrahedralisation backend" ON)
+# The parts that need VTK or OpenVDB (docs/library.md, "Build options"). OFF
+# leaves out wavamr::io_vtk (.vtu/.vtk output, the field's .htg, the mesh
+# reader of `check`) or wavamr::io_vdb (.vdb); the command line then refuses
+# those formats with a message that names the option. The test suite uses
+# both as oracles, so it is built only when both are ON.
+option(WAVAMR_WITH_VTK "Build the VTK parts (wavamr::io_vtk)" ON)
+option(WAVAMR_WITH_OPENVDB "Build the OpenVDB parts (wavamr::io_vdb)" ON)
+if(WAVAMR_BUILD_TESTS AND NOT (WAVAMR_WITH_VTK AND WAVAMR_WITH_OPENVDB))
+  message(STATUS "Tests not built: they check the files with VTK and OpenVDB (WAVAMR_WITH_VTK and WAVAMR_WITH_OPENVDB are not both ON)")
+  set(WAVAMR_BUILD_TESTS OFF)
+endif()
 # wavamr-mpi (MPI + parallel HDF5, docs/mpi.md): AUTO builds it when both are
 # found, ON requires them, OFF never builds it. The serial build is unchanged.
 set(WAVAMR_WITH_MPI AUTO CACHE STRING "Build wavamr-mpi: AUTO, ON or OFF")
@@ -54,23 +65,27 @@ find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 set(WAVAMR_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOLegacy IOImage FiltersCore FiltersGeneral)
-find_package(VTK 9.1 REQUIRED COMPONENTS ${WAVAMR_VTK_COMPONENTS})
+if(WAVAMR_WITH_VTK)
+  find_package(VTK 9.1 REQUIRED COMPONENTS ${WAVAMR_VTK_COMPONENTS})
+endif()
 string(REPLACE ";" " " WAVAMR_VTK_COMPONENTS "${WAVAMR_VTK_COMPONENTS}")
 # OpenVDB ships only a Find module, in its own cmake folder under the library
 # directory (Debian: lib/<multiarch>/cmake/OpenVDB); searched on the usual
 # prefixes (CMAKE_PREFIX_PATH, /usr, /usr/local), or given as WAVAMR_OPENVDB_MODULE_DIR.
-find_path(WAVAMR_OPENVDB_MODULE_DIR FindOpenVDB.cmake
-  PATH_SUFFIXES ${CMAKE_INSTALL_LIBDIR}/cmake/OpenVDB lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB lib/cmake/OpenVDB lib64/cmake/OpenVDB
-  DOC "Folder of OpenVDB's FindOpenVDB.cmake")
-if(NOT WAVAMR_OPENVDB_MODULE_DIR)
-  message(FATAL_ERROR "OpenVDB's FindOpenVDB.cmake not found (Debian: libopenvdb-dev); set WAVAMR_OPENVDB_MODULE_DIR")
+if(WAVAMR_WITH_OPENVDB)
+  find_path(WAVAMR_OPENVDB_MODULE_DIR FindOpenVDB.cmake
+    PATH_SUFFIXES ${CMAKE_INSTALL_LIBDIR}/cmake/OpenVDB lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB lib/cmake/OpenVDB lib64/cmake/OpenVDB
+    DOC "Folder of OpenVDB's FindOpenVDB.cmake")
+  if(NOT WAVAMR_OPENVDB_MODULE_DIR)
+    message(FATAL_ERROR "OpenVDB's FindOpenVDB.cmake not found (Debian: libopenvdb-dev); set WAVAMR_OPENVDB_MODULE_DIR")
+  endif()
+  list(APPEND CMAKE_MODULE_PATH ${WAVAMR_OPENVDB_MODULE_DIR})
+  # FindOpenVDB sets BUILD_SHARED_LIBS ON in the caller's scope: keep ours.
+  set(_wavamr_shared_libs ${BUILD_SHARED_LIBS})
+  find_package(OpenVDB REQUIRED)
+  set(BUILD_SHARED_LIBS ${_wavamr_shared_libs})
 endif()
-list(APPEND CMAKE_MODULE_PATH ${WAVAMR_OPENVDB_MODULE_DIR})
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/WavamrModule.cmake)
-# FindOpenVDB sets BUILD_SHARED_LIBS ON in the caller's scope: keep ours.
-set(_wavamr_shared_libs ${BUILD_SHARED_LIBS})
-find_package(OpenVDB REQUIRED)
-set(BUILD_SHARED_LIBS ${_wavamr_shared_libs})
 if(WAVAMR_USE_CGAL)
   find_package(CGAL REQUIRED)
 endif()
@@ -105,6 +120,9 @@ if(NOT WAVAMR_WITH_MPI STREQUAL "OFF")
 endif()
 
 if(WAVAMR_FUZZ)
+  if(NOT WAVAMR_WITH_VTK)
+    message(FATAL_ERROR "WAVAMR_FUZZ needs WAVAMR_WITH_VTK (the mesh reader's target)")
+  endif()
   add_subdirectory(fuzz)
 endif()
 
@@ -113,6 +131,17 @@ endif()
 # scripts under share/wavamr, and wavamrConfig.cmake with the targets
 # wavamr::core, wavelet, samples, amr, tetra, io, render, pipeline.
 include(CMakePackageConfigHelpers)
+# The components this build has (io_vtk and io_vdb only with their library).
+set(WAVAMR_PIPELINE_PARTS "")
+if(WAVAMR_WITH_VTK)
+  list(APPEND WAVAMR_PIPELINE_PARTS io_vtk)
+endif()
+if(WAVAMR_WITH_OPENVDB)
+  list(APPEND WAVAMR_PIPELINE_PARTS io_vdb)
+endif()
+set(WAVAMR_BUILT_COMPONENTS core wavelet samples amr tetra io ${WAVAMR_PIPELINE_PARTS} render pipeline huge_pages)
+string(REPLACE ";" " " WAVAMR_BUILT_COMPONENTS "${WAVAMR_BUILT_COMPONENTS}")
+string(REPLACE ";" " " WAVAMR_PIPELINE_PARTS "${WAVAMR_PIPELINE_PARTS}")
 set(WAVAMR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/wavamr)
 install(EXPORT wavamrTargets NAMESPACE wavamr:: DESTINATION ${WAVAMR_CMAKE_DIR})
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/wavamrConfig.cmake.in

@@ -20,20 +20,12 @@
 #include "wavamr/atomic_file.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wavelet_file.h"
-#include "wavamr/amr/complete.h"
-#include "wavamr/amr/evaluate.h"
-#include "wavamr/amr/nodes.h"
-#include "wavamr/amr/restrict.h"
-#include "wavamr/pipeline/decode.h"
 #include "wavamr/pipeline/region.h"
-#include "wavamr/render/amr_sampler.h"
+#include "wavamr/pipeline/render_scene.h"
 #include "wavamr/render/camera.h"
-#include "wavamr/render/clipped_sampler.h"
 #include "wavamr/render/png.h"
 #include "wavamr/render/raycast.h"
 #include "wavamr/render/transfer_function.h"
-#include "wavamr/render/volume_sampler.h"
-#include "wavamr/render/wavelet_sampler.h"
 
 namespace wavamr::cli {
 
@@ -202,25 +194,34 @@ void addRenderCommand(CLI::App& app) {
         // blocks) renders by the wavelet or AMR method; a volume by uniform.
         const InputKind kind = inputKind(a->input);
         const bool isField = kind != InputKind::Volume;
-        std::string method = a->method.empty() ? (kind == InputKind::Wabbit ? "amr" : isField ? "wavelet" : "uniform") : a->method;
-        if (method != "wavelet" && method != "uniform" && method != "amr")
-            throw InputError("--method: unknown method '" + method + "' (expected wavelet, uniform or amr)");
-        if (method == "amr" && !isField)
-            throw InputError(fileMessage(a->input, "--method amr needs a wavelet field (*.wlt.h5 or WABBIT blocks) to complete into an AMR tree; this input is a uniform volume (use --method uniform, or encode it first)"));
-        if (method == "wavelet" && !isField)
-            throw InputError(fileMessage(a->input, "--method wavelet needs a wavelet field (*.wlt.h5 or WABBIT blocks); this input is a uniform volume (use --method uniform, or encode it first)"));
+        SceneOptions so;
+        so.method = renderMethod(a->method, kind, a->input);
+        const std::string& method = so.method;
+        so.maxLevel = a->maxLevel;
+        so.region = region;
+        so.wavelet.coarseSize = a->coarse;
+        so.wavelet.coarseLevel = a->coarseLevel;
+        so.wavelet.scalingCutoff = a->scalingCutoff;
+        so.wavelet.waveletCutoff = a->waveletCutoff;
+        so.wavelet.screenSpacePixels = a->screenSpace ? a->screenSpacePixels : 0.0;
+        so.wavelet.cellCache = !a->directSum;
+        so.wavelet.coarseSteps = !a->noCoarseSteps;
+        so.amr.conforming = !a->plainTrilinear;
+        if (!a->range.empty()) {
+            double lo = 0, hi = 0;
+            parseRange(a->range, lo, hi);
+            so.range = std::make_pair(lo, hi);
+        }
 
         Stopwatch readTime;
-        WaveletField field;
-        Volume volume;
         LoadedField loaded;
+        Volume volume;
         if (isField) {
             LoadOptions lo;
             lo.keepBlocks = method == "amr";
             lo.maxLevel = a->maxLevel;
             lo.region = region;
             loaded = loadField(a->input, lo);
-            field = std::move(loaded.field);
         } else {
             ReadOptions ro;
             if (!a->dims.empty()) ro.dims = parseDims(a->dims);
@@ -232,125 +233,18 @@ void addRenderCommand(CLI::App& app) {
 
         Progress bar(a->common, "render");
         Stopwatch setupTime;
-        std::unique_ptr<FieldSampler> sampler;
-        std::unique_ptr<WaveletSampler> wavelet;
-        std::unique_ptr<AmrSampler> amr;
-        nlohmann::json j;
-        double lo, hi;
-        if (method == "wavelet") {
-            WaveletSamplerOptions wo;
-            wo.coarseSize = a->coarse;
-            wo.coarseLevel = a->coarseLevel;
-            wo.scalingCutoff = a->scalingCutoff;
-            wo.waveletCutoff = a->waveletCutoff;
-            wo.screenSpacePixels = a->screenSpace ? a->screenSpacePixels : 0.0;
-            wo.cellCache = !a->directSum;
-            wo.coarseSteps = !a->noCoarseSteps;
-            wavelet = std::make_unique<WaveletSampler>(field, wo);
-            lo = field.inputMin;
-            hi = field.inputMax;
-            j["coarse_level"] = wavelet->coarseLevel();
-            j["coarse_dims"] = {field.grid.count(0, wavelet->coarseLevel()), field.grid.count(1, wavelet->coarseLevel()),
-                                field.grid.count(2, wavelet->coarseLevel())};
-            j["blocks"] = wavelet->blockCount();
-            j["details"] = wavelet->detailCount();
-            j["wavelet_nodes"] = wavelet->nodeCount();
-            j["structure_bytes"] = wavelet->bytes();
-            j["cell_cache"] = wavelet->usesCellCache();
-            j["cell_cache_bytes_per_thread"] = wavelet->cellCacheWorkBytesPerThread();
-            j["scaling_cutoff"] = a->scalingCutoff;
-            j["wavelet_cutoff"] = a->waveletCutoff;
-            j["screen_space_pixels"] = a->screenSpace ? a->screenSpacePixels : 0.0;
-        } else if (method == "amr") {
-            // As convert: complete by bisection, node set, exact node values.
-            // WABBIT blocks give the tree (their cells) and the node values.
-            AmrTree tree = loaded.tree.corner.empty() ? completeByBisection(field) : std::move(loaded.tree);
-            if (region) {
-                // The region's leaves and every leaf that touches them: the
-                // hanging-node terms of a leaf come from its neighbours' nodes.
-                const AmrTree part = leavesInRegion(tree, fineRegion(*region, field));
-                if (part.leafCount() == 0) throw InputError(fileMessage(a->input, "--region: no AMR leaf meets the region"));
-                j["region_leaves"] = part.leafCount();
-                // The sampler walks a tree that tiles its grid: the rest is
-                // covered by the coarsest cells (never sampled: rays stay in the region).
-                tree = coarsestTiling(leavesTouchingRegion(tree, regionLeafBounds(part)));
-            }
-            const AmrNodes nodes = amrNodes(tree);
-            const std::vector<double> values = loaded.blocks ? wabbitNodeValues(*loaded.blocks, nodes) : nodeValues(nodes, field);
+        std::unique_ptr<RenderScene> scene;
+        if (isField) {
+            scene = std::make_unique<RenderScene>(loaded.field, std::move(loaded.tree), loaded.blocks.get(), so, a->input);
             loaded.blocks.reset();
-            AmrSamplerOptions ao;
-            ao.conforming = !a->plainTrilinear;
-            amr = std::make_unique<AmrSampler>(tree, nodes, values, field, ao);
-            lo = field.inputMin;
-            hi = field.inputMax;
-            j["leaves"] = amr->leafCount();
-            j["hanging_leaves"] = amr->hangingLeafCount();
-            j["hanging_terms_prepared"] = amr->hangingTermCount();
-            j["amr_nodes"] = nodes.count();
-            j["leaf_corners"] = amr->nodeCount();
-            j["cropped_corners"] = amr->extraNodeCount();
-            j["structure_bytes"] = amr->bytes();
-            j["conforming"] = !a->plainTrilinear;
         } else {
-            if (isField && (region || (a->maxLevel >= 0 && a->maxLevel < field.grid.maxLevel()))) {
-                // The level's points over the region only (decode --level --region):
-                // memory follows what the view shows; trilinear on that grid.
-                std::optional<FineRegion> fr;
-                if (region) fr = fineRegion(*region, field);
-                const DecodeBox box = decodeBox(field.grid, a->maxLevel, fr);
-                volume.values = decodeRegion(field, box);
-                volume.dims = box.shape;
-                for (std::size_t t = 0; t < 3; ++t) {
-                    volume.origin[t] = field.origin[t] + field.spacing[t] * box.first[t];
-                    volume.spacing[t] = field.spacing[t] * box.stride[t];
-                }
-                volume.name = field.name;
-                lo = field.inputMin;
-                hi = field.inputMax;
-                j["uniform_points"] = box.count();
-            } else if (isField) {
-                std::array<int, 3> shape{};
-                volume.values = decode(field, -1, &shape);
-                volume.dims = shape;
-                volume.origin = field.origin;
-                volume.spacing = field.spacing;
-                volume.name = field.name;
-                lo = field.inputMin;
-                hi = field.inputMax;
-            } else {
-                const auto [mn, mx] = std::minmax_element(volume.values.begin(), volume.values.end());
-                lo = *mn;
-                hi = *mx;
-            }
-            sampler = std::make_unique<VolumeSampler>(volume);
+            scene = std::make_unique<RenderScene>(std::move(volume), so);
         }
-        const FieldSampler& whole = wavelet ? static_cast<const FieldSampler&>(*wavelet)
-                                    : amr   ? static_cast<const FieldSampler&>(*amr)
-                                            : *sampler;
-        // --region: the sampler's box clipped to it (the camera frames the clipped box).
-        std::unique_ptr<ClippedSampler> clipped;
-        if (region) {
-            if (!isField) {
-                // A volume's domain check (fields are checked by loadField).
-                const GridHierarchy g(volume.dims, {false, false, false}, 2, 0);
-                fineRegion(*region, g, volume.origin, volume.spacing);
-            }
-            WorldBox r;
-            r.lo = {region->lo[0], region->lo[1], region->hasZ ? region->lo[2] : -INFINITY};
-            r.hi = {region->hi[0], region->hi[1], region->hasZ ? region->hi[2] : INFINITY};
-            clipped = std::make_unique<ClippedSampler>(whole, r);
-            j["region"] = regionText(*region);
-        }
-        const FieldSampler& s = clipped ? static_cast<const FieldSampler&>(*clipped) : whole;
+        const FieldSampler& s = scene->sampler();
+        nlohmann::json j = scene->figures();
         const double tSetup = setupTime.seconds();
-        if (!a->range.empty()) parseRange(a->range, lo, hi);
-        if (!(hi > lo)) {  // constant data: a range around it
-            const double pad = std::max(1.0, std::abs(lo)) * 0.5;
-            lo -= pad;
-            hi += pad;
-        }
-        const WorldBox box = s.bounds();
-        if (!tfFile) tf = presetTransferFunction(a->tf, lo, hi, a->density / std::max(box.largestSide(), 1e-300));
+        const WorldBox box = scene->bounds();
+        if (!tfFile) tf = scene->transferFunction(a->tf, a->density);
 
         RenderOptions ro;
         ro.stepFactor = a->step;
@@ -424,13 +318,13 @@ void addRenderCommand(CLI::App& app) {
         j["terminated_rays"] = st.terminated;
         j["skipped_samples"] = st.skipped;  // empty-space skipping: samples not taken (they had zero extinction)
         j["region_queries"] = st.regionQueries;
-        if (wavelet) {
+        if (method == "wavelet") {
             j["wavelets_summed"] = st.termsSummed;
             j["wavelets_per_sample"] = st.samples ? double(st.termsSummed) / double(st.samples) : 0.0;
             j["wavelets_skipped"] = st.termsSkipped;
             j["wavelet_nodes_visited"] = st.termsVisited;
         }
-        if (amr) {
+        if (method == "amr") {
             j["hanging_terms"] = st.termsSummed;  // hats of hanging nodes added
             j["leaf_lookups"] = st.termsVisited;  // octree descents
         }

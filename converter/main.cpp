@@ -5,11 +5,13 @@
 
 #include <iostream>
 #include <new>
+#include <string>
 
 #include "commands.h"
 #include "wavamr/error.h"
 #include "wavamr/atomic_file.h"
 #include "wavamr/io/quiet.h"
+#include "wavamr/pipeline/convert.h"
 
 int main(int argc, char** argv) {
     // Library messages become ours or nothing (docs/reliability.md); temporaries
@@ -21,7 +23,10 @@ int main(int argc, char** argv) {
     if (::sigaction(SIGXFSZ, nullptr, &xfsz) == 0 && xfsz.sa_handler == SIG_DFL) ::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"wavamr: convert wavelet-adaptive fields to AMR files and render them", "wavamr"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "wavamr 0.1.0");
+    // The version, and the optional parts this build has (docs/library.md, "Build options").
+    std::string version = "wavamr 0.1.0 (built with:";
+    for (const std::string& f : wavamr::buildFeatures()) version += " " + f;
+    app.set_version_flag("--version", version + (wavamr::buildFeatures().empty() ? " none)" : ")"));
 #define WAVAMR_ADD(Name) wavamr::cli::add##Name##Command(app);
     WAVAMR_COMMANDS(WAVAMR_ADD)
 #undef WAVAMR_ADD

@@ -19,9 +19,13 @@ target_link_libraries(wavamr_io PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB nlohmann_
 target_include_directories(wavamr_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(wavamr_io PRIVATE ${HDF5_C_DEFINITIONS})
 
-wavamr_module_part(io_vtk vtk wavamr::io)
-target_link_libraries(wavamr_io_vtk PRIVATE ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
-vtk_module_autoinit(TARGETS wavamr_io_vtk MODULES ${VTK_LIBRARIES})
-
-wavamr_module_part(io_vdb vdb wavamr::io)
-target_link_libraries(wavamr_io_vdb PRIVATE OpenVDB::openvdb)
+# Each part only where its library is wanted (WAVAMR_WITH_VTK, WAVAMR_WITH_OPENVDB).
+if(WAVAMR_WITH_VTK)
+  wavamr_module_part(io_vtk vtk wavamr::io)
+  target_link_libraries(wavamr_io_vtk PRIVATE ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
+  vtk_module_autoinit(TARGETS wavamr_io_vtk MODULES ${VTK_LIBRARIES})
+endif()
+if(WAVAMR_WITH_OPENVDB)
+  wavamr_module_part(io_vdb vdb wavamr::io)
+  target_link_libraries(wavamr_io_vdb PRIVATE OpenVDB::openvdb)
+endif()

@@ -73,6 +73,12 @@ endif()
 add_test(NAME package_install
   COMMAND ${PROJECT_SOURCE_DIR}/tests/package/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/package_test)
 set_tests_properties(package_install PROPERTIES TIMEOUT 900)
+# The build without VTK, OpenVDB and CGAL (docs/library.md, "Build options"):
+# a second configure and build of the executable, then the same bytes as this
+# build where no left-out library is needed, and clear refusals where one is.
+add_test(NAME minimal_build
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/package/minimal_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/minimal_test)
+set_tests_properties(minimal_build PROPERTIES TIMEOUT 1500)
 
 # The API reference builds without a warning (docs/library.md). Debian's
 # doxygen is in scripts/packages.txt, so CI always runs it.

@@ -504,53 +504,24 @@ int convert(const Args& a) {
         status = writePieces(a, mesh, tWrite, bytesWritten);
         if (status) return status;
     } else {
-    // The temporary file beside the output: named by rank 0, renamed by it at the end.
-    std::unique_ptr<AtomicOutput> out;
-    std::string temp;
-    status = together([&] {
-        if (rank == 0) {
-            out = std::make_unique<AtomicOutput>(a.output);
-            temp = out->tempPath();
-        }
-    });
-    if (status) return status;
-    int length = int(temp.size());
-    MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    temp.resize(std::size_t(length));
-    MPI_Bcast(temp.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+        // The temporary file beside the output: named by rank 0, renamed by it at the end.
+        std::unique_ptr<AtomicOutput> out;
+        std::string temp;
+        status = sharedTemp(a.output, out, temp);
+        if (status) return status;
 
-    status = together([&] {
-        const auto t = Clock::now();
-        hid_t fapl = H5Pcreate(H5P_FILE_ACCESS), fcpl = H5Pcreate(H5P_FILE_CREATE), dxpl = H5Pcreate(H5P_DATASET_XFER);
-        H5Pset_fapl_mpio(fapl, MPI_COMM_WORLD, MPI_INFO_NULL);
-        H5Pset_obj_track_times(fcpl, 0);
-        H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE);
-        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-        const hid_t file = H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
-        H5Pclose(fapl);
-        H5Pclose(fcpl);
-        if (file < 0) {
-            H5Pclose(dxpl);
-            throw RuntimeError(fileMessage(a.output, "cannot create the HDF5 file (parallel HDF5, MPI-IO)"));
-        }
-        try {
-            detail::writeVtkHdfPartition(file, mesh, parts, wo, dxpl, a.output);
-        } catch (...) {
-            H5Pclose(dxpl);
-            H5Fclose(file);
-            throw;
-        }
-        H5Pclose(dxpl);
-        if (H5Fclose(file) < 0) throw RuntimeError(fileMessage(a.output, "HDF5 failed to close the file (disk full?)"));
-        bytesWritten = (long long)(mesh.points.size() * 4 + mesh.values.size() * 9 + mesh.cellLevel.size() * 2) +
-                       (long long)(mesh.cellCount() * mesh.nodesPerCell + mesh.cellCount() + 1) * (parts.wideIds ? 8 : 4);
-        tWrite = since(t);
-    });
-    if (status) return status;
-    status = together([&] {
-        if (rank == 0) out->commit();
-    });
-    if (status) return status;
+        status = together([&] {
+            const auto t = Clock::now();
+            withSharedFile(temp, a.output, [&](hid_t file, hid_t dxpl) { detail::writeVtkHdfPartition(file, mesh, parts, wo, dxpl, a.output); });
+            bytesWritten = (long long)(mesh.points.size() * 4 + mesh.values.size() * 9 + mesh.cellLevel.size() * 2) +
+                           (long long)(mesh.cellCount() * mesh.nodesPerCell + mesh.cellCount() + 1) * (parts.wideIds ? 8 : 4);
+            tWrite = since(t);
+        });
+        if (status) return status;
+        status = together([&] {
+            if (rank == 0) out->commit();
+        });
+        if (status) return status;
     }
 
     // Figures, gathered on rank 0.

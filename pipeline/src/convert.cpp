@@ -23,6 +23,14 @@
 #include "wavamr/io/vdb_export.h"
 #include "wavamr/io/vtk_mesh.h"
 #include "wavamr/io/vtkhdf.h"
+
+// 1 where the build has the part that needs the library (pipeline/CMakeLists.txt).
+#ifndef WAVAMR_HAVE_VTK
+#define WAVAMR_HAVE_VTK 1
+#endif
+#ifndef WAVAMR_HAVE_OPENVDB
+#define WAVAMR_HAVE_OPENVDB 1
+#endif
 #include "wavamr/io/wabbit.h"
 #include "wavamr/io/wabbit_export.h"
 #include "wavamr/pipeline/figures.h"
@@ -113,6 +121,19 @@ const CellKind& findCellKind(const std::string& name) {
 }
 
 // ---- output formats ------------------------------------------------------------
+/// Refuses a format whose library this build left out (@p built false).
+void requireBuilt(bool built, const std::string& path, const char* what, const char* library, const char* option) {
+    if (!built)
+        throw InputError(fileMessage(path, std::string(what) + " needs " + library + ", and this wavamr was built without it (" + option +
+                                               "=OFF); write .hdf5 (Chombo) or .vtkhdf instead, or rebuild with " + option + "=ON"));
+}
+
+void validateVtkMesh(const ConvertOptions& a) {
+    requireBuilt(WAVAMR_HAVE_VTK, a.output, extensionOf(a.output) == ".vtk" ? "legacy .vtk output" : ".vtu output", "VTK", "WAVAMR_WITH_VTK");
+    findCellKind(a.cells);
+    parseVtkCompression(a.compression);
+}
+
 struct OutputFormat {
     const char* extension;
     const char* name;
@@ -136,6 +157,7 @@ void validateChombo(const ConvertOptions& a) {
 }
 
 void validateVdb(const ConvertOptions& a) {
+    requireBuilt(WAVAMR_HAVE_OPENVDB, a.output, "OpenVDB output", "OpenVDB", "WAVAMR_WITH_OPENVDB");
     if (a.vdb != "levels" && a.vdb != "single") throw InputError("--vdb: '" + a.vdb + "' is not levels or single");
     if (a.vdbResolution < 2 || a.vdbResolution > 4096) throw InputError("--vdb-resolution must be in 2..4096");
 }
@@ -147,11 +169,13 @@ void validateVtkHdf(const ConvertOptions& a) {
 
 const std::vector<OutputFormat>& outputFormats() {
     static const std::vector<OutputFormat> formats = {
-        {".vtu", "vtu", [](const ConvertOptions& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat, true},
-        {".vtk", "vtk", [](const ConvertOptions& a) { findCellKind(a.cells); parseVtkCompression(a.compression); }, writeVtkFormat, true},
+        {".vtu", "vtu", validateVtkMesh, writeVtkFormat, true},
+        {".vtk", "vtk", validateVtkMesh, writeVtkFormat, true},
         {".vtkhdf", "vtkhdf", validateVtkHdf, writeVtkFormat, true},
         {".hdf5", "chombo", validateChombo, writeChomboFormat},
         {".vdb", "vdb", validateVdb, writeVdbFormat},
+        // A WABBIT input goes to .htg from its blocks without VTK (io/src); the
+        // field's writer is VTK's (io/vtk): refused in writeHtgFormat.
         {".htg", "htg", [](const ConvertOptions&) {}, writeHtgFormat},
     };
     return formats;
@@ -233,11 +257,15 @@ void writeVtkFormat(ConvertJob& job) {
         ho.progress = [&](double p) { return job.progress(65, 100, p); };
         writeVtkHdfMesh(a.output, mesh, ho);
     } else {
+#if WAVAMR_HAVE_VTK
         VtkWriteOptions wo;
         wo.compression = parseVtkCompression(a.compression);
         wo.compressionLevel = a.compressionLevel;
         wo.progress = [&](double p) { return job.progress(65, 100, p); };
         writeVtkMesh(a.output, mesh, wo);
+#else
+        requireBuilt(false, a.output, "VTK mesh output", "VTK", "WAVAMR_WITH_VTK");  // validateVtkMesh refused it already
+#endif
     }
     job.log.end("write");
 
@@ -316,6 +344,9 @@ void writeChomboFormat(ConvertJob& job) {
 
 void writeVdbFormat(ConvertJob& job) {
     const ConvertOptions& a = job.args;
+#if !WAVAMR_HAVE_OPENVDB
+    requireBuilt(false, a.output, "OpenVDB output", "OpenVDB", "WAVAMR_WITH_OPENVDB");  // validateVdb refused it already
+#else
     const bool single = a.vdb == "single";
     VdbExportOptions o;
     o.mode = single ? VdbMode::Single : VdbMode::Levels;
@@ -331,9 +362,13 @@ void writeVdbFormat(ConvertJob& job) {
         job.figures["vdb_threshold"] = f.activeThreshold;
         job.figures["vdb_lattice"] = f.lattice;
     }
+#endif
 }
 
 void writeHtgFormat(ConvertJob& job) {
+#if !WAVAMR_HAVE_VTK
+    requireBuilt(false, job.args.output, "a HyperTreeGrid of the wavelet field (not straight from WABBIT blocks)", "VTK", "WAVAMR_WITH_VTK");
+#else
     HtgExportOptions o;
     checkExportMemory(job, "HyperTreeGrid", htgExportWorkBytes(job.field, job.tree, o));
     o.progress = stageProgress(job, 30, 100);
@@ -341,11 +376,22 @@ void writeHtgFormat(ConvertJob& job) {
     const HtgExportFigures f = exportHtg(job.field, job.tree, job.args.output, o);
     job.log.end("write");
     addHtgFigures(job.figures, f);
+#endif
 }
 
 }  // namespace
 
 std::string outputFormatName(const std::string& path, const std::string& format) { return findFormat(path, format).name; }
+
+std::vector<std::string> buildFeatures() {
+    std::vector<std::string> f;
+    if (WAVAMR_HAVE_VTK) f.push_back("vtk");
+    if (WAVAMR_HAVE_OPENVDB) f.push_back("openvdb");
+#if WAVAMR_HAVE_CGAL
+    f.push_back("cgal");
+#endif
+    return f;
+}
 
 void validateConvert(const ConvertOptions& o) {
     findFormat(o.output, o.format).validate(o);
@@ -383,7 +429,14 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     if (const std::string warn = sharedNodeWarning(w); !warn.empty()) std::cerr << "wavamr: warning: " << warn << "\n";
     log.end("read");
     reportProgress(a.progress, 10);
-    if (const std::string why = chombo ? wabbitChomboUnsupported(w) : htg ? wabbitHtgUnsupported(w) : wabbitVdbUnsupported(w); !why.empty()) {
+#if WAVAMR_HAVE_OPENVDB
+    auto vdbUnsupported = [](const WabbitData& d) { return wabbitVdbUnsupported(d); };
+    auto vdbWorkBytes = [](const WabbitData& d) { return wabbitVdbWorkBytes(d); };
+#else
+    auto vdbUnsupported = [](const WabbitData&) { return std::string(); };
+    auto vdbWorkBytes = [](const WabbitData&) { return std::int64_t(0); };
+#endif
+    if (const std::string why = chombo ? wabbitChomboUnsupported(w) : htg ? wabbitHtgUnsupported(w) : vdbUnsupported(w); !why.empty()) {
         if (a.via == "blocks") throw InputError(fileMessage(a.input, "--via blocks: " + why + "; use --via field"));
         figures["via_blocks_refused"] = why;
         return false;
@@ -394,7 +447,7 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     VdbExportOptions vo;
     vo.progress = co.progress;
     MemoryPlan plan;
-    plan.add(stageName, chombo ? wabbitChomboWorkBytes(w, co) : htg ? wabbitHtgWorkBytes(w) : wabbitVdbWorkBytes(w));
+    plan.add(stageName, chombo ? wabbitChomboWorkBytes(w, co) : htg ? wabbitHtgWorkBytes(w) : vdbWorkBytes(w));
     figures["predicted_peak_bytes"] = plan.peak();
     figures["predicted_peak_stage"] = plan.peakStage();
     plan.require(a.maxMemory, a.output, chombo ? "the Chombo export" : htg ? "the HyperTreeGrid export" : "the OpenVDB export", "allow more memory");
@@ -406,7 +459,11 @@ bool convertWabbitBlocks(const ConvertOptions& a, nlohmann::json& figures) {
     } else if (chombo) {
         addChomboFigures(figures, exportWabbitChombo(w, a.output, co), a.centering, 1.0);  // the blocks are the boxes
     } else {
+#if WAVAMR_HAVE_OPENVDB
         addVdbFigures(figures, exportWabbitVdb(w, a.output, vo), "levels");
+#else
+        requireBuilt(false, a.output, "OpenVDB output", "OpenVDB", "WAVAMR_WITH_OPENVDB");  // validateVdb refused it already
+#endif
     }
     log.end("write");
     const GridHierarchy g = wabbitGrid(w);

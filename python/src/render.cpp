@@ -1,9 +1,9 @@
 // wavamr.render: the ray caster of `wavamr render` (converter/cmd_render.cpp)
 // for one frame, the image handed back as a numpy array instead of a PNG.
 //
-// The setup follows the command step for step (samplers, region clip, data
-// range, preset transfer function, camera) so that the same options give the
-// same pixels; the turntable (--frames) and the movie are the command's alone.
+// The scene (samplers, region clip, data range, preset transfer function) is
+// the command's own (wavamr/pipeline/render_scene.h), so that the same options
+// give the same pixels; the turntable (--frames) and the movie are the command's alone.
 #include <pybind11/stl.h>
 
 #include <algorithm>
@@ -11,22 +11,13 @@
 #include <filesystem>
 
 #include "bindings.h"
-#include "wavamr/amr/complete.h"
-#include "wavamr/amr/evaluate.h"
-#include "wavamr/amr/nodes.h"
-#include "wavamr/amr/restrict.h"
+#include "wavamr/pipeline/render_scene.h"
 #include "wavamr/error.h"
 #include "wavamr/atomic_file.h"
-#include "wavamr/io/wabbit.h"
-#include "wavamr/pipeline/decode.h"
-#include "wavamr/render/amr_sampler.h"
 #include "wavamr/render/camera.h"
-#include "wavamr/render/clipped_sampler.h"
 #include "wavamr/render/image.h"
 #include "wavamr/render/raycast.h"
 #include "wavamr/render/transfer_function.h"
-#include "wavamr/render/volume_sampler.h"
-#include "wavamr/render/wavelet_sampler.h"
 
 namespace wavamr::python {
 
@@ -72,123 +63,35 @@ Volume volumeOf(const py::array& input, const py::object& origin, const py::obje
 
 /// The image and the figures `render --json` gives for it.
 std::pair<RadianceImage, nlohmann::json> renderJob(const Field* field, Volume volume, const RenderArgs& a, const ProgressCallback& stop) {
-    const bool isField = field != nullptr;
-    nlohmann::json j;
+    SceneOptions so;
+    so.method = a.method;
+    so.maxLevel = a.maxLevel;
+    so.region = a.region;
+    so.wavelet.coarseSize = a.coarse;
+    so.wavelet.coarseLevel = a.coarseLevel;
+    so.wavelet.scalingCutoff = a.scalingCutoff;
+    so.wavelet.waveletCutoff = a.waveletCutoff;
+    so.wavelet.screenSpacePixels = a.screenSpacePixels;
+    so.amr.conforming = !a.plainTrilinear;
+    so.range = a.range;
     // The field as the command loads it (--max-level, --region): a loaded file
     // is loaded again with them, an encoded array truncated in place.
     LoadedField loaded;
-    const WaveletField* f = nullptr;
-    const AmrTree* ownTree = nullptr;
-    const WabbitData* blocks = nullptr;
-    if (isField) {
+    std::unique_ptr<RenderScene> scene;
+    if (field) {
+        const LoadedField* use = &field->loaded;
         if (a.maxLevel >= 0 || a.region) {
             loaded = readaptedCopy(*field, 0.0, a.maxLevel, a.region, 0, a.method == "amr");
-            f = &loaded.field;
-            ownTree = &loaded.tree;
-            blocks = loaded.blocks.get();
-        } else {
-            f = &field->loaded.field;
-            ownTree = &field->loaded.tree;
-            blocks = a.method == "amr" ? field->loaded.blocks.get() : nullptr;
+            use = &loaded;
         }
-    }
-    std::unique_ptr<FieldSampler> sampler;
-    std::unique_ptr<WaveletSampler> wavelet;
-    std::unique_ptr<AmrSampler> amr;
-    double lo = 0, hi = 0;
-    if (a.method == "wavelet") {
-        WaveletSamplerOptions wo;
-        wo.coarseSize = a.coarse;
-        wo.coarseLevel = a.coarseLevel;
-        wo.scalingCutoff = a.scalingCutoff;
-        wo.waveletCutoff = a.waveletCutoff;
-        wo.screenSpacePixels = a.screenSpacePixels;
-        wavelet = std::make_unique<WaveletSampler>(*f, wo);
-        lo = f->inputMin;
-        hi = f->inputMax;
-        j["coarse_level"] = wavelet->coarseLevel();
-        j["blocks"] = wavelet->blockCount();
-        j["details"] = wavelet->detailCount();
-        j["wavelet_nodes"] = wavelet->nodeCount();
-        j["structure_bytes"] = wavelet->bytes();
-    } else if (a.method == "amr") {
-        AmrTree tree = ownTree->corner.empty() ? completeByBisection(*f) : *ownTree;
-        if (a.region) {
-            const AmrTree part = leavesInRegion(tree, fineRegion(*a.region, *f));
-            if (part.leafCount() == 0) throw InputError(fileMessage(field->path, "--region: no AMR leaf meets the region"));
-            j["region_leaves"] = part.leafCount();
-            tree = coarsestTiling(leavesTouchingRegion(tree, regionLeafBounds(part)));
-        }
-        const AmrNodes nodes = amrNodes(tree);
-        const std::vector<double> values = blocks ? wabbitNodeValues(*blocks, nodes) : nodeValues(nodes, *f);
-        AmrSamplerOptions ao;
-        ao.conforming = !a.plainTrilinear;
-        amr = std::make_unique<AmrSampler>(tree, nodes, values, *f, ao);
-        lo = f->inputMin;
-        hi = f->inputMax;
-        j["leaves"] = amr->leafCount();
-        j["hanging_leaves"] = amr->hangingLeafCount();
-        j["amr_nodes"] = nodes.count();
-        j["structure_bytes"] = amr->bytes();
-        j["conforming"] = !a.plainTrilinear;
+        scene = std::make_unique<RenderScene>(use->field, use->tree, a.method == "amr" ? use->blocks.get() : nullptr, so, field->path);
     } else {
-        if (isField && (a.region || (a.maxLevel >= 0 && a.maxLevel < f->grid.maxLevel()))) {
-            std::optional<FineRegion> fr;
-            if (a.region) fr = fineRegion(*a.region, *f);
-            const DecodeBox box = decodeBox(f->grid, a.maxLevel, fr);
-            volume.values = decodeRegion(*f, box);
-            volume.dims = box.shape;
-            for (std::size_t t = 0; t < 3; ++t) {
-                volume.origin[t] = f->origin[t] + f->spacing[t] * box.first[t];
-                volume.spacing[t] = f->spacing[t] * box.stride[t];
-            }
-            volume.name = f->name;
-            lo = f->inputMin;
-            hi = f->inputMax;
-            j["uniform_points"] = box.count();
-        } else if (isField) {
-            std::array<int, 3> shape{};
-            volume.values = decode(*f, -1, &shape);
-            volume.dims = shape;
-            volume.origin = f->origin;
-            volume.spacing = f->spacing;
-            volume.name = f->name;
-            lo = f->inputMin;
-            hi = f->inputMax;
-        } else {
-            const auto [mn, mx] = std::minmax_element(volume.values.begin(), volume.values.end());
-            lo = *mn;
-            hi = *mx;
-        }
-        sampler = std::make_unique<VolumeSampler>(volume);
+        scene = std::make_unique<RenderScene>(std::move(volume), so);
     }
-    const FieldSampler& whole = wavelet ? static_cast<const FieldSampler&>(*wavelet)
-                                : amr   ? static_cast<const FieldSampler&>(*amr)
-                                        : *sampler;
-    std::unique_ptr<ClippedSampler> clipped;
-    if (a.region) {
-        if (!isField) {
-            const GridHierarchy g(volume.dims, {false, false, false}, 2, 0);
-            fineRegion(*a.region, g, volume.origin, volume.spacing);
-        }
-        WorldBox r;
-        r.lo = {a.region->lo[0], a.region->lo[1], a.region->hasZ ? a.region->lo[2] : -INFINITY};
-        r.hi = {a.region->hi[0], a.region->hi[1], a.region->hasZ ? a.region->hi[2] : INFINITY};
-        clipped = std::make_unique<ClippedSampler>(whole, r);
-        j["region"] = regionText(*a.region);
-    }
-    const FieldSampler& s = clipped ? static_cast<const FieldSampler&>(*clipped) : whole;
-    if (a.range) {
-        lo = a.range->first;
-        hi = a.range->second;
-    }
-    if (!(hi > lo)) {  // constant data: a range around it
-        const double pad = std::max(1.0, std::abs(lo)) * 0.5;
-        lo -= pad;
-        hi += pad;
-    }
-    const WorldBox box = s.bounds();
-    const TransferFunction tf = a.tfGiven ? a.tf : presetTransferFunction(a.preset, lo, hi, a.density / std::max(box.largestSide(), 1e-300));
+    const FieldSampler& s = scene->sampler();
+    nlohmann::json j = scene->figures();
+    const WorldBox box = scene->bounds();
+    const TransferFunction tf = a.tfGiven ? a.tf : scene->transferFunction(a.preset, a.density);
 
     ViewOptions view;
     view.width = a.width;
@@ -300,15 +203,8 @@ py::object render(const py::object& input, const py::object& size, const py::obj
     if (py::isinstance<Field>(input)) field = &input.cast<const Field&>();
     else if (py::isinstance<py::array>(input)) volume = volumeOf(input.cast<py::array>(), origin, spacing);
     else throw InputError("render: expected a wavamr.Field or a numpy array");
-    const bool isField = field != nullptr;
-    const InputKind kind = isField ? field->loaded.kind : InputKind::Volume;
-    a.method = method.is_none() ? (kind == InputKind::Wabbit ? "amr" : isField ? "wavelet" : "uniform") : method.cast<std::string>();
-    if (a.method != "wavelet" && a.method != "uniform" && a.method != "amr")
-        throw InputError("--method: unknown method '" + a.method + "' (expected wavelet, uniform or amr)");
-    if (a.method == "amr" && !isField)
-        throw InputError("--method amr needs a wavelet field (*.wlt.h5 or WABBIT blocks) to complete into an AMR tree; this input is a uniform volume (use --method uniform, or encode it first)");
-    if (a.method == "wavelet" && !isField)
-        throw InputError("--method wavelet needs a wavelet field (*.wlt.h5 or WABBIT blocks); this input is a uniform volume (use --method uniform, or encode it first)");
+    const InputKind kind = field ? field->loaded.kind : InputKind::Volume;
+    a.method = renderMethod(method.is_none() ? std::string() : method.cast<std::string>(), kind, field ? field->path : std::string());
 
     auto [img, j] = withoutGil([&](ProgressCallback stop) { return renderJob(field, std::move(volume), a, stop); });
     py::object image;

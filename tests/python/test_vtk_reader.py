@@ -1,6 +1,10 @@
 """The VTK/ParaView reader (wavamr.vtk_reader) through Debian's VTK Python:
 points, cells and values equal the .vtu that `wavamr convert` writes."""
+import json
 import os
+import subprocess
+import sys
+import textwrap
 import unittest
 
 import numpy as np
@@ -90,6 +94,76 @@ class Reader(TempDirTest):
         plugin = importlib.import_module("wavamr.paraview_plugin")
         self.assertIs(plugin.WavamrReader, WavamrReader)
         self.assertIs(wavamr.WavamrReader, WavamrReader)
+
+    def test_paraview_registration(self):
+        """The plugin under a recording stand-in of paraview.util.vtkAlgorithm
+        (ParaView itself cannot be installed beside Debian's VTK here): the
+        decorators must declare a reader for .wlt.h5 and .h5 files whose every
+        property names a setter the class has, with defaults the setter takes,
+        and the Cells list must be the reader's cell kinds."""
+        script = textwrap.dedent(r'''
+            import json, sys, types
+            import xml.etree.ElementTree as ET
+            recorded = {"readers": [], "props": []}
+            def tag(kind):
+                def make(*args, **kwargs):
+                    def deco(f):
+                        recorded["props"].append({"kind": kind, "func": f.__name__, "args": list(args), "kwargs": kwargs})
+                        return f
+                    return deco
+                return make
+            class Group:
+                def __init__(self, group):
+                    self.group = group
+                def __getattr__(self, kind):
+                    return tag(self.group + "." + kind)
+            class Proxy:
+                def reader(self, **kwargs):
+                    def deco(cls):
+                        recorded["readers"].append({"class": cls.__name__, **kwargs})
+                        return cls
+                    return deco
+            mod = types.ModuleType("paraview.util.vtkAlgorithm")
+            mod.smproxy, mod.smproperty, mod.smdomain, mod.smhint = Proxy(), Group("smproperty"), Group("smdomain"), Group("smhint")
+            sys.modules["paraview"] = types.ModuleType("paraview")
+            sys.modules["paraview.util"] = types.ModuleType("paraview.util")
+            sys.modules["paraview.util.vtkAlgorithm"] = mod
+            import wavamr.paraview_plugin as plugin
+            r = plugin.WavamrReader()
+            out = {"readers": recorded["readers"], "props": []}
+            for p in recorded["props"]:
+                if not p["kind"].startswith("smproperty."):
+                    continue
+                entry = {"kind": p["kind"], "func": p["func"], "has": callable(getattr(r, p["func"], None))}
+                if p["kind"] == "smproperty.xml":
+                    x = ET.fromstring(p["args"][0])
+                    entry.update(name=x.get("name"), command=x.get("command"), default=x.get("default_values"),
+                                 values=[e.get("value") for e in x.iter("String")])
+                    getattr(r, x.get("command"))(x.get("default_values"))
+                else:
+                    entry["name"] = p["kwargs"].get("name")
+                    if "default_values" in p["kwargs"]:
+                        getattr(r, p["func"])(p["kwargs"]["default_values"])
+                out["props"].append(entry)
+            out["cell_kinds"] = list(plugin.CELL_KINDS) if hasattr(plugin, "CELL_KINDS") else list(sys.modules["wavamr.vtk_reader"].CELL_KINDS)
+            print(json.dumps(out))
+        ''')
+        env = dict(os.environ)
+        res = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        got = json.loads(res.stdout.strip().splitlines()[-1])
+        self.assertEqual(len(got["readers"]), 1)
+        reader = got["readers"][0]
+        self.assertEqual(reader["class"], "WavamrReader")
+        self.assertEqual(reader["extensions"].split(), ["wlt.h5", "h5"])
+        props = {p["name"]: p for p in got["props"]}
+        self.assertEqual(sorted(props), ["Cells", "Eps", "FileName", "MaxLevel"])
+        for p in got["props"]:
+            self.assertTrue(p["has"], p)
+        self.assertEqual(props["Cells"]["command"], "SetCells")
+        self.assertEqual(props["Cells"]["values"], got["cell_kinds"])
+        self.assertEqual(props["Cells"]["default"], "tetra")
+        self.assertEqual(props["FileName"]["func"], "SetFileName")
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "wavamr/parallel.h"
 #include "wavamr/pipeline/load.h"
@@ -48,6 +49,12 @@ struct ConvertOptions {
 /// @return its name: "vtu", "vtk", "chombo", "vdb" or "htg".
 /// @throws InputError for an unknown extension or name.
 std::string outputFormatName(const std::string& path, const std::string& format = "");
+
+/// The optional parts this build has: "vtk" (.vtu/.vtk output, the field's
+/// .htg; WAVAMR_WITH_VTK), "openvdb" (.vdb; WAVAMR_WITH_OPENVDB) and "cgal"
+/// (--cells delaunay; WAVAMR_USE_CGAL), in that order. A format whose part is
+/// missing is refused by validateConvert() with an InputError naming the option.
+std::vector<std::string> buildFeatures();
 
 /// Checks every option of @p options before any work (format, cell kind,
 /// compression, Chombo and OpenVDB settings).
