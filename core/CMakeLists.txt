@@ -1,7 +1,8 @@
 # The base every module builds on, with no I/O library: errors (error.h), the
 # deterministic parallel loops and the progress/interrupt check (parallel.h,
 # TBB), and atomic output files (atomic_file.h: temporary, rename, cleanup on
-# signals) that every writer, the PNG one included, uses.
+# signals) that every writer, the PNG one included, uses; memory as the kernel
+# sees it (process_memory.h: RSS, peak, available, byte sizes).
 wavamr_module(core TBB::tbb)
 
 # wavamr::huge_pages: the global operator new/delete that put blocks of 8 MiB

@@ -29,8 +29,13 @@ set_target_properties(wavamr_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${WAVAMR_PYTHON_PACKAGE_DIR}
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
+# wavamr::huge_pages: the executable's allocator (blocks of 8 MiB and more on
+# transparent huge pages; docs/library.md). It replaces operator new for the
+# wavamr libraries the module loads (they resolve it in the module's scope
+# first); it hands out malloc'd memory released by free(), so memory that
+# another extension's libstdc++ allocates or frees stays compatible.
 target_link_libraries(wavamr_python PRIVATE wavamr::pipeline wavamr::render wavamr::io wavamr::amr wavamr::wavelet
-                      nlohmann_json::nlohmann_json)
+                      wavamr::huge_pages nlohmann_json::nlohmann_json)
 
 file(GLOB _py RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wavamr/*.py)
 set(_copied)

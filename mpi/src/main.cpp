@@ -46,6 +46,7 @@
 #include "wavamr/io/vtu_piece.h"
 #include "wavamr/io/wabbit.h"
 #include "wavamr/parallel.h"
+#include "wavamr/process_memory.h"
 
 namespace {
 
@@ -53,15 +54,6 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 int rank = 0, ranks = 1;
-
-/// Peak resident memory of this process (the kernel's VmHWM), in bytes.
-long long peakRss() {
-    std::ifstream f("/proc/self/status");
-    std::string line;
-    while (std::getline(f, line))
-        if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
-    return 0;
-}
 
 /// Runs @p work on every rank and agrees on the outcome: 0, or the worst exit
 /// status of any rank (2 bad input, 1 failure) with the message of the lowest
@@ -284,7 +276,7 @@ int convertChombo(const Args& a, const wavamr::WabbitData& layout, Clock::time_p
 
     const double seconds = since(t0);
     const auto sec = gather(seconds), rd = gather(tRead), build = gather(tMesh), write = gather(tWrite);
-    const auto peak = gather(peakRss()), inBytes = gather(bytesRead), outBytes = gather(bytesWritten), halo = gather(haloBytes);
+    const auto peak = gather(wavamr::peakRssBytes()), inBytes = gather(bytesRead), outBytes = gather(bytesWritten), halo = gather(haloBytes);
     const auto blocks = gather((long long)own.size()), held = gather((long long)read.size()), nboxes = gather(boxes);
     const auto plan = gather(tPlan);
     if (rank == 0 && a.json) {
@@ -527,7 +519,7 @@ int convert(const Args& a) {
     // Figures, gathered on rank 0.
     const double seconds = since(t0);
     const auto sec = gather(seconds), read = gather(tRead), build = gather(tMesh), write = gather(tWrite);
-    const auto peak = gather(peakRss()), inBytes = gather(bytesRead), outBytes = gather(bytesWritten);
+    const auto peak = gather(wavamr::peakRssBytes()), inBytes = gather(bytesRead), outBytes = gather(bytesWritten);
     const auto blocks = gather(units), kept = gather(fieldBytes), context = gather(haloLeaves);
     const auto sTree = gather(stage[0]), sNodes = gather(stage[1]), sValues = gather(stage[2]), sCells = gather(stage[3]);
     const char* unit = wavelet ? "leaves" : "blocks";

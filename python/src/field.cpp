@@ -195,12 +195,14 @@ nlohmann::json figuresOf(const Field& f) {
     return j;
 }
 
-void save(const Field& f, const std::string& path, double quant, int version) {
+void save(const Field& f, const std::string& path, double quant, int version, int zstdLevel, int classStep) {
     const WaveletField& w = f.loaded.field;
     if (extensionOf(path) != ".h5" || path.size() < 7 || path.compare(path.size() - 7, 7, ".wlt.h5") != 0)
         throw InputError(fileMessage(path, "the output of encode must end in .wlt.h5"));
-    if (version != 1 && version != 2) throw InputError("--format-version: must be 1 or 2");
+    if (version < 1 || version > 3) throw InputError("--format-version: must be 1, 2 or 3");
     if (!(quant >= 0) || quant > 1e6) throw InputError("--quant: must be in [0, 1e6]");
+    if (zstdLevel < 1 || zstdLevel > 19) throw InputError("--zstd-level: must be in 1..19");
+    if (classStep < 1 || classStep > 8) throw InputError("--class-step: must be in 1..8");
     checkOutputPath(path);
     checkNotAnInput(path, {f.path});
     requireRepresentable(w, f.path);
@@ -209,6 +211,8 @@ void save(const Field& f, const std::string& path, double quant, int version) {
     o.version = version;
     if (version >= 2) {
         o.quantisation = quant;
+        o.zstdLevel = zstdLevel;
+        o.classStepLog2 = classStep;
         o.float32Values = w.sourceType == "float32";
     }
     py::gil_scoped_release release;
@@ -412,13 +416,18 @@ numpy arrays are (nz, ny, nx) in C order (x fastest), as ``.npy`` files.)doc");
             a.attr("setflags")(py::arg("write") = false);
             return a;
         }, "Level-0 grid values (read-only view, no copy), numpy order.")
-        .def("save", &save, py::arg("path"), py::arg("quant") = 0.5, py::arg("format_version") = 2, R"doc(
-Writes the field to a wavamr wavelet file (``*.wlt.h5``), as ``wavamr encode`` does.
+        .def("save", &save, py::arg("path"), py::arg("quant") = 0.5, py::arg("format_version") = 3, py::arg("zstd_level") = 9,
+             py::arg("class_step") = 3, R"doc(
+Writes the field to a wavamr wavelet file (``*.wlt.h5``), as ``wavamr encode`` does: the same
+options give the same bytes.
 
 :param path: the output, ending in ``.wlt.h5``; written atomically (no file on failure).
-:param quant: quantisation of the kept details (format 2): step 2*quant*eps*||u||; 0 stores
-    them unquantised (float32 for a float32 input). Default 0.5, the CLI's ``--quant``.
-:param format_version: 2 (coded details) or 1. Default 2.
+:param quant: quantisation of the kept details (formats 2 and 3): step 2*quant*eps*||u||; 0
+    stores them unquantised (float32 for a float32 input). Default 0.5, the CLI's ``--quant``.
+:param format_version: 3 (coded, progressive: a reader at a larger eps reads a prefix),
+    2 (coded) or 1 (uint64 index + float64 value per detail). Default 3, as the CLI.
+:param zstd_level: zstd level of the coded streams, 1..19. Default 9.
+:param class_step: format 3: magnitude classes 2^S apart, S in 1..8. Default 3.
 :raises InputError: a bad name or option, or the path is the field's own input.)doc")
         .def("decode", &decodeField, py::arg("level") = py::none(), py::arg("region") = py::none(), R"doc(
 The field on the grid of a level, as ``wavamr decode --level L --region R`` writes it.

@@ -61,6 +61,15 @@ class EncodeDecode(TempDirTest):
         same = wavamr.encode(u, eps=1e-3, order=6, periodic=(True, False, True))
         np.testing.assert_array_equal(same.decode(), f.decode())
         f.save(self.path("py.wlt.h5"))
+        # The same file, byte for byte, at the defaults (format 3) and at each other format.
+        with open(self.path("py.wlt.h5"), "rb") as a, open(self.path("cli.wlt.h5"), "rb") as b:
+            self.assertEqual(a.read(), b.read())
+        for version in (1, 2):
+            cli("encode", npy, "-o", self.path("cli%d.wlt.h5" % version), "--eps", "1e-3", "--order", "6", "--periodic", "xz",
+                "--format-version", version, "--zstd-level", 5, "--json")
+            f.save(self.path("py%d.wlt.h5" % version), format_version=version, zstd_level=5)
+            with open(self.path("py%d.wlt.h5" % version), "rb") as a, open(self.path("cli%d.wlt.h5" % version), "rb") as b:
+                self.assertEqual(a.read(), b.read(), version)
         # Both files decode to the same values, bit for bit (CLI decode vs the module's).
         cli("decode", self.path("cli.wlt.h5"), "-o", self.path("cli.npy"), "--dtype", "float64", "--json")
         want = np.load(self.path("cli.npy"))
@@ -112,6 +121,19 @@ class NoCopies(unittest.TestCase):
         self.assertFalse(c1.flags.writeable)
         e = f.evaluate(np.zeros((4, 3)), coordinates="index")
         self.assertEqual(type(e.base).__name__, "PyCapsule")
+
+    def test_large_vectors_come_from_the_huge_page_allocator(self):
+        # The module links wavamr::huge_pages (docs/library.md): a vector of
+        # 8 MiB and more starts on a 2 MiB boundary (posix_memalign), which
+        # glibc's own mmap'd chunks never do (they start 16 bytes into a page).
+        # The decode hands that vector to numpy without a copy.
+        f = wavamr.encode(smooth((129, 129, 65)), eps=1e-2)
+        big = f.decode()
+        self.assertGreaterEqual(big.nbytes, 8 << 20)
+        self.assertEqual(big.ctypes.data % (2 << 20), 0, hex(big.ctypes.data))
+        small = f.decode(level=f.max_level - 1)
+        self.assertLess(small.nbytes, 8 << 20)
+        self.assertNotEqual(small.ctypes.data % (2 << 20), 0)  # small ones stay plain malloc
 
 
 class Gil(unittest.TestCase):

@@ -1,6 +1,7 @@
 #pragma once
 /// @file memory.h
-/// Memory as the kernel sees it, and the preflight: every stage of a job
+/// The preflight (the probes of memory as the kernel sees it are in
+/// wavamr/process_memory.h, of the core): every stage of a job
 /// declares the bytes it will allocate (from the *WorkBytes functions beside the
 /// code that allocates), the plan adds them to what is resident, and a job whose
 /// prediction exceeds its limit is refused before anything large is allocated.
@@ -9,26 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "wavamr/process_memory.h"  // currentRssBytes, peakRssBytes, resetPeakRss, availableMemoryBytes, parseByteSize
+
 namespace wavamr {
-
-/// Resident memory of this process now (VmRSS), in bytes.
-long long currentRssBytes();
-/// Peak resident memory of this process (VmHWM, or since the last resetPeakRss), in bytes.
-long long peakRssBytes();
-/// Resets the kernel's high-water mark to the current RSS (Linux: 5 into
-/// /proc/self/clear_refs), which also resets what the parent sees as the
-/// process's peak (wait4's ru_maxrss, `/usr/bin/time -f %M`). Does nothing
-/// when the environment variable WAVAMR_KEEP_PEAK is set (benchmarks: the
-/// kernel's figure is then the whole run's peak).
-/// @return false where the kernel refuses it or WAVAMR_KEEP_PEAK is set.
-bool resetPeakRss();
-/// Memory the machine has available now (MemAvailable), in bytes.
-long long availableMemoryBytes();
-
-/// "123", "1.5G", "800M", "64k", "2GiB" (powers of 1024) in bytes.
-/// @param option named in the message ("--max-memory").
-/// @throws InputError for anything else, zero, negative, or more than 2^60 bytes.
-long long parseByteSize(const std::string& text, const std::string& option = "--max-memory");
 
 /// "12.3 MB" (decimal megabytes, as the figures are printed).
 std::string megabytesText(long long bytes);
