@@ -186,6 +186,23 @@ int sharedTemp(const std::string& output, std::unique_ptr<wavamr::AtomicOutput>&
     return 0;
 }
 
+/// Writes @p output as one HDF5 file shared by every rank: the temporary beside
+/// it named by rank 0 (sharedTemp), @p body(file, dxpl) on every rank inside
+/// withSharedFile, then the rename by rank 0. Returns the agreed status; on
+/// failure nothing is left (the temporary goes with rank 0's AtomicOutput).
+template <class Body>
+int writeSharedOutput(const std::string& output, Body&& body) {
+    std::unique_ptr<wavamr::AtomicOutput> out;
+    std::string temp;
+    int status = sharedTemp(output, out, temp);
+    if (status) return status;
+    status = together([&] { withSharedFile(temp, output, body); });
+    if (status) return status;
+    return together([&] {
+        if (rank == 0) out->commit();
+    });
+}
+
 /// Chombo .hdf5 output (docs/mpi.md): every rank plans the file's levels and
 /// boxes from the layout (O(blocks), the same on every rank: nothing to
 /// gather), owns the boxes of its blocks and the refined tiles at their
@@ -243,11 +260,7 @@ int convertChombo(const Args& a, const wavamr::WabbitData& layout, Clock::time_p
     static const std::vector<double> none;
     parts->setValues(data.values.empty() ? none : data.values[0], slot);
 
-    std::unique_ptr<AtomicOutput> out;
-    std::string temp;
-    status = sharedTemp(a.output, out, temp);
-    if (status) return status;
-    status = together([&] {
+    {
         const auto t = Clock::now();
         ChomboShare share;
         share.writer = rank;
@@ -260,19 +273,15 @@ int convertChombo(const Args& a, const wavamr::WabbitData& layout, Clock::time_p
                     ++boxes;
                     bytesWritten += 8 * chomboBoxValues(f.levels[l].boxes[n], f.spaceDim, f.nodeCentred);
                 }
-        withSharedFile(temp, a.output, [&](hid_t file, hid_t dxpl) {
+        status = writeSharedOutput(a.output, [&](hid_t file, hid_t dxpl) {
             share.dxpl = dxpl;
             writeChomboShared(file, a.output, f, [&](std::size_t level, std::size_t first, std::size_t end, double* v) {
                 parts->fill(level, first, end, v);
             }, share);
         });
         tWrite = since(t);
-    });
-    if (status) return status;
-    status = together([&] {
-        if (rank == 0) out->commit();
-    });
-    if (status) return status;
+        if (status) return status;
+    }
 
     const double seconds = since(t0);
     const auto sec = gather(seconds), rd = gather(tRead), build = gather(tMesh), write = gather(tWrite);
@@ -496,24 +505,12 @@ int convert(const Args& a) {
         status = writePieces(a, mesh, tWrite, bytesWritten);
         if (status) return status;
     } else {
-        // The temporary file beside the output: named by rank 0, renamed by it at the end.
-        std::unique_ptr<AtomicOutput> out;
-        std::string temp;
-        status = sharedTemp(a.output, out, temp);
+        const auto t = Clock::now();
+        status = writeSharedOutput(a.output, [&](hid_t file, hid_t dxpl) { detail::writeVtkHdfPartition(file, mesh, parts, wo, dxpl, a.output); });
+        tWrite = since(t);
         if (status) return status;
-
-        status = together([&] {
-            const auto t = Clock::now();
-            withSharedFile(temp, a.output, [&](hid_t file, hid_t dxpl) { detail::writeVtkHdfPartition(file, mesh, parts, wo, dxpl, a.output); });
-            bytesWritten = (long long)(mesh.points.size() * 4 + mesh.values.size() * 9 + mesh.cellLevel.size() * 2) +
-                           (long long)(mesh.cellCount() * mesh.nodesPerCell + mesh.cellCount() + 1) * (parts.wideIds ? 8 : 4);
-            tWrite = since(t);
-        });
-        if (status) return status;
-        status = together([&] {
-            if (rank == 0) out->commit();
-        });
-        if (status) return status;
+        bytesWritten = (long long)(mesh.points.size() * 4 + mesh.values.size() * 9 + mesh.cellLevel.size() * 2) +
+                       (long long)(mesh.cellCount() * mesh.nodesPerCell + mesh.cellCount() + 1) * (parts.wideIds ? 8 : 4);
     }
 
     // Figures, gathered on rank 0.
