@@ -46,7 +46,8 @@ struct RenderArgs {
     double scalingCutoff = 0, waveletCutoff = 0, screenSpacePixels = 1;
     int coarse = 64, coarseLevel = -1, maxLevel = -1, frames = 1;
     double orbit = 360;
-    bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false, noSkip = false, directSum = false, noCoarseSteps = false;
+    bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false, noSkip = false, directSum = false, noCoarseSteps = false,
+         genericMarch = false;
 };
 
 constexpr int kMaxSize = 16384;
@@ -161,6 +162,8 @@ void addRenderCommand(CLI::App& app) {
         ->check(finiteIn(1e-3, 100));
     cmd->add_flag("--fixed-step", a->fixedStep, "Same step everywhere (--step times the finest spacing) instead of adaptive steps");
     cmd->add_flag("--no-empty-skip", a->noSkip, "Take every sample, also where the field's bounds meet only zero opacity (the image is the same: to measure what empty-space skipping saves)");
+    cmd->add_flag("--generic-march", a->genericMarch, "amr: march rays by the ray caster's generic loop (the sampler asked per span, region "
+                                                      "and run of samples) instead of the AMR sampler's own leaf walk (the same image: to measure what the walk saves)");
     cmd->add_option("--min-transmittance", a->minTransmittance, "Early ray termination below this transmittance, in [0, 1); 0 never (default 1e-3)")->check(finiteIn(0, 1));
     cmd->add_option("--frames", a->frames, "Turntable: render N frames in one process (setup paid once), azimuth advancing by --orbit / N per frame; "
                                            "writes OUT_0000.png ... (and OUT.mp4 when ffmpeg is on PATH); --json gives the seconds of each frame (default 1)");
@@ -357,6 +360,7 @@ void addRenderCommand(CLI::App& app) {
         ro.adaptive = !a->fixedStep;
         ro.minTransmittance = a->minTransmittance;
         ro.skipEmpty = !a->noSkip;
+        ro.samplerMarch = !a->genericMarch;
         ro.progress = bar.callback();
         // One frame, or a turntable: the same sampler, the camera turned about
         // the view-up by orbit / frames per frame.

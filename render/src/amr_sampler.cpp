@@ -495,9 +495,10 @@ inline double leafTrilinear(const double* v, const double t[3]) {
 double AmrSampler::evaluate(const Leaf& L, const double u[3], SampleCounters* counters) const {
     const int j = L.level;
     const auto& s = stride_[std::size_t(j)];
+    const auto& is = inverseStride_[std::size_t(j)];  // powers of two: the product is the quotient, bit for bit
     double t[3], uc[3];
     for (int a = 0; a < 3; ++a) {
-        t[a] = std::clamp((u[a] - L.lo[a]) / s[std::size_t(a)], 0.0, 1.0);
+        t[a] = std::clamp((u[a] - L.lo[a]) * is[std::size_t(a)], 0.0, 1.0);
         uc[a] = L.lo[a] + t[a] * s[std::size_t(a)];
     }
     double f = leafTrilinear(L.v, t);
@@ -594,8 +595,12 @@ void AmrSampler::leafBoundsAtFine(const std::array<double, 3>& uin, double& lo, 
 }
 
 std::int64_t AmrSampler::macroCell(const double u[3]) const {
-    const auto& n = cells_[std::size_t(macroLevel_)];
     std::int64_t c[3];
+    return macroCell(u, c);
+}
+
+std::int64_t AmrSampler::macroCell(const double u[3], std::int64_t c[3]) const {
+    const auto& n = cells_[std::size_t(macroLevel_)];
     for (int a = 0; a < 3; ++a)
         c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(macroLevel_)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
     return c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]);
@@ -667,33 +672,22 @@ double AmrSampler::value(Vec3 p) const {
     return valueAtFine(u);
 }
 
-Span AmrSampler::span(const RayContext& ctx, double t) const {
-    const Vec3 p = ctx.ray.at(t);
-    double u[3];
+double AmrSampler::macroExit(const RayContext& ctx, const std::int64_t c[3], double t) const {
+    // One level throughout: the spans of its leaves would merge; its faces are theirs.
+    const auto& sm = stride_[std::size_t(macroLevel_)];
+    double exit = INFINITY;
     for (int a = 0; a < 3; ++a) {
         const double d = ctx.ray.direction[a];
-        u[a] = (p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)] + (d > 0 ? kNudge : d < 0 ? -kNudge : 0.0);
-        u[a] = std::clamp(u[a], 0.0, double(extent_[std::size_t(a)]));
+        if (d == 0) continue;
+        const double face = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * double(c[a] * sm[std::size_t(a)] + (d > 0 ? sm[std::size_t(a)] : 0));
+        exit = std::min(exit, (face - ctx.ray.origin[a]) / d);
     }
-    const std::int64_t m = macroCell(u);
-    if (macroLeafLevel_[std::size_t(m)] >= 0) {
-        // One level throughout: the spans of its leaves would merge; its faces are theirs.
-        const int lev = macroLeafLevel_[std::size_t(m)];
-        const auto& sm = stride_[std::size_t(macroLevel_)];
-        const auto& nm = cells_[std::size_t(macroLevel_)];
-        const std::int64_t c[3] = {m % nm[0], (m / nm[0]) % nm[1], m / (std::int64_t(nm[0]) * nm[1])};
-        double exit = INFINITY;
-        for (int a = 0; a < 3; ++a) {
-            const double d = ctx.ray.direction[a];
-            if (d == 0) continue;
-            const double face = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * double(c[a] * sm[std::size_t(a)] + (d > 0 ? sm[std::size_t(a)] : 0));
-            exit = std::min(exit, (face - ctx.ray.origin[a]) / d);
-        }
-        const double minAdvance = kNudge * levelStep_.back();
-        if (!(exit > t + minAdvance)) exit = t + minAdvance;
-        return {exit, levelStep_[std::size_t(lev)]};
-    }
-    const Leaf& L = leaves_[std::size_t(locateCached(u, nullptr))];
+    const double minAdvance = kNudge * levelStep_.back();
+    if (!(exit > t + minAdvance)) exit = t + minAdvance;
+    return exit;
+}
+
+double AmrSampler::leafExit(const RayContext& ctx, const Leaf& L, double t) const {
     const auto& s = stride_[L.level];
     double exit = INFINITY;
     for (int a = 0; a < 3; ++a) {
@@ -704,7 +698,240 @@ Span AmrSampler::span(const RayContext& ctx, double t) const {
     }
     const double minAdvance = kNudge * levelStep_.back();
     if (!(exit > t + minAdvance)) exit = t + minAdvance;
-    return {exit, levelStep_[L.level]};
+    return exit;
+}
+
+void AmrSampler::spanPoint(const RayContext& ctx, double t, double u[3]) const {
+    const Vec3 p = ctx.ray.at(t);
+    for (int a = 0; a < 3; ++a) {
+        const double d = ctx.ray.direction[a];
+        u[a] = (p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)] + (d > 0 ? kNudge : d < 0 ? -kNudge : 0.0);
+        u[a] = std::clamp(u[a], 0.0, double(extent_[std::size_t(a)]));
+    }
+}
+
+Span AmrSampler::span(const RayContext& ctx, double t) const {
+    double u[3];
+    spanPoint(ctx, t, u);
+    std::int64_t c[3];
+    const std::int64_t m = macroCell(u, c);
+    if (macroLeafLevel_[std::size_t(m)] >= 0) return {macroExit(ctx, c, t), levelStep_[std::size_t(macroLeafLevel_[std::size_t(m)])]};
+    const Leaf& L = leaves_[std::size_t(locateCached(u, nullptr))];
+    return {leafExit(ctx, L, t), levelStep_[L.level]};
+}
+
+std::int64_t AmrSampler::locateNear(const double u[3], int& level, SampleCounters* counters) const {
+    if (counters) ++counters->termsVisited;
+    int jmin = 0;
+    if (!top_.empty()) {
+        const auto& n = cells_[std::size_t(topLevel_)];
+        std::int64_t c[3];
+        for (int a = 0; a < 3; ++a)
+            c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(topLevel_)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
+        const std::int32_t t = top_[std::size_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]))];
+        if (t >= 0) {
+            level = leaves_[std::size_t(t)].level;
+            return t;
+        }
+        jmin = topLevel_ + 1;  // split there: a finer leaf
+    }
+    // The leaf's cell at level j (clamped as the descent clamps: the same cell).
+    auto key = [&](int j) {
+        const auto& n = cells_[std::size_t(j)];
+        std::int64_t c[3];
+        for (int a = 0; a < 3; ++a)
+            c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(j)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
+        return std::uint64_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]));
+    };
+    // The leaves tile the domain, so the cell of level j around u is a leaf,
+    // split (the leaf is finer) or inside a coarser leaf: start at the level
+    // of the previous leaf (usually the answer, one look-up) and go down or up.
+    const int j0 = std::clamp(level, jmin, J_);
+    std::uint64_t k = key(j0);
+    std::int64_t r = leafCells_[std::size_t(j0)].find(k);
+    if (r >= 0) return levelOffset_[std::size_t(j0)] + r;
+    if (j0 < J_ && split_[std::size_t(j0)].contains(k)) {
+        for (int j = j0 + 1;; ++j) {
+            k = key(j);
+            if (j == J_ || !split_[std::size_t(j)].contains(k)) {
+                level = j;
+                return levelOffset_[std::size_t(j)] + leafCells_[std::size_t(j)].find(k);
+            }
+        }
+    }
+    for (int j = j0 - 1; j >= jmin; --j) {
+        r = leafCells_[std::size_t(j)].find(key(j));
+        if (r >= 0) {
+            level = j;
+            return levelOffset_[std::size_t(j)] + r;
+        }
+    }
+    return locate(u, nullptr);  // not reached on a tree that tiles the grid
+}
+
+bool AmrSampler::march(const RayContext& ctx, double t0, double t1, const TransferLookup& tf, const MarchSettings& ms,
+                       RayComposite& acc, SampleCounters& counters, MarchCounters& mc) const {
+    // One merged span at a time, as castRay's generic loop: the spans (their
+    // ends and steps exactly span()'s, the leaf found once per span), then the
+    // span's samples, each in the leaf that holds its point (the box checked,
+    // else the descent: the leaf sample() would use, so the same values).
+    struct Seg {
+        double end;
+        std::int64_t id;  ///< >= 0 a leaf; < 0 a macro cell of one level, -1 - index
+    };
+    thread_local std::vector<Seg> segs;
+    int spanLevel = 0, sampleLevel = 0;
+    auto spanAt = [&](double t, Seg& seg) {
+        double u[3];
+        spanPoint(ctx, t, u);
+        std::int64_t c[3];
+        const std::int64_t m = macroCell(u, c);
+        const int lev = macroLeafLevel_[std::size_t(m)];
+        if (lev >= 0) {
+            seg = {macroExit(ctx, c, t), -1 - m};
+            return levelStep_[std::size_t(lev)];
+        }
+        const std::int64_t leaf = locateNear(u, spanLevel, &counters);
+        const Leaf& L = leaves_[std::size_t(leaf)];
+        seg = {leafExit(ctx, L, t), leaf};
+        return levelStep_[L.level];
+    };
+    auto inBox = [&](const double u[3], const std::int32_t lo[3], const int size[3]) {
+        bool in = true;
+        for (int a = 0; a < 3; ++a) {
+            const double hi = double(lo[a] + size[a]);
+            in &= u[a] >= double(lo[a]) && (u[a] < hi || (u[a] == hi && hi == double(extent_[std::size_t(a)])));
+        }
+        return in;
+    };
+    const Leaf* cur = nullptr;  ///< the leaf of the last sample (nullptr: an empty macro cell)
+    double boxLo[3] = {0, 0, 0}, boxHi[3] = {-1, -1, -1};
+    bool curEmpty = false;
+    // Where the ray leaves the current box, less a margin against round-off:
+    // the points of later samples before it lie in the box (it is convex and
+    // holds the last sample's point), so an empty box's samples are passed
+    // over without computing their points.
+    const double margin = 1e-7 * levelStep_.back();
+    double boxExit = -INFINITY;
+    auto setBoxExit = [&]() {
+        double exit = INFINITY;
+        for (int a = 0; a < 3; ++a) {
+            const double d = ctx.ray.direction[a];
+            if (d == 0) continue;
+            const double face = origin_[std::size_t(a)] + spacing_[std::size_t(a)] * (d > 0 ? boxHi[a] : boxLo[a]);
+            exit = std::min(exit, (face - ctx.ray.origin[a]) / d);
+        }
+        boxExit = exit - margin;
+    };
+    Seg pending{0, 0};
+    double pendingAt = NAN, pendingStep = 0;
+    double t = t0;
+    while (t < t1) {
+        Seg s;
+        double step0;
+        if (pendingAt == t) {
+            s = pending;
+            step0 = pendingStep;
+        } else {
+            step0 = spanAt(t, s);
+        }
+        pendingAt = NAN;
+        segs.clear();
+        segs.push_back(s);
+        double end = std::min(s.end, t1);
+        while (end < t1) {  // merge the following spans of the same step
+            Seg nx;
+            const double st = spanAt(end, nx);
+            if (st != step0) {
+                pending = nx;
+                pendingAt = end;
+                pendingStep = st;
+                break;
+            }
+            segs.push_back(nx);
+            end = std::min(nx.end, t1);
+        }
+        const double step = step0 * ms.stepFactor;
+        if (!(end > t)) end = std::min(t1, t + step);  // guard against a span that does not advance
+        ++mc.spans;
+        const double len = end - t;
+        const std::int64_t n = std::max<std::int64_t>(1, std::int64_t(std::ceil(len / step - 1e-9)));
+        const double d = len / double(n);
+        const double base = t + 0.5 * d;
+        std::size_t si = 0;
+        for (std::int64_t k = 0; k < n; ++k) {
+            const double tk = base + double(k) * d;
+            if (curEmpty && tk < boxExit) {
+                ++mc.skipped;
+                continue;
+            }
+            while (si + 1 < segs.size() && !(tk < segs[si].end)) ++si;
+            const Vec3 p = ctx.ray.at(tk);
+            double u[3];
+            bool inside = true;
+            for (int a = 0; a < 3; ++a) {
+                u[a] = std::clamp((p[a] - origin_[std::size_t(a)]) * inverseSpacing_[std::size_t(a)], 0.0,
+                                  double(extent_[std::size_t(a)]));
+                inside &= u[a] >= boxLo[a] && (u[a] < boxHi[a] || (u[a] == boxHi[a] && boxHi[a] == double(extent_[std::size_t(a)])));
+            }
+            if (!inside) {
+                // The span's region first (an empty macro cell, or its leaf), else the descent.
+                const std::int64_t id = segs[si].id;
+                std::int64_t leaf = -1;
+                bool found = false;
+                if (id < 0) {
+                    const std::int64_t m = -1 - id;
+                    const auto& mb = macroBounds_[std::size_t(m)];
+                    if (ms.skip && tf.zeroOver(mb[0], mb[1])) {
+                        const auto& sm = stride_[std::size_t(macroLevel_)];
+                        const auto& nm = cells_[std::size_t(macroLevel_)];
+                        const std::int32_t lo[3] = {std::int32_t((m % nm[0]) * sm[0]), std::int32_t(((m / nm[0]) % nm[1]) * sm[1]),
+                                                    std::int32_t((m / (std::int64_t(nm[0]) * nm[1])) * sm[2])};
+                        const int size[3] = {sm[0], sm[1], sm[2]};
+                        if (inBox(u, lo, size)) {
+                            found = true;
+                            cur = nullptr;
+                            curEmpty = true;
+                            for (int a = 0; a < 3; ++a) {
+                                boxLo[a] = lo[a];
+                                boxHi[a] = double(lo[a]) + size[a];
+                            }
+                            setBoxExit();
+                        }
+                    }
+                } else {
+                    const Leaf& L = leaves_[std::size_t(id)];
+                    const auto& sz = stride_[L.level];
+                    const int size[3] = {sz[0], sz[1], sz[2]};
+                    if (inBox(u, L.lo, size)) leaf = id;
+                }
+                if (!found) {
+                    if (leaf < 0) leaf = locateNear(u, sampleLevel, &counters);
+                    cur = &leaves_[std::size_t(leaf)];
+                    sampleLevel = cur->level;
+                    const auto& sz = stride_[cur->level];
+                    for (int a = 0; a < 3; ++a) {
+                        boxLo[a] = cur->lo[a];
+                        boxHi[a] = double(cur->lo[a]) + sz[std::size_t(a)];
+                    }
+                    curEmpty = ms.skip && tf.zeroOver(cur->minValue, cur->maxValue);
+                    if (curEmpty) setBoxExit();
+                }
+            }
+            if (curEmpty) {
+                ++mc.skipped;
+                continue;
+            }
+            const double v = evaluate(*cur, u, &counters);
+            ++counters.samples;
+            if (acc.add(v, d, tf, ms.minTransmittance)) {
+                ++mc.terminated;
+                return true;
+            }
+        }
+        t = end;
+    }
+    return true;
 }
 
 void AmrSampler::sample(const RayContext& ctx, double t0, double dt, std::int64_t first, int n, double* values,

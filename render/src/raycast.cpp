@@ -23,7 +23,25 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
     if (ctx.footprintSlope > 0) t0 = std::max(t0, 0.0);  // perspective: nothing behind the eye
     if (!(t1 > t0)) return;
     ++stats.rays;
-    double T = 1.0, r = 0, g = 0, b = 0;
+    RayComposite acc;
+    if (opt.adaptive && opt.samplerMarch) {
+        MarchSettings ms;
+        ms.stepFactor = opt.stepFactor;
+        ms.minTransmittance = opt.minTransmittance;
+        ms.skip = opt.skipEmpty && tf.hasZeroIntervals();
+        MarchCounters mc;
+        if (sampler.march(ctx, t0, t1, tf, ms, acc, counters, mc)) {
+            stats.spans += mc.spans;
+            stats.skipped += mc.skipped;
+            stats.terminated += mc.terminated;
+            out[0] = acc.r;
+            out[1] = acc.g;
+            out[2] = acc.b;
+            out[3] = 1.0 - acc.T;
+            return;
+        }
+        acc = RayComposite();
+    }
     double values[kBatch];
     const double fixedStep = opt.stepFactor * sampler.finestStep();
     double t = t0;
@@ -84,17 +102,7 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
             const int m = int(limit - i0);
             sampler.sample(ctx, base, d, i0, m, values, counters);
             for (int i = 0; i < m; ++i) {
-                const double a = tf.extinction(values[i]);
-                if (a <= 0) continue;
-                const double alpha = 1.0 - std::exp(-a * d);
-                Rgb c;
-                tf.color(values[i], c);
-                const double w = T * alpha;
-                r += w * c.r;
-                g += w * c.g;
-                b += w * c.b;
-                T *= 1.0 - alpha;
-                if (T < opt.minTransmittance) {
+                if (acc.add(values[i], d, tf, opt.minTransmittance)) {
                     stopped = true;
                     ++stats.terminated;
                     break;
@@ -104,10 +112,10 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
         }
         t = end;
     }
-    out[0] = r;
-    out[1] = g;
-    out[2] = b;
-    out[3] = 1.0 - T;
+    out[0] = acc.r;
+    out[1] = acc.g;
+    out[2] = acc.b;
+    out[3] = 1.0 - acc.T;
 }
 
 RadianceImage renderImage(const FieldSampler& sampler, const Camera& camera, const TransferFunction& tf,

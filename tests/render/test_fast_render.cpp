@@ -242,3 +242,58 @@ TEST(FastWavelet, BlockBoundsHoldAndSkippingKeepsTheBytes) {
     sc.blockBounds(0, lo, hi);
     EXPECT_TRUE(std::isinf(lo) && std::isinf(hi));
 }
+
+// The AMR sampler's own march (RenderOptions::samplerMarch, the default)
+// against the generic loop it replaces (span, valueRegion and sample asked in
+// turn): the same bytes, for conforming and plain leaves, orthographic and
+// perspective, a transfer function with empty intervals and one without,
+// skipping on and off, two step factors and early termination off; 1 and 2
+// threads. The march takes no more samples.
+TEST(FastAmr, OwnMarchKeepsTheGenericLoopsBytes) {
+    std::int64_t marched = 0;
+    for (const Case& c : cases()) {
+        const WaveletField f = encodeCase(c, 1e-3);
+        const Amr a(f);
+        for (bool conforming : {true, false}) {
+            AmrSamplerOptions o;
+            o.conforming = conforming;
+            const AmrSampler s(a.tree, a.nodes, a.values, f, o);
+            for (Projection proj : {Projection::Perspective, Projection::Orthographic}) {
+                ViewOptions view;
+                view.width = 64;
+                view.height = 52;
+                view.azimuth = 30;
+                view.elevation = 20;
+                view.projection = proj;
+                const Camera cam = cameraForBounds(s.bounds(), view);
+                const double density = 8.0 / s.bounds().largestSide();
+                for (int t = 0; t < 2; ++t) {
+                    const TransferFunction tf = t == 0 ? hollow(f.inputMin, f.inputMax, density)
+                                                       : presetTransferFunction("viridis", f.inputMin, f.inputMax, density);
+                    for (int variant = 0; variant < 3; ++variant) {
+                        RenderOptions generic, own;
+                        generic.samplerMarch = false;
+                        if (variant == 1) generic.skipEmpty = own.skipEmpty = false;
+                        if (variant == 2) {
+                            generic.stepFactor = own.stepFactor = 0.3;
+                            generic.minTransmittance = own.minTransmittance = 0;
+                        }
+                        RenderStats sg, so;
+                        const RadianceImage ref = renderImage(s, cam, tf, generic, &sg);
+                        const RadianceImage img = renderImage(s, cam, tf, own, &so);
+                        EXPECT_TRUE(sameBytes(ref, img)) << c.order << " conforming " << conforming << " tf " << t << " variant " << variant;
+                        EXPECT_EQ(sg.spans, so.spans);
+                        EXPECT_EQ(sg.terminated, so.terminated);
+                        EXPECT_LE(so.samples, sg.samples);
+                        marched += so.samples;
+                        if (variant == 0) {
+                            tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+                            EXPECT_TRUE(sameBytes(renderImage(s, cam, tf, own), img));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(marched, 0);
+}

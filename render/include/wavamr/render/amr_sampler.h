@@ -93,6 +93,12 @@ public:
     /// corner values and the hanging nodes' values: the interpolant in a leaf
     /// is a convex combination of them).
     bool valueRegion(const RayContext& ray, double t, const TransferLookup& tf, ValueRegion& region) const override;
+    /// The ray caster's fast path (FieldSampler::march): each span's leaf is
+    /// found once, by a descent that starts at the previous leaf's level, and
+    /// the span's samples take it after a box check; the spans, sample
+    /// positions, values and compositing are the generic loop's.
+    bool march(const RayContext& ray, double t0, double t1, const TransferLookup& tf, const MarchSettings& settings,
+               RayComposite& acc, SampleCounters& counters, MarchCounters& marchCounters) const override;
     /// Macro cells whose leaves share one level (span() crosses them at once).
     std::int64_t uniformMacroCells() const;
 
@@ -168,6 +174,15 @@ private:
     std::vector<std::int8_t> macroLeafLevel_;
     std::vector<std::array<double, 2>> macroBounds_;
     std::int64_t macroCell(const double u[3]) const;
+    std::int64_t macroCell(const double u[3], std::int64_t cell[3]) const;  ///< also its cell coordinates
+    /// span()'s point: ray.at(t) in fine units, nudged past a face along the ray's direction, clamped.
+    void spanPoint(const RayContext& ray, double t, double u[3]) const;
+    /// span()'s end in macro cell @p m (of one level) and in leaf @p L, from @p t.
+    double macroExit(const RayContext& ray, const std::int64_t cell[3], double t) const;
+    double leafExit(const RayContext& ray, const Leaf& L, double t) const;
+    /// The leaf locate() finds, its descent started at @p level (in: a guess,
+    /// e.g. the previous leaf's level; out: the leaf's level).
+    std::int64_t locateNear(const double u[3], int& level, SampleCounters* counters) const;
     /// The ray's interval in the world box of fine corners lo .. lo + size (open, shrunk by the margin).
     bool boxInterval(const RayContext& ray, double t, const std::int64_t lo[3], const int size[3], double& enter, double& exit) const;
     KeyIndex nodeIndex_;                          ///< leaf corners, padded fine index (periodic wrapped)

@@ -45,6 +45,12 @@ struct RenderOptions {
     /// Exact: such samples would add nothing, so the image is the same bytes
     /// with it on or off; only the sample count falls. Default true.
     bool skipEmpty = true;
+    /// With adaptive steps, let the sampler march each ray itself where it
+    /// can (FieldSampler::march: the AMR sampler walks the leaves once per
+    /// ray instead of locating each leaf for every question): the same spans,
+    /// sample positions and compositing as the generic loop. false: the
+    /// generic loop always (to compare and to measure). Default true.
+    bool samplerMarch = true;
     ProgressCallback progress;  ///< optional progress (called from worker threads, serialised).
 };
 

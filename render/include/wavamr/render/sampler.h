@@ -7,6 +7,7 @@
 /// wavelet summation (wavelet_sampler.h) implement it; an AMR-tree sampler
 /// plugs in the same way (its regions: the leaf cells, leaf to leaf).
 
+#include <cmath>
 #include <cstdint>
 
 #include "wavamr/render/geometry.h"
@@ -49,6 +50,44 @@ struct SampleCounters {
     std::int64_t termsVisited = 0;    ///< wavelet nodes looked at (summed or not: support missing the sample)
 };
 
+/// Front-to-back emission-absorption compositing of one ray (raycast.h's
+/// formula), shared by the ray caster and the samplers' own marches
+/// (FieldSampler::march) so that both add a sample the same way, bit for bit.
+struct RayComposite {
+    double T = 1.0;            ///< transmittance so far
+    double r = 0, g = 0, b = 0;///< radiance so far
+    /// Adds the sample of value @p v standing for a slab of length @p d.
+    /// @return true once the transmittance is below @p minTransmittance (stop the ray).
+    bool add(double v, double d, const TransferLookup& tf, double minTransmittance) {
+        const double a = tf.extinction(v);
+        if (a <= 0) return false;
+        const double alpha = 1.0 - std::exp(-a * d);
+        Rgb c;
+        tf.color(v, c);
+        const double w = T * alpha;
+        r += w * c.r;
+        g += w * c.g;
+        b += w * c.b;
+        T *= 1.0 - alpha;
+        return T < minTransmittance;
+    }
+};
+
+/// What FieldSampler::march is asked to do: the ray caster's adaptive
+/// stepping (raycast.h) with these settings.
+struct MarchSettings {
+    double stepFactor = 0.5;        ///< RenderOptions::stepFactor
+    double minTransmittance = 1e-3; ///< RenderOptions::minTransmittance
+    bool skip = true;               ///< empty-space skipping allowed (and the transfer function has zero intervals)
+};
+
+/// Counters of one march (added to RenderStats by the ray caster).
+struct MarchCounters {
+    std::int64_t spans = 0;       ///< merged spans marched
+    std::int64_t skipped = 0;     ///< samples not taken (their region's bounds meet only zero extinction)
+    std::int64_t terminated = 0;  ///< 1 if the ray stopped by the transmittance threshold
+};
+
 /// A field the ray caster can sample. Implementations are immutable after
 /// construction and safe to call from many threads at once.
 class FieldSampler {
@@ -77,6 +116,25 @@ public:
         (void)t;
         (void)tf;
         (void)region;
+        return false;
+    }
+    /// Optional fast path of the adaptive ray caster: the whole ray from
+    /// @p t0 to @p t1 in one call, with the generic loop's spans (span(),
+    /// merged while the step is the same), sample positions and compositing
+    /// (@p acc), so that the image is the generic loop's; a sampler can then
+    /// find each region once instead of once per question. @p acc starts
+    /// empty (T = 1). @return false where the sampler has none (the caller
+    /// then runs the generic loop; nothing was added). Default: false.
+    virtual bool march(const RayContext& ray, double t0, double t1, const TransferLookup& tf, const MarchSettings& settings,
+                       RayComposite& acc, SampleCounters& counters, MarchCounters& marchCounters) const {
+        (void)ray;
+        (void)t0;
+        (void)t1;
+        (void)tf;
+        (void)settings;
+        (void)acc;
+        (void)counters;
+        (void)marchCounters;
         return false;
     }
 };
