@@ -47,7 +47,7 @@ struct RenderArgs {
     int coarse = 64, coarseLevel = -1, maxLevel = -1, frames = 1;
     double orbit = 360;
     bool alpha = false, screenSpace = false, fixedStep = false, plainTrilinear = false, noSkip = false, directSum = false, noCoarseSteps = false,
-         genericMarch = false;
+         genericMarch = false, noEmptyCuts = false;
 };
 
 constexpr int kMaxSize = 16384;
@@ -164,6 +164,8 @@ void addRenderCommand(CLI::App& app) {
     cmd->add_flag("--no-empty-skip", a->noSkip, "Take every sample, also where the field's bounds meet only zero opacity (the image is the same: to measure what empty-space skipping saves)");
     cmd->add_flag("--generic-march", a->genericMarch, "amr: march rays by the ray caster's generic loop (the sampler asked per span, region "
                                                       "and run of samples) instead of the AMR sampler's own leaf walk (the same image: to measure what the walk saves)");
+    cmd->add_flag("--no-empty-cuts", a->noEmptyCuts, "amr: spans run on through blocks of leaves with no opacity, as in --generic-march (the generic "
+                                                      "loop's sample positions, byte for byte), instead of ending there so that such blocks are crossed at once");
     cmd->add_option("--min-transmittance", a->minTransmittance, "Early ray termination below this transmittance, in [0, 1); 0 never (default 1e-3)")->check(finiteIn(0, 1));
     cmd->add_option("--frames", a->frames, "Turntable: render N frames in one process (setup paid once), azimuth advancing by --orbit / N per frame; "
                                            "writes OUT_0000.png ... (and OUT.mp4 when ffmpeg is on PATH); --json gives the seconds of each frame (default 1)");
@@ -361,6 +363,7 @@ void addRenderCommand(CLI::App& app) {
         ro.minTransmittance = a->minTransmittance;
         ro.skipEmpty = !a->noSkip;
         ro.samplerMarch = !a->genericMarch;
+        ro.emptyCuts = !a->noEmptyCuts;
         ro.progress = bar.callback();
         // One frame, or a turntable: the same sampler, the camera turned about
         // the view-up by orbit / frames per frame.

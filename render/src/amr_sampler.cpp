@@ -14,6 +14,7 @@
 namespace wavamr {
 
 namespace {
+constexpr int kEmptyLevels = 3;  ///< levels of empty blocks above the macro cells
 constexpr double kNudge = 1e-6;  ///< fine cells: how far past a face span() looks for the next leaf
 /// floor(u / stride) for u >= 0 (clamped coordinates), inverse = 1 / stride a
 /// power of two: the product is exact, truncation is the floor, no libm call.
@@ -375,6 +376,28 @@ AmrSampler::AmrSampler(const AmrTree& tree, const AmrNodes& nodes, const std::ve
                         macroBounds_[m][1] = std::max(macroBounds_[m][1], L.maxValue);
                     }
         }
+        // Coarser blocks over the macro cells (up to kEmptyLevels levels up):
+        // the bounds of the macro cells they hold, so that march() crosses
+        // large empty regions at once.
+        const std::size_t levels = std::size_t(std::min(kEmptyLevels, macroLevel_));
+        coarseBounds_.assign(levels, {});
+        for (std::size_t q = 0; q < levels; ++q) {
+            const int j = macroLevel_ - 1 - int(q);
+            const auto& sj = stride_[std::size_t(j)];
+            const auto& nj = cells_[std::size_t(j)];
+            auto& cb = coarseBounds_[q];
+            cb.assign(std::size_t(nj[0]) * std::size_t(nj[1]) * std::size_t(nj[2]), {INFINITY, -INFINITY});
+            for (int z = 0; z < nm[2]; ++z)
+                for (int y = 0; y < nm[1]; ++y)
+                    for (int x = 0; x < nm[0]; ++x) {
+                        const auto& b = macroBounds_[std::size_t(x + std::int64_t(nm[0]) * (y + std::int64_t(nm[1]) * z))];
+                        const std::int64_t cx = std::int64_t(x) * sm[0] / sj[0], cy = std::int64_t(y) * sm[1] / sj[1],
+                                           cz = std::int64_t(z) * sm[2] / sj[2];
+                        auto& c = cb[std::size_t(cx + std::int64_t(nj[0]) * (cy + std::int64_t(nj[1]) * cz))];
+                        c[0] = std::min(c[0], b[0]);
+                        c[1] = std::max(c[1], b[1]);
+                    }
+        }
     }
     // From here on the registries are only looked up.
     nodeIndex_.dropKeys();
@@ -674,7 +697,11 @@ double AmrSampler::value(Vec3 p) const {
 
 double AmrSampler::macroExit(const RayContext& ctx, const std::int64_t c[3], double t) const {
     // One level throughout: the spans of its leaves would merge; its faces are theirs.
-    const auto& sm = stride_[std::size_t(macroLevel_)];
+    return cellExit(ctx, macroLevel_, c, t);
+}
+
+double AmrSampler::cellExit(const RayContext& ctx, int level, const std::int64_t c[3], double t) const {
+    const auto& sm = stride_[std::size_t(level)];
     double exit = INFINITY;
     for (int a = 0; a < 3; ++a) {
         const double d = ctx.ray.direction[a];
@@ -786,6 +813,29 @@ bool AmrSampler::march(const RayContext& ctx, double t0, double t1, const Transf
         spanPoint(ctx, t, u);
         std::int64_t c[3];
         const std::int64_t m = macroCell(u, c);
+        if (ms.emptyCuts) {
+            // An empty macro cell: a span of its own (merged with empty ones that follow), whatever its leaves.
+            const auto& mb = macroBounds_[std::size_t(m)];
+            if (tf.zeroOver(mb[0], mb[1])) {
+                // The coarsest empty block above it (its faces are macro cells' faces).
+                int level = macroLevel_;
+                std::int64_t cc[3] = {c[0], c[1], c[2]};
+                for (std::size_t q = 0; q < coarseBounds_.size(); ++q) {
+                    const int j = macroLevel_ - 1 - int(q);
+                    const auto& sj = stride_[std::size_t(j)];
+                    const auto& sm = stride_[std::size_t(macroLevel_)];
+                    const auto& nj = cells_[std::size_t(j)];
+                    std::int64_t cj[3];
+                    for (int a = 0; a < 3; ++a) cj[a] = c[a] * sm[std::size_t(a)] / sj[std::size_t(a)];
+                    const auto& b = coarseBounds_[q][std::size_t(cj[0] + nj[0] * (cj[1] + std::int64_t(nj[1]) * cj[2]))];
+                    if (!tf.zeroOver(b[0], b[1])) break;
+                    level = j;
+                    for (int a = 0; a < 3; ++a) cc[a] = cj[a];
+                }
+                seg = {cellExit(ctx, level, cc, t), -1 - m};
+                return -levelStep_.back();
+            }
+        }
         const int lev = macroLeafLevel_[std::size_t(m)];
         if (lev >= 0) {
             seg = {macroExit(ctx, c, t), -1 - m};
@@ -851,11 +901,16 @@ bool AmrSampler::march(const RayContext& ctx, double t0, double t1, const Transf
             segs.push_back(nx);
             end = std::min(nx.end, t1);
         }
-        const double step = step0 * ms.stepFactor;
+        const double step = std::abs(step0) * ms.stepFactor;  // < 0: empty macro cells, at the finest step
         if (!(end > t)) end = std::min(t1, t + step);  // guard against a span that does not advance
         ++mc.spans;
         const double len = end - t;
         const std::int64_t n = std::max<std::int64_t>(1, std::int64_t(std::ceil(len / step - 1e-9)));
+        if (step0 < 0 && ms.skip) {  // empty throughout: none of its samples (at the finest step, as without skipping) would add anything
+            mc.skipped += n;
+            t = end;
+            continue;
+        }
         const double d = len / double(n);
         const double base = t + 0.5 * d;
         std::size_t si = 0;
@@ -965,6 +1020,11 @@ std::int64_t AmrSampler::bytes() const {
     std::int64_t b = std::int64_t(leaves_.size() * sizeof(Leaf)) + std::int64_t(terms_.size() * sizeof(HangingTerm)) +
                      std::int64_t(top_.size() * sizeof(std::int32_t)) +
                      std::int64_t(macroLeafLevel_.size() * (1 + sizeof(std::array<double, 2>))) +
+                     [&] {
+                         std::int64_t c = 0;
+                         for (const auto& v : coarseBounds_) c += std::int64_t(v.size() * sizeof(std::array<double, 2>));
+                         return c;
+                     }() +
                      std::int64_t((nodeValue_.size() + surplus_.size()) * 8) +
                      nodeIndex_.bytes();
     for (const auto& v : split_) b += v.bytes();

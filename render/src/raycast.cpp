@@ -29,6 +29,7 @@ void castRay(const FieldSampler& sampler, const RayContext& ctx, const TransferL
         ms.stepFactor = opt.stepFactor;
         ms.minTransmittance = opt.minTransmittance;
         ms.skip = opt.skipEmpty && tf.hasZeroIntervals();
+        ms.emptyCuts = opt.emptyCuts && tf.hasZeroIntervals();
         MarchCounters mc;
         if (sampler.march(ctx, t0, t1, tf, ms, acc, counters, mc)) {
             stats.spans += mc.spans;

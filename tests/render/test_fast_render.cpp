@@ -248,7 +248,9 @@ TEST(FastWavelet, BlockBoundsHoldAndSkippingKeepsTheBytes) {
 // turn): the same bytes, for conforming and plain leaves, orthographic and
 // perspective, a transfer function with empty intervals and one without,
 // skipping on and off, two step factors and early termination off; 1 and 2
-// threads. The march takes no more samples.
+// threads. The march takes no more samples. With spans cut at empty macro
+// cells (RenderOptions::emptyCuts, the default) the image moves within a
+// stated bound, and not at all for a transfer function without zero intervals.
 TEST(FastAmr, OwnMarchKeepsTheGenericLoopsBytes) {
     std::int64_t marched = 0;
     for (const Case& c : cases()) {
@@ -271,12 +273,13 @@ TEST(FastAmr, OwnMarchKeepsTheGenericLoopsBytes) {
                     const TransferFunction tf = t == 0 ? hollow(f.inputMin, f.inputMax, density)
                                                        : presetTransferFunction("viridis", f.inputMin, f.inputMax, density);
                     for (int variant = 0; variant < 3; ++variant) {
-                        RenderOptions generic, own;
+                        RenderOptions generic, own, cuts;
                         generic.samplerMarch = false;
-                        if (variant == 1) generic.skipEmpty = own.skipEmpty = false;
+                        own.emptyCuts = false;
+                        if (variant == 1) generic.skipEmpty = own.skipEmpty = cuts.skipEmpty = false;
                         if (variant == 2) {
-                            generic.stepFactor = own.stepFactor = 0.3;
-                            generic.minTransmittance = own.minTransmittance = 0;
+                            generic.stepFactor = own.stepFactor = cuts.stepFactor = 0.3;
+                            generic.minTransmittance = own.minTransmittance = cuts.minTransmittance = 0;
                         }
                         RenderStats sg, so;
                         const RadianceImage ref = renderImage(s, cam, tf, generic, &sg);
@@ -286,6 +289,23 @@ TEST(FastAmr, OwnMarchKeepsTheGenericLoopsBytes) {
                         EXPECT_EQ(sg.terminated, so.terminated);
                         EXPECT_LE(so.samples, sg.samples);
                         marched += so.samples;
+                        // Spans cut at empty macro cells: the samples next to them move, the
+                        // image changes by a step's worth of quadrature error; without zero
+                        // intervals in the transfer function nothing changes.
+                        RenderStats sc;
+                        const RadianceImage cut = renderImage(s, cam, tf, cuts, &sc);
+                        double worst = 0, sum = 0;
+                        for (std::size_t i = 0; i < ref.rgba.size(); ++i) {
+                            worst = std::max(worst, std::abs(cut.rgba[i] - ref.rgba[i]));
+                            sum += std::abs(cut.rgba[i] - ref.rgba[i]);
+                        }
+                        if (t == 1) {
+                            EXPECT_TRUE(sameBytes(ref, cut));
+                        } else {  // measured: max 0.016, mean 2.5e-5 (radiance in [0, 1])
+                            EXPECT_LT(worst, 0.04) << c.order << " conforming " << conforming << " variant " << variant;
+                            EXPECT_LT(sum / double(ref.rgba.size()), 1e-4);
+                            EXPECT_LT(sc.spans, sg.spans);
+                        }
                         if (variant == 0) {
                             tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
                             EXPECT_TRUE(sameBytes(renderImage(s, cam, tf, own), img));

@@ -173,6 +173,9 @@ private:
     int macroLevel_ = 0;
     std::vector<std::int8_t> macroLeafLevel_;
     std::vector<std::array<double, 2>> macroBounds_;
+    /// Bounds over the cells of levels macroLevel_ - 1, - 2, - 3 (those >= 0),
+    /// from the macro cells' (march()'s empty blocks: crossed at once).
+    std::vector<std::vector<std::array<double, 2>>> coarseBounds_;
     std::int64_t macroCell(const double u[3]) const;
     std::int64_t macroCell(const double u[3], std::int64_t cell[3]) const;  ///< also its cell coordinates
     /// span()'s point: ray.at(t) in fine units, nudged past a face along the ray's direction, clamped.
@@ -180,6 +183,7 @@ private:
     /// span()'s end in macro cell @p m (of one level) and in leaf @p L, from @p t.
     double macroExit(const RayContext& ray, const std::int64_t cell[3], double t) const;
     double leafExit(const RayContext& ray, const Leaf& L, double t) const;
+    double cellExit(const RayContext& ray, int level, const std::int64_t cell[3], double t) const;  ///< the same for a cell of @p level
     /// The leaf locate() finds, its descent started at @p level (in: a guess,
     /// e.g. the previous leaf's level; out: the leaf's level).
     std::int64_t locateNear(const double u[3], int& level, SampleCounters* counters) const;

@@ -51,6 +51,16 @@ struct RenderOptions {
     /// sample positions and compositing as the generic loop. false: the
     /// generic loop always (to compare and to measure). Default true.
     bool samplerMarch = true;
+    /// With the sampler's own march and a transfer function with zero
+    /// intervals: spans end where the ray enters and leaves a block whose
+    /// value bounds meet only zero extinction (the AMR sampler's macro cells
+    /// of about 8 leaves), and such a block is one span, so that empty space
+    /// is crossed block by block instead of leaf by leaf. The samples of the
+    /// spans next to such a block move (up to half a step): the image changes
+    /// by about what a different step would change (docs/rendering.md). Skipping
+    /// on or off gives the same bytes (the empty blocks are then sampled at
+    /// the finest step). false: the generic loop's spans, byte for byte. Default true.
+    bool emptyCuts = true;
     ProgressCallback progress;  ///< optional progress (called from worker threads, serialised).
 };
 

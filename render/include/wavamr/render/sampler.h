@@ -79,6 +79,11 @@ struct MarchSettings {
     double stepFactor = 0.5;        ///< RenderOptions::stepFactor
     double minTransmittance = 1e-3; ///< RenderOptions::minTransmittance
     bool skip = true;               ///< empty-space skipping allowed (and the transfer function has zero intervals)
+    /// RenderOptions::emptyCuts: spans also end where the ray enters and
+    /// leaves a region the sampler's bounds show empty (zero extinction), so
+    /// that an empty region is crossed at once rather than region by region;
+    /// moves the sample positions of the spans next to it.
+    bool emptyCuts = false;
 };
 
 /// Counters of one march (added to RenderStats by the ray caster).
