@@ -191,16 +191,6 @@ TransferLookup::TransferLookup(const TransferFunction& tf) {
     if (n > 0 && ys[n - 1] == 0.0) add(xs[n - 1], INFINITY);
 }
 
-bool TransferLookup::zeroOver(double lo, double hi) const {
-    if (!(lo <= hi)) return false;  // also NaN
-    const double margin = 1e-9 * (std::max(std::abs(lo), std::abs(hi)) + (hi - lo)) + 1e-300;
-    lo -= margin;
-    hi += margin;
-    for (const auto& z : zero_)
-        if (z[0] <= lo && hi <= z[1]) return true;
-    return false;
-}
-
 void TransferLookup::evaluate(double v, Rgb& color, double& extinction) const {
     double c[3];
     color_.eval(v, c);

@@ -11,7 +11,9 @@
 /// extinction per unit world length. "range" is optional (default: the span of
 /// the control points); it documents the intended data range and bounds x.
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -53,7 +55,15 @@ public:
     /// little beyond: the interval is widened by 1e-9 of its magnitude, so that
     /// a sample whose value is the bounded one up to round-off is covered too).
     /// The ray caster's empty-space skipping asks it of a region's value bounds.
-    bool zeroOver(double lo, double hi) const;
+    bool zeroOver(double lo, double hi) const {  // inline: asked per leaf and block crossed
+        if (!(lo <= hi)) return false;              // also NaN
+        const double margin = 1e-9 * (std::max(std::abs(lo), std::abs(hi)) + (hi - lo)) + 1e-300;
+        lo -= margin;
+        hi += margin;
+        for (const auto& z : zero_)
+            if (z[0] <= lo && hi <= z[1]) return true;
+        return false;
+    }
     /// Whether the extinction is 0 anywhere on an interval of positive length
     /// (or below the first / above the last control point): skipping can help.
     bool hasZeroIntervals() const { return !zero_.empty(); }
