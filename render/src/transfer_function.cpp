@@ -143,27 +143,6 @@ void TransferLookup::Curve::build(std::vector<double> xs, std::vector<double> ys
     }
 }
 
-void TransferLookup::Curve::eval(double v, double* out) const {
-    const std::size_t n = x.size();
-    if (!(v > x.front())) {  // also NaN
-        for (int c = 0; c < dims; ++c) out[c] = y[std::size_t(c)];
-        return;
-    }
-    if (v >= x.back()) {
-        for (int c = 0; c < dims; ++c) out[c] = y[(n - 1) * std::size_t(dims) + std::size_t(c)];
-        return;
-    }
-    std::size_t i = std::size_t(bucket[std::size_t(std::min<double>(double(bucket.size() - 1), (v - x0) * inv))]);
-    while (i > 0 && x[i] > v) --i;  // the bucket's rounding may point one past
-    while (i + 1 < n && x[i + 1] <= v) ++i;  // v in [x_i, x_{i+1})
-    // Same formula as lerpPoints: t = (v - a) / (b - a), a + t (b - a).
-    const double span = x[i + 1] - x[i];
-    const double t = span > 0 ? (v - x[i]) / span : 1.0;
-    const double* a = &y[i * std::size_t(dims)];
-    const double* b = a + dims;
-    for (int c = 0; c < dims; ++c) out[c] = a[c] + t * (b[c] - a[c]);
-}
-
 TransferLookup::TransferLookup(const TransferFunction& tf) {
     std::vector<double> xs, ys;
     for (const auto& c : tf.colors) {
@@ -198,17 +177,7 @@ void TransferLookup::evaluate(double v, Rgb& color, double& extinction) const {
     opacity_.eval(v, &extinction);
 }
 
-void TransferLookup::color(double v, Rgb& color) const {
-    double c[3];
-    color_.eval(v, c);
-    color = {c[0], c[1], c[2]};
-}
 
-double TransferLookup::extinction(double v) const {
-    double a;
-    opacity_.eval(v, &a);
-    return a;
-}
 
 void validate(const TransferFunction& tf, const std::string& source) {
     if (!(std::isfinite(tf.lo) && std::isfinite(tf.hi) && tf.lo <= tf.hi)) fail(source, "range must be [lo, hi] with lo <= hi");

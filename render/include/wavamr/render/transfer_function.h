@@ -48,9 +48,17 @@ public:
     explicit TransferLookup(const TransferFunction& tf);
     /// Colour and extinction at data value @p v.
     void evaluate(double v, Rgb& color, double& extinction) const;
-    double extinction(double v) const;
+    double extinction(double v) const {  // inline, as color(): asked per sample
+        double a;
+        opacity_.eval(v, &a);
+        return a;
+    }
     /// Colour at data value @p v (evaluate() without the extinction).
-    void color(double v, Rgb& color) const;
+    void color(double v, Rgb& color) const {
+        double c[3];
+        color_.eval(v, c);
+        color = {c[0], c[1], c[2]};
+    }
     /// True when the extinction is 0 at every value of [@p lo, @p hi] (and a
     /// little beyond: the interval is widened by 1e-9 of its magnitude, so that
     /// a sample whose value is the bounded one up to round-off is covered too).
@@ -82,6 +90,27 @@ private:
     /// Maximal closed intervals on which the extinction is identically 0 (ends may be +-inf).
     std::vector<std::array<double, 2>> zero_;
 };
+
+inline void TransferLookup::Curve::eval(double v, double* out) const {
+    const std::size_t n = x.size();
+    if (!(v > x.front())) {  // also NaN
+        for (int c = 0; c < dims; ++c) out[c] = y[std::size_t(c)];
+        return;
+    }
+    if (v >= x.back()) {
+        for (int c = 0; c < dims; ++c) out[c] = y[(n - 1) * std::size_t(dims) + std::size_t(c)];
+        return;
+    }
+    std::size_t i = std::size_t(bucket[std::size_t(std::min<double>(double(bucket.size() - 1), (v - x0) * inv))]);
+    while (i > 0 && x[i] > v) --i;  // the bucket's rounding may point one past
+    while (i + 1 < n && x[i + 1] <= v) ++i;  // v in [x_i, x_{i+1})
+    // Same formula as lerpPoints: t = (v - a) / (b - a), a + t (b - a).
+    const double span = x[i + 1] - x[i];
+    const double t = span > 0 ? (v - x[i]) / span : 1.0;
+    const double* a = &y[i * std::size_t(dims)];
+    const double* b = a + dims;
+    for (int c = 0; c < dims; ++c) out[c] = a[c] + t * (b[c] - a[c]);
+}
 
 /// Checks the invariants (at least one point each, finite, sorted, in range,
 /// rgb in [0,1], a >= 0). @throws InputError naming @p source.
