@@ -36,6 +36,13 @@
 /// interpolant over it, for the ray caster's empty-space skipping. A sample's
 /// leaf depends on its point only (half-open leaf boxes, as the descent), so
 /// the values do not depend on how a ray's samples are batched.
+///
+/// The ray caster's fast path (march()): each ray's leaves are walked once
+/// (the same span ends as span(), each leaf found by a descent started at the
+/// previous leaf's level) and its samples taken in them; with
+/// MarchSettings::emptyCuts, macro cells (and up to 3 coarser blocks above
+/// them) whose bounds meet only zero extinction are crossed at once
+/// (docs/rendering.md, "AMR march" and "Empty cuts").
 
 #include <array>
 #include <cstdint>

@@ -30,6 +30,10 @@ public:
     bool valueRegion(const RayContext& ray, double t, const TransferLookup& tf, ValueRegion& region) const override {
         return inner_.valueRegion(ray, t, tf, region);
     }
+    bool march(const RayContext& ray, double t0, double t1, const TransferLookup& tf, const MarchSettings& settings,
+               RayComposite& acc, SampleCounters& counters, MarchCounters& marchCounters) const override {
+        return inner_.march(ray, t0, t1, tf, settings, acc, counters, marchCounters);  // t0, t1 already clipped to the box
+    }
 
 private:
     const FieldSampler& inner_;
