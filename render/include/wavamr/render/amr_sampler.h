@@ -36,6 +36,13 @@
 /// interpolant over it, for the ray caster's empty-space skipping. A sample's
 /// leaf depends on its point only (half-open leaf boxes, as the descent), so
 /// the values do not depend on how a ray's samples are batched.
+///
+/// The ray caster's fast path (march()): each ray's leaves are walked once
+/// (the same span ends as span(), each leaf found by a descent started at the
+/// previous leaf's level) and its samples taken in them; with
+/// MarchSettings::emptyCuts, macro cells (and up to 3 coarser blocks above
+/// them) whose bounds meet only zero extinction are crossed at once
+/// (docs/rendering.md, "AMR march" and "Empty cuts").
 
 #include <array>
 #include <cstdint>
@@ -93,6 +100,12 @@ public:
     /// corner values and the hanging nodes' values: the interpolant in a leaf
     /// is a convex combination of them).
     bool valueRegion(const RayContext& ray, double t, const TransferLookup& tf, ValueRegion& region) const override;
+    /// The ray caster's fast path (FieldSampler::march): each span's leaf is
+    /// found once, by a descent that starts at the previous leaf's level, and
+    /// the span's samples take it after a box check; the spans, sample
+    /// positions, values and compositing are the generic loop's.
+    bool march(const RayContext& ray, double t0, double t1, const TransferLookup& tf, const MarchSettings& settings,
+               RayComposite& acc, SampleCounters& counters, MarchCounters& marchCounters) const override;
     /// Macro cells whose leaves share one level (span() crosses them at once).
     std::int64_t uniformMacroCells() const;
 
@@ -167,7 +180,20 @@ private:
     int macroLevel_ = 0;
     std::vector<std::int8_t> macroLeafLevel_;
     std::vector<std::array<double, 2>> macroBounds_;
+    /// Bounds over the cells of levels macroLevel_ - 1, - 2, - 3 (those >= 0),
+    /// from the macro cells' (march()'s empty blocks: crossed at once).
+    std::vector<std::vector<std::array<double, 2>>> coarseBounds_;
     std::int64_t macroCell(const double u[3]) const;
+    std::int64_t macroCell(const double u[3], std::int64_t cell[3]) const;  ///< also its cell coordinates
+    /// span()'s point: ray.at(t) in fine units, nudged past a face along the ray's direction, clamped.
+    void spanPoint(const RayContext& ray, double t, double u[3]) const;
+    /// span()'s end in macro cell @p m (of one level) and in leaf @p L, from @p t.
+    double macroExit(const RayContext& ray, const std::int64_t cell[3], double t) const;
+    double leafExit(const RayContext& ray, const Leaf& L, double t) const;
+    double cellExit(const RayContext& ray, int level, const std::int64_t cell[3], double t) const;  ///< the same for a cell of @p level
+    /// The leaf locate() finds, its descent started at @p level (in: a guess,
+    /// e.g. the previous leaf's level; out: the leaf's level).
+    std::int64_t locateNear(const double u[3], int& level, SampleCounters* counters) const;
     /// The ray's interval in the world box of fine corners lo .. lo + size (open, shrunk by the margin).
     bool boxInterval(const RayContext& ray, double t, const std::int64_t lo[3], const int size[3], double& enter, double& exit) const;
     KeyIndex nodeIndex_;                          ///< leaf corners, padded fine index (periodic wrapped)
