@@ -1,4 +1,6 @@
-// `check`'s reader of unstructured grids: legacy .vtk (first byte even) or XML .vtu.
+// `check`'s reader of unstructured grids: legacy .vtk (first byte even) or XML
+// .vtu, read by our own strict readers (io/src/vtu_reader.cpp,
+// io/src/vtk_legacy_reader.cpp; no VTK since issue 15).
 #include "fuzz_util.h"
 #include "wavamr/io/vtk_read_mesh.h"
 

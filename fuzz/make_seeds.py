@@ -149,22 +149,41 @@ ug.GetPointData().AddArray(vals)
 lv = numpy_support.numpy_to_vtk(np.array([1, 1, 2, 2, 3], dtype=np.uint8), deep=True)
 lv.SetName("level")
 ug.GetPointData().AddArray(lv)
+cl = numpy_support.numpy_to_vtk(np.array([1, 2], dtype=np.uint8), deep=True)
+cl.SetName("level")
+ug.GetCellData().AddArray(cl)
+# Legacy: ASCII and BINARY, versions 4.2 (cell records) and 5.1 (OFFSETS/CONNECTIVITY).
 for binary in (False, True):
-    w = vtk.vtkUnstructuredGridWriter()
-    w.SetInputData(ug)
-    w.WriteToOutputStringOn()
-    w.SetFileTypeToBinary() if binary else w.SetFileTypeToASCII()
-    w.Write()
-    put("vtk_mesh", "legacy_%s.bin" % ("bin" if binary else "ascii"), b"\x00" + writer_output(w))
-for mode in ("ascii", "appended"):
-    w = vtk.vtkXMLUnstructuredGridWriter()
-    w.SetInputData(ug)
-    w.WriteToOutputStringOn()
-    w.SetDataModeToAscii() if mode == "ascii" else w.SetDataModeToAppended()
-    w.SetCompressorTypeToNone()
-    w.EncodeAppendedDataOff()
-    w.Write()
-    put("vtk_mesh", "vtu_%s.bin" % mode, b"\x01" + writer_output(w))
+    for v42 in (False, True):
+        w = vtk.vtkUnstructuredGridWriter()
+        w.SetInputData(ug)
+        w.WriteToOutputStringOn()
+        w.SetFileTypeToBinary() if binary else w.SetFileTypeToASCII()
+        if v42:
+            w.SetFileVersion(42)
+        w.Write()
+        put("vtk_mesh", "legacy_%s%s.bin" % ("bin" if binary else "ascii", "_42" if v42 else ""), b"\x00" + writer_output(w))
+# XML: ascii, inline binary, appended raw and base64; uncompressed, zlib, LZ4,
+# LZMA; UInt32 and UInt64 headers; Int32 and Int64 ids (the reader: io/src/vtu_reader.cpp).
+k = 0
+for mode, enc in (("ascii", False), ("binary", False), ("appended", False), ("appended", True)):
+    for comp in ("None", "ZLib", "LZ4", "LZMA"):
+        if mode == "ascii" and comp != "None":
+            continue
+        w = vtk.vtkXMLUnstructuredGridWriter()
+        w.SetInputData(ug)
+        w.WriteToOutputStringOn()
+        getattr(w, "SetDataModeTo" + mode.capitalize())()
+        getattr(w, "SetCompressorTypeTo" + comp)()
+        w.SetEncodeAppendedData(enc)
+        w.SetHeaderTypeToUInt64() if k % 2 else w.SetHeaderTypeToUInt32()
+        w.SetIdTypeToInt64() if k % 3 else w.SetIdTypeToInt32()
+        if k % 4 == 1:
+            w.SetByteOrderToBigEndian()
+        w.SetBlockSize(32)
+        w.Write()
+        put("vtk_mesh", "vtu_%s%s_%s.bin" % (mode, "_b64" if enc else "", comp.lower()), b"\x01" + writer_output(w))
+        k += 1
 
 # WABBIT: the independent writer of the tests, small grids.
 import tempfile  # noqa: E402

@@ -1,15 +1,16 @@
 # File formats, in three targets so that a program takes only the libraries it
 # needs (docs/library.md). No public header of io includes a header of VTK,
 # HDF5, OpenVDB, zstd, LZ4 or LZMA, so they are linked PRIVATE.
-#  - wavamr::io (src/): every reader (volumes, *.wlt.h5, WABBIT), the wavelet
-#    file, Chombo HDF5, VTKHDF, .pvtu pieces, WABBIT HyperTreeGrid: HDF5,
+#  - wavamr::io (src/): every reader (volumes, *.wlt.h5, WABBIT, the .vtu/.vtk
+#    mesh reader of `check`: our own, no VTK), the wavelet file, Chombo HDF5,
+#    VTKHDF, .pvtu pieces, WABBIT HyperTreeGrid: HDF5,
 #    zlib, zstd, LZ4, LZMA; no VTK, no OpenVDB.
 #  - wavamr::io_vtk (vtk/): the .vtu/.vtk writer, the field HyperTreeGrid
-#    writer and the .vtu/.vtk mesh reader of `check`: VTK.
+#    writer: VTK.
 #  - wavamr::io_vdb (vdb/): the OpenVDB writers and exports: OpenVDB.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
-# LZ4 and LZMA decode the blocks of compressed .vti files (our own reader, io/src/vti_reader.cpp).
+# LZ4 and LZMA decode the blocks of compressed .vti and .vtu files (our own readers, io/src/vtk_xml.cpp).
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)
 wavamr_module(io wavamr::wavelet wavamr::amr)
