@@ -326,14 +326,8 @@ UGrid readLegacyVtkGrid(const std::string& path, const UGridArrayFilter& want) {
     std::string next = in.word();
     std::vector<UGridArray> ignored;
     const UGridArrayFilter none = [](bool, const std::string&, int) { return false; };
-    if (upper(next) == "FIELD") {  // the dataset's field data, before DATASET: not read
-        fieldArrays(in, true, -1, none, ignored);
-        maybeMetadata(in, next);
-    }
-    if (upper(next) != "DATASET") {
-        if (next.empty()) refuse(path, "is a legacy VTK file of field data only, not an unstructured grid");
-        refuse(path, "'" + next.substr(0, 30) + "' where DATASET is expected");
-    }
+    // (A FIELD before DATASET is field data alone: VTK's grid reader refuses it too.)
+    if (upper(next) != "DATASET") refuse(path, "'" + next.substr(0, 30) + "' where DATASET is expected (not an unstructured grid)");
     const std::string dataset = upper(in.need("the dataset type"));
     if (dataset != "UNSTRUCTURED_GRID") {
         static const std::map<std::string, std::string> names = {{"POLYDATA", "polygonal data (vtkPolyData)"},

@@ -118,6 +118,9 @@ vtkSmartPointer<vtkUnstructuredGrid> readWithVtk(const std::string& path, bool x
     r->ReadAllScalarsOn();
     r->ReadAllVectorsOn();
     r->ReadAllFieldsOn();
+    r->ReadAllNormalsOn();
+    r->ReadAllTensorsOn();
+    r->ReadAllTCoordsOn();
     r->Update();
     return r->GetOutput();
 }
@@ -233,6 +236,37 @@ TEST(VtkReader, LegacyLayoutsOfVtksWriterReadAsVtkReadsThem) {
                     EXPECT_NE(text.find("METADATA"), std::string::npos);
                 }
             }
+}
+
+// Hand-written legacy sections VTK's writer makes only for other data:
+// field data of the dataset, lower-case keywords, NORMALS, TENSORS,
+// TEXTURE_COORDINATES, GLOBAL_IDS, a LOOKUP_TABLE section, %XX names,
+// several SCALARS; COLOR_SCALARS (VTK turns ascii colours into bytes: checked apart).
+TEST(VtkReader, LegacyAttributeSectionsReadAsVtkReadsThem) {
+    ScratchDir dir("vtkreader");
+    const std::string p = dir.file("attr.vtk");
+    writeText(p,
+              "# vtk DataFile Version 4.2\nhand made\nASCII\nDATASET UNSTRUCTURED_GRID\nFIELD FieldData 1\nTIME 1 1 double\n2.5\n"
+              "points 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\n"
+              "CELLS 2 8\n3 0 1 2\n3 1 2 3\nCELL_TYPES 2\n5\n5\n"
+              "CELL_DATA 2\nscalars cs int 2\nLOOKUP_TABLE default\n1 2 3 4\n"
+              "NORMALS cn float\n0 0 1 1 0 0\n"
+              "POINT_DATA 4\nSCALARS my%20u float\nLOOKUP_TABLE mine\n0.5 1.5 2.5 3.5\n"
+              "LOOKUP_TABLE mine 2\n0 0 0 1 1 1 1 1\n"
+              "TENSORS t double\n"
+              "1 0 0 0 1 0 0 0 1 2 0 0 0 2 0 0 0 2 3 0 0 0 3 0 0 0 3 4 0 0 0 4 0 0 0 4\n"
+              "TEXTURE_COORDINATES tc 2 float\n0 0 1 0 0 1 1 1\n"
+              "GLOBAL_IDS gid vtkIdType\n10 11 12 13\n"
+              "SCALARS second double 1\nLOOKUP_TABLE default\n-1 -2 -3 -4\n");
+    expectSameAsVtk(p, false, 5, 2);
+    const wavamr::detail::UGrid g = wavamr::detail::readVtkGrid(p);
+    EXPECT_EQ(g.pointData[0].name, "my u");
+    EXPECT_EQ(g.pointData[1].components, 9);
+    writeText(p, "# vtk DataFile Version 4.2\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 1 float\n0 0 0\n"
+                 "POINT_DATA 1\nCOLOR_SCALARS rgb 3\n0.25 0.5 1\n");
+    const wavamr::detail::UGrid c = wavamr::detail::readVtkGrid(p);
+    ASSERT_EQ(c.pointData.size(), 1u);
+    EXPECT_EQ(c.pointData[0].values, (std::vector<double>{0.25, 0.5, 1}));
 }
 
 // readVtkMesh on our own writers (writeVtkMesh through VTK: zlib, LZ4, none,
