@@ -353,7 +353,7 @@ TEST(Hardening, VtiTruncatedAppendedDataIsRefused) {
 
 // ---------------------------------------------------------------- legacy .vtk / .vtu
 
-TEST(Hardening, MeshCountsAreCheckedBeforeVtkReads) {
+TEST(Hardening, MeshCountsAreCheckedBeforeAnythingIsSized) {
     ScratchDir dir("hard");
     const std::string vtk = dir.file("m.vtk");
     const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n";
