@@ -31,7 +31,7 @@ if(WAVAMR_FUZZ)
     message(FATAL_ERROR "WAVAMR_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++-14)")
   endif()
   # Coverage instrumentation for libFuzzer in our own code; sanitizer reports abort.
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
   # The test executables are built in the same folder by scripts/sanitize asan
   # (the sanitized libraries are shared with the fuzz targets).
@@ -40,7 +40,7 @@ elseif(WAVAMR_TSAN)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "WAVAMR_TSAN needs clang (configure with -DCMAKE_CXX_COMPILER=clang++-14)")
   endif()
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=thread)
   set(WAVAMR_BUILD_BENCHMARKS OFF)
 endif()

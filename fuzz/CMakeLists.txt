@@ -8,6 +8,12 @@ foreach(t ${WAVAMR_FUZZ_TARGETS})
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzz_all fuzz_${t})
 endforeach()
+# The HDF5 targets set libhdf5's free-list limits (fuzz/fuzz_hdf5.h).
+foreach(t wavelet_file wabbit)
+  target_link_libraries(fuzz_${t} PRIVATE ${HDF5_C_LIBRARIES})
+  target_include_directories(fuzz_${t} PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_compile_definitions(fuzz_${t} PRIVATE ${HDF5_C_DEFINITIONS})
+endforeach()
 set(WAVAMR_FUZZ_TARGETS ${WAVAMR_FUZZ_TARGETS} PARENT_SCOPE)
 # Seeds that need wavamr's writers (*.wlt.h5, PNG); fuzz/make_seeds.py writes the rest.
 add_executable(fuzz_seed_writer seed_writer.cpp)

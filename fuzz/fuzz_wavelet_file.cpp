@@ -1,5 +1,6 @@
 // *.wlt.h5 (wavamr's wavelet file) and FILE.h5:/dataset volumes, from HDF5 file images.
 #include "fuzz_util.h"
+#include "fuzz_hdf5.h"
 #include "wavamr/io/volume.h"
 #include "wavamr/io/wavelet_file.h"
 

@@ -41,30 +41,32 @@ if(TARGET wavamr_python)
 endif()
 
 # The fuzz targets (fuzz/, scripts/fuzz) as one ctest, label "fuzz": builds
-# them with clang-14 in build-fuzz/ (ASan+UBSan), replays the corpus and runs
-# each target 20 s. Registered when clang++-14 is there; `ctest -LE fuzz` skips it.
-# The sanitizer runs (scripts/sanitize), label "sanitize": sanitize_asan builds
-# the GoogleTest executables and the wavamr tool in the same ASan+UBSan folder
-# as the fuzz targets and runs the whole suite there (not these tests
-# themselves); sanitize_tsan builds the modules with threaded code (wavelet,
-# amr, render: parallelFor over TBB) with ThreadSanitizer in tsan-build/ and
-# runs their unit tests. Not registered inside a sanitized build, and only with
-# -DWAVAMR_SANITIZE_TESTS=ON: each rebuilds the whole project with clang (over
-# 30 minutes on the 2-core CI machine, against CI's wish of well under 30 for
-# everything), so CI does not run them yet (docs/reliability.md).
-option(WAVAMR_SANITIZE_TESTS "Register the ctests sanitize_asan and sanitize_tsan (each rebuilds the project with clang)" OFF)
+# them with clang-14 in fuzz-build/ (ASan+UBSan), replays the corpus and runs
+# each target 20 s. The sanitizer runs (scripts/sanitize), label "sanitize":
+# sanitize_asan builds the GoogleTest executables and the wavamr tool in the
+# same ASan+UBSan folder as the fuzz targets (one configuration,
+# scripts/sanitizer-config.sh; the two share the sanitized libraries, so they
+# hold one lock and run one after the other) and runs the whole suite there
+# (not these tests themselves; the no_asan tests and the Python module's are
+# left out and named in its output); sanitize_tsan builds the modules with
+# threaded code with ThreadSanitizer in tsan-build/ and runs their unit tests.
+# Registered where clang++-14 is installed, not inside a sanitized build;
+# -DWAVAMR_SANITIZE_TESTS=OFF leaves the two sanitizer runs out, `ctest -LE
+# 'fuzz|sanitize'` all three. COST starts them first under ctest -j: they are
+# the longest tests (docs/reliability.md "Sanitizers and fuzzing in CI").
+option(WAVAMR_SANITIZE_TESTS "Register the ctests sanitize_asan and sanitize_tsan (clang-14 builds of the suite)" ON)
 find_program(WAVAMR_CLANGXX14 clang++-14)
 if(WAVAMR_CLANGXX14 AND NOT WAVAMR_FUZZ AND NOT WAVAMR_TSAN)
   add_test(NAME fuzz_readers COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz)
-  set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 1800 RESOURCE_LOCK wavamr_fuzz_build
+  set_tests_properties(fuzz_readers PROPERTIES LABELS fuzz TIMEOUT 3600 RESOURCE_LOCK wavamr_fuzz_build COST 1000
     ENVIRONMENT "WAVAMR_FUZZ_SECONDS=20;WAVAMR_FUZZ_BUILD=${PROJECT_BINARY_DIR}/fuzz-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
 endif()
 if(WAVAMR_CLANGXX14 AND WAVAMR_SANITIZE_TESTS AND NOT WAVAMR_FUZZ AND NOT WAVAMR_TSAN)
   add_test(NAME sanitize_asan COMMAND ${PROJECT_SOURCE_DIR}/scripts/sanitize asan)
-  set_tests_properties(sanitize_asan PROPERTIES LABELS sanitize TIMEOUT 3600 RESOURCE_LOCK wavamr_fuzz_build
+  set_tests_properties(sanitize_asan PROPERTIES LABELS sanitize TIMEOUT 3600 RESOURCE_LOCK wavamr_fuzz_build COST 900
     ENVIRONMENT "WAVAMR_SANITIZE_BUILD=${PROJECT_BINARY_DIR}/fuzz-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
   add_test(NAME sanitize_tsan COMMAND ${PROJECT_SOURCE_DIR}/scripts/sanitize tsan)
-  set_tests_properties(sanitize_tsan PROPERTIES LABELS sanitize TIMEOUT 3600
+  set_tests_properties(sanitize_tsan PROPERTIES LABELS sanitize TIMEOUT 3600 COST 1100
     ENVIRONMENT "WAVAMR_SANITIZE_BUILD=${PROJECT_BINARY_DIR}/tsan-build;WAVAMR_SHARED_DATA=${WAVAMR_SHARED_DATA}")
 endif()
 
@@ -72,7 +74,9 @@ endif()
 # README's C++ quick start and a core-only consumer against it.
 add_test(NAME package_install
   COMMAND ${PROJECT_SOURCE_DIR}/tests/package/package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/package_test)
-set_tests_properties(package_install PROPERTIES TIMEOUT 900)
+# Label no_asan: in the sanitizer folder it would build and install the
+# consumers again with clang (minutes); it checks packaging, not behaviour.
+set_tests_properties(package_install PROPERTIES TIMEOUT 900 LABELS no_asan)
 
 # The API reference builds without a warning (docs/library.md). Debian's
 # doxygen is in scripts/packages.txt, so CI always runs it.
@@ -81,3 +85,5 @@ if(WAVAMR_DOXYGEN)
 else()
   add_test(NAME api_reference COMMAND sh -c "echo 'doxygen not found: install it (scripts/packages.txt)'; exit 1")
 endif()
+# Label no_asan: doxygen over the headers, no wavamr code runs.
+set_tests_properties(api_reference PROPERTIES LABELS no_asan)

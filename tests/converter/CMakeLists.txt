@@ -4,12 +4,16 @@ add_dependencies(test_converter wavamr)
 # PSNR, failing children, and the page in headless Chromium.
 add_test(NAME interop_report
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/interop/report_check.py $<TARGET_FILE:wavamr> ${CMAKE_CURRENT_BINARY_DIR}/interop_report)
-set_tests_properties(interop_report PROPERTIES TIMEOUT 600)
+# Label no_asan (both report tests): report.py runs each measured command under
+# an address-space limit (RLIMIT_AS), which a sanitized wavamr cannot start
+# under (ASan reserves terabytes of shadow address space); scripts/sanitize asan
+# leaves them out and says so.
+set_tests_properties(interop_report PROPERTIES TIMEOUT 600 LABELS no_asan)
 # wavamr report on a *.wlt.h5 and a WABBIT file (reference: the decoded field),
 # with --region/--max-level, and the refusal of a reference over the memory limit.
 add_test(NAME interop_report_field
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/interop/report_field_check.py $<TARGET_FILE:wavamr> ${CMAKE_CURRENT_BINARY_DIR}/interop_report_field)
-set_tests_properties(interop_report_field PROPERTIES TIMEOUT 300)
+set_tests_properties(interop_report_field PROPERTIES TIMEOUT 300 LABELS no_asan)
 # wavamr-mpi under mpirun (-np 1, 2, 3) against the serial conversion; a corrupt
 # input exits 2 on every rank; one HDF5 per process (ldd). Skipped, visibly,
 # only where the MPI converter is not built (WAVAMR_WITH_MPI, docs/mpi.md).
