@@ -20,7 +20,7 @@ target_include_directories(wavamr_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(wavamr_io PRIVATE ${HDF5_C_DEFINITIONS})
 
 wavamr_module_part(io_vtk vtk wavamr::io)
-target_link_libraries(wavamr_io_vtk PRIVATE ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
+target_link_libraries(wavamr_io_vtk PRIVATE ${VTK_LIBRARIES} nlohmann_json::nlohmann_json ZLIB::ZLIB)  # zlib: vtk_writer.cpp calls it (lld refuses the link without it)
 vtk_module_autoinit(TARGETS wavamr_io_vtk MODULES ${VTK_LIBRARIES})
 
 wavamr_module_part(io_vdb vdb wavamr::io)

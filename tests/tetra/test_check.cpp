@@ -180,6 +180,8 @@ TEST(Check, RejectsOtherCellTypesAndBadIds) {
     m.cellType = CellType::Voxel;
     m.nodesPerCell = 8;
     EXPECT_THROW(checkMesh(m), InputError);
-    CellMesh t = tetMesh(cube(), {{0, 1, 2, 9}});
+    // Not oriented: orienting reads the vertex that is not there (ASan found the
+    // helper reading past the points).
+    CellMesh t = tetMesh(cube(), {{0, 1, 2, 9}}, false);
     EXPECT_THROW(checkMesh(t), InputError);
 }
