@@ -31,7 +31,12 @@ if(WAVAMR_FUZZ)
     message(FATAL_ERROR "WAVAMR_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++-14)")
   endif()
   # Coverage instrumentation for libFuzzer in our own code; sanitizer reports abort.
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only)
+  # Alignment reports are recoverable only so that scripts/ubsan.supp can name
+  # the one in oneTBB's header (UBSan cannot suppress an unrecoverable check);
+  # UBSAN_OPTIONS=halt_on_error=1 (scripts/sanitize, scripts/fuzz) still ends
+  # the process at any other.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fsanitize-recover=alignment
+    -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
   # The test executables are built in the same folder by scripts/sanitize asan
   # (the sanitized libraries are shared with the fuzz targets).
