@@ -3,6 +3,7 @@
 // so are the --check figures; its preflight refuses a limit below its
 // prediction (exit 2, nothing written) and the prediction is the measured peak
 // within 25%.
+#include "sanitized.h"
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -125,8 +126,10 @@ TEST_F(EncodeStreamFixture, PreflightRefusesBelowThePredictionAndPredictsThePeak
         const json j = json::parse(r.out);
         ASSERT_EQ(j["encode_path"], "stream");
         const double predicted = j["predicted_peak_bytes"].get<double>(), peak = j["peak_rss_bytes"].get<double>();
-        EXPECT_LT(std::abs(predicted - peak), 0.25 * peak) << "predicted " << predicted << ", peak " << peak;
-        EXPECT_LT(peak, 67e6 * 2) << "the streamed encode of a 67 MB input";
+        if (!wavamr::test::kSanitized) {  // the sanitizer's own memory is in the peak (tests/sanitized.h)
+            EXPECT_LT(std::abs(predicted - peak), 0.25 * peak) << "predicted " << predicted << ", peak " << peak;
+            EXPECT_LT(peak, 67e6 * 2) << "the streamed encode of a 67 MB input";
+        }
         fs::remove(p("out.wlt.h5"));
         const RunResult below = runWavamr("encode " + p("b.npy") + " -o " + p("out.wlt.h5") + " --eps 1e-3" + extra +
                                           " --max-memory " + std::to_string((long long)(predicted * 0.9)));

@@ -2,6 +2,7 @@
 // --max-memory is refused (exit 2) with the prediction, the limit and what
 // would lower it, before anything large is allocated and with no file left;
 // the prediction agrees with the measured peak of the stages it covers.
+#include "sanitized.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -71,6 +72,7 @@ TEST_F(MemoryFixture, OverTheLimitIsRefusedWithThePredictionTheLimitAndARemedy) 
 // it predicts (values + mesh + write for meshes; the export for the others), on
 // a field large enough that the stages dominate the process's own baseline.
 TEST_F(MemoryFixture, PredictionAgreesWithTheMeasuredPeak) {
+    WAVAMR_SKIP_PEAK_MEASUREMENT_WHEN_SANITIZED();
     ASSERT_EQ(runWavamr("sample convection --n 96 -o " + p("c.wlt.h5") + " --eps 1e-3").status, 0);
     for (const std::string out : {"out.vtu", "out.vtkhdf", "out.hdf5", "out.vdb", "out.htg"}) {
         SCOPED_TRACE(out);
@@ -93,6 +95,7 @@ TEST_F(MemoryFixture, PredictionAgreesWithTheMeasuredPeak) {
 // the kernel's peak of the read and write stages, on a file of ~3000 blocks
 // (120 MB); a limit 10 % under it is refused before anything is written.
 TEST_F(MemoryFixture, BlocksExportsPredictionAgreesWithTheMeasuredPeak) {
+    WAVAMR_SKIP_PEAK_MEASUREMENT_WHEN_SANITIZED();
     const std::string src = p("shell.h5");
     ASSERT_EQ(runWavamr("sample wabbit-shell --level 5 --bs 16 --radius 0.2 --width 0.01 -o " + src).status, 0);
     for (const std::string out : {"out.hdf5", "out.vdb", "out.htg"}) {
