@@ -1,10 +1,6 @@
 file(GLOB _cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(wavamr ${_cli_srcs})
 target_link_libraries(wavamr PRIVATE wavamr::wavelet wavamr::io wavamr::samples wavamr::huge_pages CLI11::CLI11 nlohmann_json::nlohmann_json)
-if(WAVAMR_WITH_VTK)
-  target_link_libraries(wavamr PRIVATE wavamr::io_vtk)  # check's mesh reader
-endif()
-target_compile_definitions(wavamr PRIVATE WAVAMR_HAVE_VTK=$<BOOL:${WAVAMR_WITH_VTK}>)
 foreach(m amr tetra render pipeline)
   if(TARGET wavamr_${m})
     target_link_libraries(wavamr PRIVATE wavamr::${m})

@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "wavamr/error.h"
 #include "wavamr/atomic_file.h"
-#include "wavamr/io/vtk_read_mesh.h"  // VtkReadOptions; readVtkMesh is in wavamr::io_vtk (WAVAMR_WITH_VTK)
+#include "wavamr/io/vtk_read_mesh.h"
 #include "wavamr/tetra/check.h"
 
 namespace wavamr::cli {
@@ -32,12 +32,7 @@ void addCheckCommand(CLI::App& app) {
         ro.requireCellType = true;
         ro.required = a->cells == "triangle" ? CellType::Triangle : CellType::Tetra;
         Stopwatch readTime;
-#if WAVAMR_HAVE_VTK
-        const CellMesh mesh = readVtkMesh(a->input, ro);
-#else
-        const CellMesh mesh;
-        throw InputError(fileMessage(a->input, "check reads meshes with VTK, and this wavamr was built without it (WAVAMR_WITH_VTK=OFF)"));
-#endif
+        const CellMesh mesh = readVtkMesh(a->input, ro);  // our own strict readers (wavamr::io), no VTK
         const double tRead = readTime.seconds();
         Progress bar(a->common, "check");
         MeshCheckOptions co;

@@ -9,7 +9,8 @@
 #     and a WABBIT file's .htg from its blocks, render;
 #  3. each format that needs a left-out library is refused before any work
 #     with exit status 2, a message naming the option, and no output file:
-#     .vtu, .vtk, .vdb, the field's .htg, `check`, --cells delaunay.
+#     .vtu, .vtk, .vdb, the field's .htg, --cells delaunay; `check` (our own
+#     mesh readers) gives the full build's report.
 # Usage: minimal_test.sh FULL_BUILD_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
 full=$1 src=$2 work=$3
@@ -76,6 +77,18 @@ refuse WAVAMR_WITH_OPENVDB x.vdb convert h.npy -o x.vdb
 refuse WAVAMR_WITH_OPENVDB y.vdb convert shell.h5 -o y.vdb
 refuse WAVAMR_WITH_VTK x.htg convert h.npy -o x.htg
 refuse WAVAMR_USE_CGAL x.vtkhdf convert h.npy -o x.vtkhdf --cells delaunay
-"$ref" convert h.npy -o mesh.vtu --eps 1e-2 >/dev/null
-refuse WAVAMR_WITH_VTK none.json check mesh.vtu
+# check reads meshes with our own readers (wavamr::io): the same report as the full build's.
+"$ref" convert h.npy -o mesh.vtu --eps 1e-2 --cells conforming >/dev/null
+"$min" check mesh.vtu --json >min.check
+"$ref" check mesh.vtu --json >ref.check
+/usr/bin/python3 - min.check ref.check <<'PY'
+import json, sys
+a, b = (json.loads(open(p).read().strip().splitlines()[-1]) for p in sys.argv[1:])
+for k in list(a):
+    if "seconds" in k or "rss" in k:
+        a.pop(k); b.pop(k, None)
+assert a == b, (a, b)
+assert a["unmatched_interior_faces"] == 0 and a["cells"] > 0, a
+print("  wavamr check mesh.vtu: the full build's report (%d cells, conforming)" % a["cells"])
+PY
 echo "minimal build test passed"
