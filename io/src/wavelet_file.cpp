@@ -709,7 +709,11 @@ WaveletFileSizes waveletFileSizes(const std::string& path) {
         s.valueCoding = h5::readStringAttr(path, root, "value_coding");
         s.quantStep = h5::readAttr<double>(path, root, "quant_step");
         s.indexCodeBytes = h5::readAttr<std::int64_t>(path, root, "index_code_bytes");
-        s.valueCodeBytes = datasetLength(path, root, "code") - s.indexCodeBytes;
+        const std::int64_t stored = datasetLength(path, root, "code");
+        if (s.indexCodeBytes < 0 || s.indexCodeBytes > stored)
+            throw InputError(fileMessage(path, "index_code_bytes " + std::to_string(s.indexCodeBytes) + " is outside the 'code' dataset's 0.." +
+                                                   std::to_string(stored)));
+        s.valueCodeBytes = stored - s.indexCodeBytes;
         s.headerBytes = std::int64_t(std::filesystem::file_size(path)) - s.indexCodeBytes - s.valueCodeBytes;
     } else if (s.version == 3) {
         s.coarse = h5::readAttr<std::int64_t>(path, root, "coarse_count");
@@ -728,8 +732,18 @@ WaveletFileSizes waveletFileSizes(const std::string& path) {
             idx[t] = table[t * kTableColumns + 4];
             val[t] = table[t * kTableColumns + 5];
         }
+        // The same bounds as the reader's segment table (readSegmentTable), so
+        // that no sum below can overflow: counts within kept_count, code bytes
+        // within 2^40 each and adding up to the 'code' dataset.
+        const std::int64_t stored = datasetLength(path, root, "code");
         WaveletFileSizes::Prefix p;
         for (std::size_t t = 0; t < n; ++t) {
+            const std::string seg = "segment table: segment " + std::to_string(t) + ": ";
+            if (!std::isfinite(eps[t])) throw InputError(fileMessage(path, seg + "eps is not finite"));
+            if (details[t] < 0 || details[t] > s.details - p.details)
+                throw InputError(fileMessage(path, seg + "details " + std::to_string(details[t]) + " do not fit kept_count " + std::to_string(s.details)));
+            if (idx[t] < 0 || val[t] < 0 || idx[t] > (std::int64_t(1) << 40) || val[t] > (std::int64_t(1) << 40))
+                throw InputError(fileMessage(path, seg + "negative or huge code bytes"));
             p.eps = eps[t];
             p.details += details[t];
             p.codeBytes += idx[t] + val[t];
@@ -737,6 +751,8 @@ WaveletFileSizes waveletFileSizes(const std::string& path) {
             s.valueCodeBytes += val[t];
             s.prefixes.push_back(p);
         }
+        if (p.codeBytes != stored)
+            throw InputError(fileMessage(path, "the segments' code bytes add up to " + std::to_string(p.codeBytes) + ", 'code' holds " + std::to_string(stored)));
         s.headerBytes = std::int64_t(std::filesystem::file_size(path)) - p.codeBytes;
     } else {
         throw InputError(fileMessage(path, "wavelet file version " + std::to_string(s.version) + " is not supported (expected 1, 2 or 3)"));

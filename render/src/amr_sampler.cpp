@@ -416,26 +416,26 @@ std::int64_t AmrSampler::nodeIndex(std::int64_t x, std::int64_t y, std::int64_t 
     return nodeIndex_.find(std::uint64_t(grid_.linear(int(p[0]), int(p[1]), int(p[2]))));
 }
 
+std::uint64_t AmrSampler::cellKey(const double u[3], int j) const {
+    const auto& n = cells_[std::size_t(j)];
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a)
+        c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(j)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
+    return std::uint64_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]));
+}
+
+std::int64_t AmrSampler::topLeaf(const double u[3]) const {
+    if (top_.empty()) return -2;
+    return top_[std::size_t(cellKey(u, topLevel_))];
+}
+
 std::int64_t AmrSampler::locate(const double u[3], SampleCounters* counters) const {
     if (counters) ++counters->termsVisited;
-    int j0 = 0;
-    if (!top_.empty()) {
-        const auto& n = cells_[std::size_t(topLevel_)];
-        std::int64_t c[3];
-        for (int a = 0; a < 3; ++a)
-            c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(topLevel_)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
-        const std::int32_t t = top_[std::size_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]))];
-        if (t >= 0) return t;
-        j0 = topLevel_ + 1;  // split there: a finer leaf
-    }
+    const std::int64_t t = topLeaf(u);
+    if (t >= 0) return t;
+    const int j0 = t == -1 ? topLevel_ + 1 : 0;  // split in the top table: a finer leaf
     for (int j = j0;; ++j) {
-        const auto& n = cells_[std::size_t(j)];
-        std::int64_t c[3];
-        for (int a = 0; a < 3; ++a) {
-            std::int64_t ci = cellOf(u[a], inverseStride_[std::size_t(j)][std::size_t(a)]);
-            c[a] = std::clamp<std::int64_t>(ci, 0, n[std::size_t(a)] - 1);
-        }
-        const std::uint64_t k = std::uint64_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]));
+        const std::uint64_t k = cellKey(u, j);
         if (j == J_ || !split_[std::size_t(j)].contains(k)) return levelOffset_[std::size_t(j)] + leafCells_[std::size_t(j)].find(k);
     }
 }
@@ -749,27 +749,14 @@ Span AmrSampler::span(const RayContext& ctx, double t) const {
 
 std::int64_t AmrSampler::locateNear(const double u[3], int& level, SampleCounters* counters) const {
     if (counters) ++counters->termsVisited;
-    int jmin = 0;
-    if (!top_.empty()) {
-        const auto& n = cells_[std::size_t(topLevel_)];
-        std::int64_t c[3];
-        for (int a = 0; a < 3; ++a)
-            c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(topLevel_)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
-        const std::int32_t t = top_[std::size_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]))];
-        if (t >= 0) {
-            level = leaves_[std::size_t(t)].level;
-            return t;
-        }
-        jmin = topLevel_ + 1;  // split there: a finer leaf
+    const std::int64_t t = topLeaf(u);
+    if (t >= 0) {
+        level = leaves_[std::size_t(t)].level;
+        return t;
     }
+    const int jmin = t == -1 ? topLevel_ + 1 : 0;  // split in the top table: a finer leaf
     // The leaf's cell at level j (clamped as the descent clamps: the same cell).
-    auto key = [&](int j) {
-        const auto& n = cells_[std::size_t(j)];
-        std::int64_t c[3];
-        for (int a = 0; a < 3; ++a)
-            c[a] = std::clamp<std::int64_t>(cellOf(u[a], inverseStride_[std::size_t(j)][std::size_t(a)]), 0, n[std::size_t(a)] - 1);
-        return std::uint64_t(c[0] + n[0] * (c[1] + std::int64_t(n[1]) * c[2]));
-    };
+    auto key = [&](int j) { return cellKey(u, j); };
     // The leaves tile the domain, so the cell of level j around u is a leaf,
     // split (the leaf is finer) or inside a coarser leaf: start at the level
     // of the previous leaf (usually the answer, one look-up) and go down or up.

@@ -436,6 +436,8 @@ TEST(Progressive, RejectsCorruptSegments) {
         {"class_order", "t=T();t[1,0],t[2,0]=t[2,0],t[1,0];W(t)", "classes must fall", 0},
         {"details", "t=T();t[1,1]+=1;W(t)", "", 0},
         {"details_huge", "t=T();t[1,1]=10**15;W(t)", "detail_count", 0},
+        {"details_max", "t=T();t[1,1]=2**63-1;t[2,1]=2**63-1;W(t)", "detail_count", 0},  // a fuzz finding: sums overflowed in waveletFileSizes
+        {"code_huge", "t=T();t[1,4]=2**62;t[2,4]=2**62;W(t)", "negative or huge code bytes", 0},
         {"raw_huge", "t=T();t[1,3]=10**12;W(t)", "value_bytes", 0},
         {"split", "t=T();t[1,4]+=2;t[1,5]-=2;W(t)", "", 0},
         {"checksum", "t=T();t[1,6]^=1;W(t)", "checksum", 1e-2},
@@ -453,6 +455,13 @@ TEST(Progressive, RejectsCorruptSegments) {
     const std::string script = (dir / "edit.py").string();
     std::ofstream(script) << py;
     ASSERT_EQ(std::system(("/usr/bin/python3 " + script).c_str()), 0) << "needs /usr/bin/python3 with h5py";
+    // waveletFileSizes (info, the preflight) reads the table without the
+    // grid: it must refuse what it sums (counts, code bytes) the same way.
+    for (const char* name : {"trunc", "details_huge", "details_max", "code_huge", "count", "short_table"}) {
+        SCOPED_TRACE(std::string("waveletFileSizes ") + name);
+        const std::string path = (dir / (std::string(name) + ".wlt.h5")).string();
+        EXPECT_THROW(waveletFileSizes(path), InputError);
+    }
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
         const std::string path = (dir / (std::string(c.name) + ".wlt.h5")).string();

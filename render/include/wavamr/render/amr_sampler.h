@@ -139,6 +139,11 @@ private:
         std::int32_t level;
     };
     std::int64_t locate(const double u[3], SampleCounters* counters) const;
+    /// The key of the level-@p j cell around @p u (clamped into the grid, as every descent clamps).
+    std::uint64_t cellKey(const double u[3], int j) const;
+    /// The dense top table's leaf around @p u (>= 0); -1 where that cell is split
+    /// (the leaf is finer than topLevel_), -2 when there is no top table.
+    std::int64_t topLeaf(const double u[3]) const;
     /// locate() through a one-leaf cache per thread (span, valueRegion and
     /// sample ask for the same leaf in turn); the same leaf as locate().
     std::int64_t locateCached(const double u[3], SampleCounters* counters) const;
